@@ -1,0 +1,11 @@
+# One Google Benchmark program per file; results go in docs/benchmarks.md.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(source ${sources})
+  get_filename_component(name ${source} NAME_WE)
+  add_executable(${name} ${source})
+  target_link_libraries(${name} PRIVATE kinema_engine benchmark::benchmark benchmark::benchmark_main)
+  target_compile_definitions(${name} PRIVATE KINEMA_SHARED_ASSETS="${KINEMA_SHARED_ASSETS}")
+  if(TARGET kinema_gpu)
+    target_link_libraries(${name} PRIVATE kinema_gpu)
+  endif()
+endforeach()

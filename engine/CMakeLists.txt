@@ -1,0 +1,9 @@
+# The engine: kinematics, animation, skinning and loaders. No window, no GPU.
+file(GLOB KINEMA_ENGINE_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/kinema/runtime/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/kinema/offline/*.cpp)
+add_library(kinema_engine STATIC ${KINEMA_ENGINE_SOURCES})
+target_include_directories(kinema_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(kinema_engine
+  PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB)

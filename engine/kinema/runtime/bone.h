@@ -1,0 +1,31 @@
+#pragma once
+// A bone of the course model (SPEC §1) and a skeleton, a list of bones.
+//
+// The canonical bone lies on +x with its tail at the origin and its tip at
+// (length, 0, 0). rest_T maps the canonical bone to the rest bone; the pose
+// angles xzx = (twist, bend, twist) are in degrees, clamped by the editor and
+// the IK solvers into [xzx_min, xzx_max].
+#include <Eigen/Geometry>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace kinema {
+
+struct Bone {
+  std::string name;
+  int parent = -1;        // index of the parent bone, -1 for a root
+  int weight_index = -1;  // column of the dense weight matrix, -1 for none
+  Eigen::Affine3d rest_T = Eigen::Affine3d::Identity();  // rigid, canonical -> rest
+  double length = 0.0;                                    // model units
+  Eigen::Vector3d xzx = Eigen::Vector3d::Zero();          // degrees
+  Eigen::Vector3d xzx_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
+  Eigen::Vector3d xzx_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+};
+
+using Skeleton = std::vector<Bone>;
+
+// Pose transforms, one per bone: rigid maps from rest space to pose space.
+using Transforms = std::vector<Eigen::Affine3d>;
+
+}  // namespace kinema

@@ -1,0 +1,19 @@
+#include "kinema/runtime/forward_kinematics.h"
+
+#include "kinema/runtime/euler_angles_to_transform.h"
+#include "kinema/runtime/parents_first_order.h"
+
+namespace kinema {
+
+void forward_kinematics(const Skeleton& skeleton, Transforms& T) {
+  T.resize(skeleton.size());
+  for (const int i : parents_first_order(skeleton)) {
+    const Bone& bone = skeleton[i];
+    // rest_T is rigid, so its inverse is the transposed rotation.
+    const Eigen::Affine3d local =
+        bone.rest_T * euler_angles_to_transform(bone.xzx) * bone.rest_T.inverse(Eigen::Isometry);
+    T[i] = bone.parent < 0 ? local : T[bone.parent] * local;
+  }
+}
+
+}  // namespace kinema

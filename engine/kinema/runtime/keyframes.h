@@ -1,0 +1,34 @@
+#pragma once
+// Keyframe tracks of pose angles (SPEC §2).
+//
+// A track animates one bone's xzx angles. Keys are sorted by time with no two
+// at the same time (loaders reject duplicates). Outside the key range the value
+// is the first/last key; a track with one key is constant.
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace kinema {
+
+enum class Interpolation { CatmullRom, Linear, Step };
+
+// (time in seconds, xzx in degrees)
+using Keyframe = std::pair<double, Eigen::Vector3d>;
+
+struct Track {
+  int bone = -1;
+  Interpolation interpolation = Interpolation::CatmullRom;
+  std::vector<Keyframe> keys;
+};
+
+// Value of a track at time t with its own interpolation.
+// Requires at least one key.
+Eigen::Vector3d sample_track(const Track& track, double t);
+
+// "catmull-rom", "linear", "step": the names used in files and on the command line.
+const char* interpolation_name(Interpolation interpolation);
+// Returns false when the name is none of those.
+bool parse_interpolation(const std::string& name, Interpolation& interpolation);
+
+}  // namespace kinema

@@ -1,0 +1,18 @@
+#pragma once
+// The pose of a model at a time of one of its clips.
+//
+// Inputs:
+//   model  a loaded model
+//   clip   index into model.clips, or -1 for none (the skeleton's own angles)
+//   t      seconds; each track clamps to its own keys
+// Outputs:
+//   posed  the skeleton with the clip's angles on its tracked bones (a glTF
+//          clip leaves the angles as they are: it drives transforms directly)
+//   T      #bones pose transforms, rest space -> pose space
+#include "kinema/runtime/model.h"
+
+namespace kinema {
+
+void pose_at(const Model& model, int clip, double t, Skeleton& posed, Transforms& T);
+
+}  // namespace kinema

@@ -1,0 +1,59 @@
+#pragma once
+// Fast CPU skinning on compact influences, linear blend (LBS) or dual
+// quaternion (DQS, Kavan et al. 2008), single precision, SIMD and threads.
+// skin_reference() is the double-precision reference every fast path (CPU
+// and GPU) is tested against.
+//
+// Validate() rejects, with a kinema::Error naming the rule:
+//   - a null skin, positions or palette pointer, zero vertices
+//   - skin->influences outside [1, kMaxInfluences]
+//   - a bone index ≥ palette_bones (the palette has #bones + 1 entries)
+//   - normals requested (rest_normals set) without an output, or the reverse
+//   - threads < 1
+// Run() validates first and writes nothing when invalid.
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "kinema/runtime/bone.h"
+#include "kinema/runtime/compact_skin.h"
+
+namespace kinema {
+
+enum class SkinningMethod { Lbs, Dqs };
+
+const char* skinning_method_name(SkinningMethod method);  // "lbs", "dqs"
+bool parse_skinning_method(const std::string& name, SkinningMethod& method);
+
+struct SkinJob {
+  // Inputs
+  SkinningMethod method = SkinningMethod::Lbs;
+  const CompactSkin* skin = nullptr;     // #V vertices' influences
+  const float* rest_positions = nullptr; // #V·3, rest space
+  const float* rest_normals = nullptr;   // #V·3 unit normals, or null for positions only
+  const float* palette = nullptr;        // palette_bones·12, see bone_palette.h
+  std::size_t palette_bones = 0;         // #bones + 1
+  int threads = 1;
+
+  // Outputs
+  float* positions = nullptr;  // #V·3, pose space
+  float* normals = nullptr;    // #V·3 unit normals, when rest_normals is set
+
+  void Validate() const;
+  void Run() const;
+};
+
+// Double-precision reference skinning of a model's rest mesh.
+//
+// Inputs:
+//   method  LBS or DQS
+//   skin    #V compact influences
+//   V, N    #V×3 rest positions and unit normals
+//   T       #bones pose transforms (DQS uses their rotation and translation)
+// Outputs:
+//   U, NU   #V×3 posed positions and unit normals
+void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen::MatrixXd& V,
+                    const Eigen::MatrixXd& N, const Transforms& T, Eigen::MatrixXd& U,
+                    Eigen::MatrixXd& NU);
+
+}  // namespace kinema

@@ -1,0 +1,33 @@
+# One GoogleTest executable per test file, so one area's breakage never hides
+# another's results. Files are grouped by folder: engine/, gpu/, editor/, cli/.
+include(GoogleTest)
+
+add_library(kinema_test_support INTERFACE)
+target_include_directories(kinema_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(kinema_test_support INTERFACE
+  KINEMA_SHARED_ASSETS="${KINEMA_SHARED_ASSETS}"
+  KINEMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  KINEMA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(kinema_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+function(kinema_add_tests folder)
+  cmake_parse_arguments(ARG "" "" "LIBRARIES;PROPERTIES" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  foreach(source ${sources})
+    get_filename_component(name ${source} NAME_WE)
+    set(target ${folder}_${name})
+    add_executable(${target} ${source})
+    target_link_libraries(${target} PRIVATE kinema_test_support ${ARG_LIBRARIES})
+    gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+      DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
+  endforeach()
+endfunction()
+
+kinema_add_tests(engine LIBRARIES kinema_engine)
+if(TARGET kinema_gpu)
+  kinema_add_tests(gpu LIBRARIES kinema_engine kinema_gpu PROPERTIES LABELS gpu)
+endif()
+if(TARGET kinema_editor_lib)
+  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PROPERTIES LABELS editor)
+endif()
+kinema_add_tests(cli LIBRARIES kinema_engine PROPERTIES LABELS cli)
