@@ -7,7 +7,8 @@ target_include_directories(kinema_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_
 target_compile_definitions(kinema_test_support INTERFACE
   KINEMA_SHARED_ASSETS="${KINEMA_SHARED_ASSETS}"
   KINEMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  KINEMA_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  KINEMA_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  KINEMA_CLI_PATH="$<TARGET_FILE:kinema>")
 target_link_libraries(kinema_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 function(kinema_add_tests folder)

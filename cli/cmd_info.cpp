@@ -1,0 +1,96 @@
+// kinema info FILE [--json]: what a rig file holds.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+
+#include "command.h"
+#include "common.h"
+#include "kinema/offline/load_model.h"
+
+namespace kinema::cli {
+namespace {
+
+nlohmann::json limits_json(const Eigen::Vector3d& limits) {
+  // JSON has no infinity: a free angle is written as null.
+  nlohmann::json out = nlohmann::json::array();
+  for (int d = 0; d < 3; ++d) out.push_back(std::isfinite(limits(d)) ? nlohmann::json(limits(d)) : nlohmann::json());
+  return out;
+}
+
+nlohmann::json info_json(const Model& model) {
+  nlohmann::json info;
+  info["file"] = model.path;
+  info["format"] = model.format;
+  info["bones"] = nlohmann::json::array();
+  for (size_t i = 0; i < model.skeleton.size(); ++i) {
+    const Bone& bone = model.skeleton[i];
+    info["bones"].push_back({{"index", i},
+                             {"name", bone.name},
+                             {"parent", bone.parent},
+                             {"length", bone.length},
+                             {"xzx_min", limits_json(bone.xzx_min)},
+                             {"xzx_max", limits_json(bone.xzx_max)}});
+  }
+  info["vertices"] = model.V.rows();
+  info["faces"] = model.F.rows();
+  info["influences_per_vertex"] = model.skin.influences;
+  info["renormalised_vertices"] = model.renormalised_vertices;
+  info["clips"] = nlohmann::json::array();
+  for (const Clip& clip : model.clips)
+    info["clips"].push_back({{"name", clip.name}, {"start", clip.start()}, {"duration", clip.duration()}});
+  info["ik_effectors"] = model.ik_effectors;
+  return info;
+}
+
+std::string limit_text(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", value);
+  return text;
+}
+
+void print_text(const Model& model, std::ostream& out) {
+  out << "file: " << model.path << "\nformat: " << model.format << "\n";
+  out << "bones: " << model.skeleton.size() << "\n";
+  out << "  index  parent  length        limits (xzx min..max, degrees)  name\n";
+  for (size_t i = 0; i < model.skeleton.size(); ++i) {
+    const Bone& bone = model.skeleton[i];
+    char head[64];
+    std::snprintf(head, sizeof head, "  %5zu  %6d  %-12.6g  ", i, bone.parent, bone.length);
+    std::string limits;
+    for (int d = 0; d < 3; ++d)
+      limits += (d ? " " : "") + limit_text(bone.xzx_min(d)) + ".." + limit_text(bone.xzx_max(d));
+    out << head << limits << std::string(limits.size() < 32 ? 32 - limits.size() : 1, ' ') << "  "
+        << bone.name << "\n";
+  }
+  out << "vertices: " << model.V.rows() << "\nfaces: " << model.F.rows() << "\n";
+  out << "influences per vertex: " << model.skin.influences << "\n";
+  out << "vertices renormalised: " << model.renormalised_vertices << "\n";
+  out << "clips: " << model.clips.size() << "\n";
+  for (size_t k = 0; k < model.clips.size(); ++k)
+    out << "  " << k << "  " << model.clips[k].name << "  " << model.clips[k].duration() << " s\n";
+  out << "ik effectors:";
+  for (const int b : model.ik_effectors) out << " " << b;
+  out << "\n";
+}
+
+int run_info(const std::vector<std::string>& args) {
+  const Arguments arguments = parse_arguments(args, {}, {"--json"});
+  const Model model = load_model(single_input(arguments));
+  if (arguments.has("--json"))
+    std::cout << dump_json(info_json(model));
+  else
+    print_text(model, std::cout);
+  return 0;
+}
+
+}  // namespace
+
+KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
+               "usage: kinema info FILE [--json]\n\n"
+               "Prints the format, every bone (index, name, parent, length, joint limits),\n"
+               "vertex and face counts, influences per vertex, how many vertices had weights\n"
+               "summing off 1 by more than 1e-3 (renormalised), the clips (name, duration)\n"
+               "and the IK effectors. --json prints the same as JSON (free limits as null).\n",
+               run_info);
+
+}  // namespace kinema::cli

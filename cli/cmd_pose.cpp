@@ -1,0 +1,57 @@
+// kinema pose FILE [--time T] [--clip K] [--angles A.json] [--skinning lbs|dqs] [--gpu] --out OUT.obj
+#include <iostream>
+
+#include "command.h"
+#include "common.h"
+#include "kinema/offline/file_io.h"
+#include "kinema/offline/load_model.h"
+#include "kinema/runtime/linear_blend_skinning.h"
+#include "kinema/runtime/skin_job.h"
+
+namespace kinema::cli {
+namespace {
+
+int run_pose(const std::vector<std::string>& args) {
+  std::set<std::string> with_value = kPoseOptions;
+  with_value.insert({"--skinning", "--out"});
+  const Arguments arguments = parse_arguments(args, with_value, {"--gpu"});
+  const std::string input = single_input(arguments);
+  const std::string output = required_output(arguments);
+  SkinningMethod method = SkinningMethod::Lbs;
+  if (const auto name = arguments.value("--skinning"); name && !parse_skinning_method(*name, method))
+    throw UsageError("--skinning expects lbs or dqs, got \"" + *name + "\"");
+
+  const Model model = load_model(input);
+  const Pose pose = pose_from_arguments(model, arguments);
+  Eigen::MatrixXd U, NU;
+  if (arguments.has("--gpu")) {
+    throw UsageError("--gpu: GPU skinning is not built yet");
+  } else if (method == SkinningMethod::Lbs && model.W.size() > 0) {
+    // Course rigs: the dense weights exactly as SPEC §1 writes LBS.
+    linear_blend_skinning(model.V, pose.skeleton, pose.T, model.W, U);
+  } else {
+    skin_reference(method, model.skin, model.V, model.N, pose.T, U, NU);
+  }
+  write_file_atomically(output, obj_text(U, model.F));
+  std::cerr << "wrote " << output << " (" << U.rows() << " vertices, " << model.F.rows() << " faces)\n";
+  return 0;
+}
+
+}  // namespace
+
+KINEMA_COMMAND("pose", "write the skinned mesh at a time or pose as OBJ",
+               "usage: kinema pose FILE [--time T] [--clip K] [--angles A.json]\n"
+               "                   [--skinning lbs|dqs] [--gpu] --out OUT.obj\n\n"
+               "Writes the world-space skinned mesh: 'v x y z' lines (17 significant digits)\n"
+               "in the file's vertex order, then 1-based 'f a b c' lines.\n"
+               "  --time T        seconds into the clip (default 0; clamped to its keys)\n"
+               "  --clip K        clip index or name (default 0; a glTF file without\n"
+               "                  animation is posed at its bind pose)\n"
+               "  --angles A.json {\"angles\": [[t1,b,t2], ...]} per bone, degrees, in place of a clip\n"
+               "  --skinning M    lbs (default) or dqs (dual quaternions, rigid bones)\n"
+               "  --gpu           skin in the Vulkan compute shader; the device is named on\n"
+               "                  stderr; fails when no Vulkan device is usable\n"
+               "The file is written whole (temporary file + rename) or not at all.\n",
+               run_pose);
+
+}  // namespace kinema::cli

@@ -1,0 +1,102 @@
+#include "common.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "kinema/offline/file_io.h"
+#include "kinema/runtime/error.h"
+#include "kinema/runtime/forward_kinematics.h"
+#include "kinema/runtime/pose_at.h"
+
+namespace kinema::cli {
+
+const std::set<std::string> kPoseOptions = {"--time", "--clip", "--angles"};
+
+int chosen_clip(const Model& model, const Arguments& arguments) {
+  const auto requested = arguments.value("--clip");
+  if (!requested) return model.clips.empty() ? -1 : 0;
+  for (size_t k = 0; k < model.clips.size(); ++k)
+    if (model.clips[k].name == *requested) return static_cast<int>(k);
+  const int index = arguments.integer("--clip", -1);
+  if (index < 0 || index >= static_cast<int>(model.clips.size()))
+    throw Error(model.path, "--clip " + *requested,
+                "no such clip (the file has " + std::to_string(model.clips.size()) + ")");
+  return index;
+}
+
+Skeleton read_angles(const std::string& path, const Skeleton& skeleton) {
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(read_file(path, 64u << 20));
+  } catch (const nlohmann::json::parse_error& e) {
+    throw Error(path, "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+  if (!document.is_object() || !document.contains("angles") || !document["angles"].is_array())
+    throw Error(path, "", "expected an object with an \"angles\" array");
+  const auto& angles = document["angles"];
+  if (angles.size() != skeleton.size())
+    throw Error(path, "angles", "has " + std::to_string(angles.size()) + " entries, the rig has " +
+                                    std::to_string(skeleton.size()) + " bones");
+  Skeleton posed = skeleton;
+  for (size_t i = 0; i < angles.size(); ++i) {
+    const auto& entry = angles[i];
+    const std::string place = "angles[" + std::to_string(i) + "]";
+    if (!entry.is_array() || entry.size() != 3) throw Error(path, place, "expected [θ1, θ2, θ3]");
+    for (int d = 0; d < 3; ++d) {
+      if (!entry[d].is_number() || !std::isfinite(entry[d].get<double>()))
+        throw Error(path, place, "angle " + std::to_string(d) + " is not a finite number");
+      posed[i].xzx(d) = entry[d].get<double>();
+    }
+  }
+  return posed;
+}
+
+Pose pose_from_arguments(const Model& model, const Arguments& arguments) {
+  Pose pose;
+  if (const auto angles = arguments.value("--angles")) {
+    if (arguments.has("--time") || arguments.has("--clip"))
+      throw UsageError("--angles gives the whole pose; it cannot be combined with --time or --clip");
+    pose.skeleton = read_angles(*angles, model.skeleton);
+    forward_kinematics(pose.skeleton, pose.T);
+    return pose;
+  }
+  pose.clip = chosen_clip(model, arguments);
+  pose.time = arguments.number("--time", 0.0);
+  pose_at(model, pose.clip, pose.time, pose.skeleton, pose.T);
+  return pose;
+}
+
+std::string required_output(const Arguments& arguments) {
+  const auto out = arguments.value("--out");
+  if (!out || out->empty()) throw UsageError("--out is required");
+  return *out;
+}
+
+std::string single_input(const Arguments& arguments) {
+  if (arguments.positional.size() != 1)
+    throw UsageError(arguments.positional.empty() ? "a FILE argument is required"
+                                                  : "expected one FILE, got " +
+                                                        std::to_string(arguments.positional.size()));
+  return arguments.positional.front();
+}
+
+nlohmann::json json_vector(const Eigen::Vector3d& v) { return nlohmann::json::array({v(0), v(1), v(2)}); }
+
+std::string dump_json(const nlohmann::json& value) { return value.dump(2) + "\n"; }
+
+std::string obj_text(const Eigen::MatrixXd& U, const Eigen::MatrixXi& F) {
+  std::string text;
+  text.reserve(static_cast<size_t>(U.rows()) * 64 + static_cast<size_t>(F.rows()) * 32);
+  char line[128];
+  for (Eigen::Index v = 0; v < U.rows(); ++v) {
+    std::snprintf(line, sizeof line, "v %.17g %.17g %.17g\n", U(v, 0), U(v, 1), U(v, 2));
+    text += line;
+  }
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    std::snprintf(line, sizeof line, "f %d %d %d\n", F(f, 0) + 1, F(f, 1) + 1, F(f, 2) + 1);
+    text += line;
+  }
+  return text;
+}
+
+}  // namespace kinema::cli

@@ -1,0 +1,50 @@
+#pragma once
+// What several subcommands share: choosing a clip, time and angles from the
+// arguments, posing the model, reading A.json, writing numbers and OBJ files.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "arguments.h"
+#include "kinema/runtime/model.h"
+
+namespace kinema::cli {
+
+// Options that every posing command accepts (pose, tips, render, ...).
+extern const std::set<std::string> kPoseOptions;  // --time --clip --angles
+
+// The clip chosen by --clip K (an index or a name): for glTF the default is
+// clip 0 (none when the file has no animation: the bind pose); for course
+// rigs, likewise the first clip if there is one. Returns -1 for no clip.
+int chosen_clip(const Model& model, const Arguments& arguments);
+
+// Pose angles from an A.json file: {"angles": [[θ1,θ2,θ3], ...]}, one entry
+// per bone in file order, degrees. Throws kinema::Error naming the file.
+Skeleton read_angles(const std::string& path, const Skeleton& skeleton);
+
+// The pose the arguments ask for: --angles A.json, or the clip at --time
+// (default 0). --angles excludes --time and --clip.
+struct Pose {
+  Skeleton skeleton;  // with the pose's angles
+  Transforms T;       // rest -> pose space per bone
+  int clip = -1;
+  double time = 0.0;
+};
+Pose pose_from_arguments(const Model& model, const Arguments& arguments);
+
+// The output path given by --out, or a UsageError.
+std::string required_output(const Arguments& arguments);
+
+// Exactly one positional FILE argument, or a UsageError.
+std::string single_input(const Arguments& arguments);
+
+// A JSON array of a vector's elements.
+nlohmann::json json_vector(const Eigen::Vector3d& v);
+
+// Serialises JSON with every double written to round-trip precision.
+std::string dump_json(const nlohmann::json& value);
+
+// A mesh as OBJ text: "v x y z" lines with 17 significant digits, then
+// 1-based "f a b c" lines.
+std::string obj_text(const Eigen::MatrixXd& U, const Eigen::MatrixXi& F);
+
+}  // namespace kinema::cli

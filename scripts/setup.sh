@@ -1,0 +1,47 @@
+# Sourced by run.sh and test.sh: installs the Debian 12 packages Kinema needs
+# (only those missing) and configures + builds a CMake build folder.
+set -euo pipefail
+
+KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
+  libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+  libgtest-dev libbenchmark-dev xvfb xauth)
+KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick)
+
+kinema_install() {
+  local missing=()
+  for package in "$@"; do
+    dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "kinema: installing ${missing[*]}" >&2
+  local sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+}
+
+# kinema_build DIR [cmake options...]: configure (Release unless told) and build everything.
+kinema_build() {
+  local dir="$1"; shift
+  cmake -S "$KINEMA_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" -j"$(nproc)"
+}
+
+# Starts Xvfb on a free display when there is no display; stops it at exit.
+kinema_virtual_display() {
+  [ -n "${DISPLAY:-}" ] && return 0
+  local display
+  for display in 99 98 97 96 95; do
+    [ -e "/tmp/.X${display}-lock" ] && continue
+    Xvfb ":$display" -screen 0 1600x1000x24 -nolisten tcp >/dev/null 2>&1 &
+    KINEMA_XVFB_PID=$!
+    trap 'kill "$KINEMA_XVFB_PID" 2>/dev/null || true' EXIT
+    export DISPLAY=":$display"
+    for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display}" ] && return 0; sleep 0.1; done
+    echo "kinema: Xvfb did not start on :$display" >&2
+    return 1
+  done
+  echo "kinema: no free X display for Xvfb" >&2
+  return 1
+}

@@ -1,0 +1,23 @@
+#!/usr/bin/env bash
+# Installs what is missing, builds Kinema (Release) and runs every test; then
+# builds the tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs
+# them again. Editor tests get a real window on Xvfb; Vulkan tests run on
+# lavapipe with the validation layer on.
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+kinema_install "${KINEMA_PACKAGES[@]}" "${KINEMA_TEST_PACKAGES[@]}"
+kinema_virtual_display
+export KINEMA_VALIDATION=1
+cd "$KINEMA_ROOT"
+
+kinema_build build
+echo "== tests (Release)"
+ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 300
+
+if [ "${KINEMA_SKIP_SANITIZERS:-0}" != 1 ]; then
+  kinema_build build-sanitize -DKINEMA_SANITIZE=ON -DKINEMA_BUILD_BENCH=OFF
+  echo "== tests (ASan + UBSan)"
+  # Mesa's lavapipe keeps allocations alive until process exit, which LeakSanitizer
+  # reports as leaks in the driver; every other ASan and UBSan check stays on.
+  ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+    ctest --test-dir build-sanitize --output-on-failure -j"$(nproc)" --timeout 600
+fi
