@@ -1,21 +1,33 @@
 #pragma once
 // Inverse kinematics for several end effectors at once (SPEC §3), as a job.
 //
-// Solvers, chosen by name:
-//   "pgd"  the course's projected gradient descent with the finite-difference
-//          Jacobian and the halving line search, exactly as the seed describes
-//   "lm"   (default) Levenberg–Marquardt (damped Gauss–Newton) on the analytic
-//          Jacobian, with joint limits by projection; unreachable targets settle
-//          at the closest reachable pose, never NaN
-// (kIkSolverNames lists every name; ik_job.cpp documents each one's details.)
+// Solvers, chosen by name (kIkSolverNames lists them all):
+//   "lm"            (default) Levenberg–Marquardt (damped Gauss–Newton) on the
+//                   analytic Jacobian, Nielsen damping, joint limits through an
+//                   active set and clamping; accepts only decreasing steps;
+//                   unreachable targets settle at the closest reachable pose,
+//                   never NaN (levenberg_marquardt.h)
+//   "pgd"           the seed's projected gradient descent, exactly: the
+//                   finite-difference Jacobian (kinematics_jacobian.h) and the
+//                   halving line search from max_step 10000
+//                   (projected_gradient_descent.h, line_search.h)
+//   "pgd-analytic"  the same descent with the analytic Jacobian
+//                   (analytic_kinematics_jacobian.h): same path, cheaper steps
+// Every solver starts from the skeleton's angles projected into the limits and
+// stops once E(a) ≤ tolerance · L², where L is the model size, the sum of the
+// bone lengths (1 when that sum is 0), so that the tolerance means the same on
+// rigs of any scale.
 //
 // Validate() rejects, with a kinema::Error naming the rule:
 //   - a null skeleton or an empty one
+//   - a parent index out of range or a parent cycle
 //   - effectors.size() == 0, or an effector index outside [0, #bones)
 //   - targets.size() != 3·effectors.size(), or a non-finite target
 //   - an unknown solver name
 //   - max_iterations < 1 or > 1e6
-//   - a bone whose xzx_min > xzx_max on some angle, or non-finite start angles
+//   - a negative or non-finite tolerance
+//   - a NaN limit, a bone whose xzx_min > xzx_max on some angle, or non-finite
+//     start angles
 // Run() validates first and writes nothing when invalid.
 #include <Eigen/Core>
 #include <string>
@@ -25,7 +37,7 @@
 
 namespace kinema {
 
-extern const std::vector<std::string> kIkSolverNames;
+extern const std::vector<std::string> kIkSolverNames;  // "lm", "pgd", "pgd-analytic"
 
 struct IkJob {
   // Inputs
@@ -41,6 +53,7 @@ struct IkJob {
   double objective = 0.0;  // E at the solution
   int iterations = 0;      // iterations taken
   bool converged = false;  // E reached the tolerance
+  std::vector<double> objective_history;  // 1 + iterations: E at the start, after each iteration
 
   void Validate() const;
   void Run();

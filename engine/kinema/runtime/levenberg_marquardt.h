@@ -1,0 +1,54 @@
+#pragma once
+// Levenberg–Marquardt (damped Gauss–Newton) inverse kinematics for several end
+// effectors at once, with joint limits, on the analytic Jacobian.
+//
+// Each iteration linearises the tips, x(a + δ) ≈ x + J δ, and solves
+//   (J_Fᵀ J_F + λ I) δ_F = −J_Fᵀ (x − q)
+// over the free angles F (or its 3k × 3k twin, δ_F = −J_Fᵀ (J_F J_Fᵀ + λ I)⁻¹ (x − q),
+// when there are fewer residuals than free angles). An angle is not free when
+// its limits are equal, or when it sits on a limit and the gradient pushes it
+// outwards (the active set), so that steps slide along the limits instead of
+// being cut short by them. The trial a + δ is clamped into the limits and kept
+// only when it lowers E; λ follows Nielsen's rule (shrink by
+// max(1/3, 1 − (2ρ − 1)³) on success with gain ratio ρ, grow by 2, 4, 8, ... on
+// failure). Unreachable targets therefore settle at a stationary pose of E,
+// the closest reachable one along the way, with every value finite.
+//
+// Stops when E ≤ stop_objective (converged), when the step is below 1e-12
+// degrees relative to the angles, when λ has grown past any useful value
+// (no decreasing step exists: a stationary point), when the projected
+// gradient vanishes, or after max_iters iterations.
+//
+// Inputs:
+//   skeleton        #bones list of bones (rest frames, lengths, limits)
+//   b               #k end-effector bones
+//   q               3·#k goal positions, pose space
+//   max_iters       iterations at most (each solves one damped system)
+//   stop_objective  E at which the goals count as reached
+//   a               3·#bones start angles, degrees (projected into the limits first)
+// Outputs:
+//   a               3·#bones solved angles, within the limits
+//   report          iterations, converged, objective and its history
+// Throws kinema::Error on a parent cycle or an out-of-range parent.
+#include <Eigen/Core>
+#include <vector>
+
+#include "kinema/runtime/bone.h"
+
+namespace kinema {
+
+struct LevenbergMarquardtReport {
+  int iterations = 0;
+  bool converged = false;  // E ≤ stop_objective
+  double objective = 0.0;  // E at the returned angles
+  // 1 + iterations values: E at the start, then after each iteration (equal
+  // to the previous one when the trial step was rejected)
+  std::vector<double> objective_history;
+};
+
+void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
+                         const Eigen::VectorXd& q, const int max_iters,
+                         const double stop_objective, Eigen::VectorXd& a,
+                         LevenbergMarquardtReport& report);
+
+}  // namespace kinema
