@@ -108,6 +108,7 @@ const char* const kIkHelp =
     "distances), iterations, converged, seconds and solver.\n"
     "  --solver NAME   lm (default): Levenberg-Marquardt on the analytic Jacobian\n"
     "                  pgd: the course's projected gradient descent (finite differences)\n"
+    "                  pgd-analytic: the same descent on the analytic Jacobian\n"
     "  --max-iters N   iteration limit (default 100)\n";
 
 }  // namespace
