@@ -5,6 +5,7 @@
 // Bones map to nodes; a bone's pose transform is G(node, t) · inverse_bind,
 // which maps bind (rest) space to pose space like forward_kinematics' T.
 #include <Eigen/Geometry>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -39,12 +40,32 @@ struct TransformAnimation {
   std::vector<int> bone_node;                 // #bones, the node of each bone
   std::vector<Eigen::Affine3d> inverse_bind;  // #bones
   double start = 0.0, end = 0.0;              // range of all channels' times
+
+  // Caches filled by prepare_transform_animation, so sampling allocates nothing:
+  std::vector<int> evaluation_order;               // nodes the bones depend on, parents first
+  std::vector<std::array<int, 3>> node_channels;  // #nodes, channel animating T, R, S, or -1
 };
 
+// Checks an animation's structure and fills its caches; call it once after
+// building one, before sampling.
+//
+// Throws kinema::Error(source, place, problem) for:
+//   - node arrays (parent, rest, matrix, has_matrix) of different sizes
+//   - a parent out of range, or a parent cycle above a bone's node
+//   - a channel whose node is out of range or has a matrix, or a second
+//     channel on the same node and path
+//   - a channel with no times, times not finite or not strictly increasing
+//   - a value count other than #times × (3 for CUBICSPLINE) × (3, or 4 for rotation),
+//     or a value that is not finite; CUBICSPLINE with fewer than two keys
+//   - bone_node and inverse_bind of different sizes, a bone node out of range,
+//     or an inverse bind matrix that is not finite
+void prepare_transform_animation(const std::string& source, TransformAnimation& animation);
+
 // Pose transforms of every bone at time t (clamped to each sampler's range).
+// Allocates nothing once T and this thread's node scratch have their size.
 //
 // Inputs:
-//   animation  a validated transform animation
+//   animation  a transform animation passed through prepare_transform_animation
 //   t          seconds
 // Outputs:
 //   T          #bones maps from bind space to pose space

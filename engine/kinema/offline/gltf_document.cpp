@@ -1,0 +1,134 @@
+#include "kinema/offline/gltf_document.h"
+
+#include <cstdint>
+#include <cstring>
+#include <exception>
+#include <filesystem>
+
+#include "kinema/offline/file_io.h"
+#include "kinema/runtime/error.h"
+
+namespace kinema {
+
+namespace {
+
+// What tinygltf's file-system callbacks share: the glTF file, and the first
+// external reference refused (the callbacks cannot throw through tinygltf).
+struct FileAccess {
+  std::string file;
+  std::string refused_uri, refusal;
+
+  // The path of a URI named by the file, or "" (and the refusal noted).
+  std::string resolve(const std::string& uri) {
+    try {
+      return resolve_relative(file, uri);
+    } catch (const Error& e) {
+      if (refusal.empty()) refused_uri = uri, refusal = e.problem();
+      return "";
+    }
+  }
+};
+
+// tinygltf is given an empty base folder, so it hands the callbacks each URI as
+// the file wrote it (or with "./" in front, its second guess).
+bool file_exists(const std::string& uri, void* user) {
+  FileAccess& access = *static_cast<FileAccess*>(user);
+  const std::string path = access.resolve(uri);
+  std::error_code ec;
+  return !path.empty() && std::filesystem::is_regular_file(path, ec);
+}
+
+std::string expand_file_path(const std::string& uri, void*) { return uri; }
+
+bool read_whole_file(std::vector<unsigned char>* out, std::string* err, const std::string& uri, void* user) {
+  FileAccess& access = *static_cast<FileAccess*>(user);
+  const std::string path = access.resolve(uri);
+  if (path.empty()) return false;
+  try {
+    const std::string bytes = read_file(path);
+    out->assign(bytes.begin(), bytes.end());
+    return true;
+  } catch (const Error& e) {
+    if (err) *err += e.what();
+    return false;
+  }
+}
+
+bool refuse_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "Kinema does not write files while loading";
+  return false;
+}
+
+// Accepts image bytes without decoding them: Kinema draws no textures, and an
+// undecoded image cannot exploit the decoder.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                void*) {
+  return true;
+}
+
+std::uint32_t word(const std::string& bytes, std::size_t offset) {
+  std::uint32_t v;
+  std::memcpy(&v, bytes.data() + offset, 4);  // GLB is little-endian, like every target machine
+  return v;
+}
+
+// The GLB container per the glTF 2.0 specification, section 4.4: a 12-byte
+// header, a JSON chunk, an optional BIN chunk, each with an 8-byte header.
+void check_glb_layout(const std::string& path, const std::string& bytes) {
+  const std::size_t size = bytes.size();
+  if (size < 20) throw Error(path, "GLB header", "file is " + std::to_string(size) + " bytes, too short for a GLB header");
+  if (word(bytes, 4) != 2)
+    throw Error(path, "GLB header", "container version " + std::to_string(word(bytes, 4)) + " is not 2");
+  const std::uint64_t length = word(bytes, 8);
+  if (length != size)
+    throw Error(path, "GLB header", "declares " + std::to_string(length) + " bytes but the file has " +
+                                        std::to_string(size) + (length > size ? " (truncated?)" : ""));
+  const std::uint64_t json_end = 20ull + word(bytes, 12);
+  if (word(bytes, 16) != 0x4E4F534Au) throw Error(path, "GLB chunk 0", "is not the JSON chunk");
+  if (json_end > length) throw Error(path, "GLB chunk 0", "JSON chunk runs past the end of the file (truncated?)");
+  if (json_end == length) return;
+  if (json_end + 8 > length) throw Error(path, "GLB chunk 1", "chunk header runs past the end of the file (truncated?)");
+  if (word(bytes, json_end + 4) != 0x004E4942u) throw Error(path, "GLB chunk 1", "is not the BIN chunk");
+  if (json_end + 8 + word(bytes, json_end) > length)
+    throw Error(path, "GLB chunk 1", "BIN chunk runs past the end of the file (truncated?)");
+}
+
+std::string trimmed(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+}  // namespace
+
+tinygltf::Model parse_gltf_document(const std::string& path) {
+  const std::string bytes = read_file(path);
+  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
+  if (binary) check_glb_layout(path, bytes);
+
+  FileAccess access{path, "", ""};
+  tinygltf::TinyGLTF parser;
+  parser.SetFsCallbacks({&file_exists, &expand_file_path, &read_whole_file, &refuse_write, &access});
+  parser.SetImageLoader(&skip_image, nullptr);
+
+  tinygltf::Model gltf;
+  std::string err, warn;
+  bool ok = false;
+  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
+  const auto size = static_cast<unsigned int>(bytes.size());  // read_file's limit keeps it below 4 GiB
+  try {
+    ok = binary ? parser.LoadBinaryFromMemory(&gltf, &err, &warn, data, size, "")
+                : parser.LoadASCIIFromString(&gltf, &err, &warn, bytes.data(), size, "");
+  } catch (const std::exception& e) {
+    // tinygltf's JSON layer may throw on input it did not expect.
+    throw Error(path, "", std::string("not valid glTF: ") + e.what());
+  }
+  if (!access.refusal.empty()) throw Error(path, "uri \"" + access.refused_uri + "\"", access.refusal);
+  if (!ok) {
+    std::string problem = "not valid glTF: " + trimmed(err);
+    if (!trimmed(warn).empty()) problem += " (warnings: " + trimmed(warn) + ")";
+    throw Error(path, "", problem);
+  }
+  return gltf;
+}
+
+}  // namespace kinema

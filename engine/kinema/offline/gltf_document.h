@@ -1,0 +1,25 @@
+#pragma once
+// Parses a glTF 2.0 file (.gltf or .glb, told apart by the GLB magic) with
+// tinygltf, safely for untrusted files:
+//   - the file and every external buffer or image go through read_file's size
+//     limit; external URIs go through resolve_relative, so an absolute path or
+//     one leaving the file's folder is an error (images too, though unused)
+//   - a .glb's header and chunk lengths are checked against the file size
+//     before tinygltf sees it
+//   - images are never decoded (Kinema does not draw textures)
+//
+// Inputs:
+//   path     the .gltf or .glb file
+// Outputs:
+//   returns  the parsed document with its buffers loaded; nothing in it is
+//            validated beyond what tinygltf itself checks
+// Throws kinema::Error(path, place, problem), with tinygltf's own error and
+// warning text in problem when it refuses the file.
+#include <string>
+#include <tiny_gltf.h>
+
+namespace kinema {
+
+tinygltf::Model parse_gltf_document(const std::string& path);
+
+}  // namespace kinema

@@ -1,0 +1,537 @@
+#include "kinema/offline/load_gltf.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <set>
+#include <tiny_gltf.h>
+#include <unordered_map>
+#include <utility>
+
+#include "kinema/offline/gltf_accessor.h"
+#include "kinema/offline/gltf_document.h"
+#include "kinema/runtime/compact_skin.h"
+#include "kinema/runtime/error.h"
+#include "kinema/runtime/per_vertex_normals.h"
+#include "kinema/runtime/transform_animation.h"
+
+namespace kinema {
+
+namespace {
+
+using Numbers = AccessorNumbers;
+
+std::string at(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
+
+// A quaternion that glTF requires to be unit, normalised; real files store it
+// in single precision, so only a length far from 1 is an error.
+Eigen::Quaterniond unit_quaternion(const std::string& file, const std::string& place, const double* xyzw) {
+  const Eigen::Quaterniond q(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
+  if (!(std::abs(q.norm() - 1.0) <= 1e-2))
+    throw Error(file, place, "rotation quaternion has length " + std::to_string(q.norm()) + ", not 1");
+  return q.normalized();
+}
+
+// The node tree, with each node's rest transform, as playback needs it.
+struct Hierarchy {
+  std::vector<int> parent;    // #nodes, -1 for a root
+  std::vector<int> preorder;  // #nodes, position in a depth-first walk (children in file order)
+  std::vector<NodeTRS> rest;
+  std::vector<Eigen::Affine3d> matrix;
+  std::vector<char> has_matrix;
+};
+
+void read_node_transform(const std::string& file, const tinygltf::Node& node, const std::string& place,
+                         Hierarchy& h, std::size_t i) {
+  auto check = [&](const std::vector<double>& v, std::size_t size, const char* name) {
+    if (!v.empty() && v.size() != size)
+      throw Error(file, place + "." + name, std::to_string(v.size()) + " numbers, expected " + std::to_string(size));
+    for (const double x : v)
+      if (!std::isfinite(x)) throw Error(file, place + "." + name, "is not finite");
+    return !v.empty();
+  };
+  if (check(node.matrix, 16, "matrix")) {
+    const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix4d>(node.matrix.data());  // column-major, as glTF
+    if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
+      throw Error(file, place + ".matrix", "is not affine (last row is not 0 0 0 1)");
+    h.matrix[i].matrix() = m;
+    h.matrix[i].makeAffine();
+    h.has_matrix[i] = 1;
+  }
+  if (check(node.translation, 3, "translation"))
+    h.rest[i].translation = Eigen::Vector3d(node.translation[0], node.translation[1], node.translation[2]);
+  if (check(node.rotation, 4, "rotation")) h.rest[i].rotation = unit_quaternion(file, place + ".rotation", node.rotation.data());
+  if (check(node.scale, 3, "scale")) h.rest[i].scale = Eigen::Vector3d(node.scale[0], node.scale[1], node.scale[2]);
+}
+
+Hierarchy read_hierarchy(const std::string& file, const tinygltf::Model& gltf) {
+  const std::size_t n = gltf.nodes.size();
+  Hierarchy h;
+  h.parent.assign(n, -1);
+  h.preorder.assign(n, -1);
+  h.rest.assign(n, NodeTRS());
+  h.matrix.assign(n, Eigen::Affine3d::Identity());
+  h.has_matrix.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const tinygltf::Node& node = gltf.nodes[i];
+    const std::string place = at("nodes", i);
+    for (const int child : node.children) {
+      if (child < 0 || child >= static_cast<int>(n))
+        throw Error(file, place, "child " + std::to_string(child) + " does not exist");
+      if (h.parent[child] >= 0 || child == static_cast<int>(i))
+        throw Error(file, at("nodes", child), "has more than one parent (glTF nodes form a tree)");
+      h.parent[child] = static_cast<int>(i);
+    }
+    if (node.mesh < -1 || node.mesh >= static_cast<int>(gltf.meshes.size()))
+      throw Error(file, place, "mesh " + std::to_string(node.mesh) + " does not exist");
+    if (node.skin < -1 || node.skin >= static_cast<int>(gltf.skins.size()))
+      throw Error(file, place, "skin " + std::to_string(node.skin) + " does not exist");
+    read_node_transform(file, node, place, h, i);
+  }
+  // Depth-first from the roots, without recursion (files may nest deeply).
+  // With one parent per node, a node the walk never reaches is on a cycle.
+  int next = 0;
+  std::vector<int> stack;
+  for (std::size_t root = 0; root < n; ++root) {
+    if (h.parent[root] >= 0) continue;
+    stack.push_back(static_cast<int>(root));
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      h.preorder[i] = next++;
+      const std::vector<int>& children = gltf.nodes[i].children;
+      for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(*c);
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    if (h.preorder[i] < 0) throw Error(file, at("nodes", i), "is its own ancestor (parent cycle)");
+  return h;
+}
+
+// The bones of all skins. One bone per (skin, joint): two skins that share a
+// joint node each get their own bone, because each has its own inverse bind
+// matrix (and so its own rest pose).
+struct Bones {
+  std::vector<int> skin_base;  // #skins, index of each skin's first bone
+  std::vector<int> node;       // #bones
+  std::vector<int> skin;       // #bones
+  std::vector<Eigen::Affine3d> inverse_bind, bind;
+  Skeleton skeleton;           // names and parents; rest frames come later
+};
+
+Bones read_bones(const std::string& file, const tinygltf::Model& gltf, const Hierarchy& h) {
+  Bones bones;
+  std::size_t total = 0;
+  for (const tinygltf::Skin& skin : gltf.skins) total += skin.joints.size();
+  // Compact influences index bones with 16 bits, and #bones itself is the rest slot.
+  if (total >= 65535) throw Error(file, "skins", std::to_string(total) + " joints in all, more than Kinema's 65534");
+  for (std::size_t s = 0; s < gltf.skins.size(); ++s) {
+    const tinygltf::Skin& skin = gltf.skins[s];
+    const std::string place = at("skins", s);
+    const int base = static_cast<int>(bones.node.size());
+    bones.skin_base.push_back(base);
+    if (skin.joints.empty()) throw Error(file, place, "has no joints");
+    std::unordered_map<int, int> joint_of_node;
+    for (std::size_t k = 0; k < skin.joints.size(); ++k) {
+      const int node = skin.joints[k];
+      if (node < 0 || node >= static_cast<int>(gltf.nodes.size()))
+        throw Error(file, at(place + ".joints", k), "node " + std::to_string(node) + " does not exist");
+      if (!joint_of_node.emplace(node, static_cast<int>(k)).second)
+        throw Error(file, at(place + ".joints", k), "node " + std::to_string(node) + " is listed twice");
+    }
+    AccessorValues ibm;
+    if (skin.inverseBindMatrices >= 0) {
+      ibm = read_accessor(file, gltf, skin.inverseBindMatrices, place + ".inverseBindMatrices",
+                          {TINYGLTF_TYPE_MAT4}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+      if (ibm.count < skin.joints.size())
+        throw Error(file, place + ".inverseBindMatrices",
+                    std::to_string(ibm.count) + " matrices for " + std::to_string(skin.joints.size()) + " joints");
+    }
+    for (std::size_t k = 0; k < skin.joints.size(); ++k) {
+      const int node = skin.joints[k];
+      Eigen::Affine3d inverse_bind = Eigen::Affine3d::Identity();
+      if (ibm.count) {
+        const std::string where = at(place + ".inverseBindMatrices", k);
+        const Eigen::Matrix4d m = Eigen::Map<const Eigen::Matrix4d>(ibm[k]);
+        if ((m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff() > 1e-6)
+          throw Error(file, where, "is not affine (last row is not 0 0 0 1)");
+        if (!(std::abs(m.topLeftCorner<3, 3>().determinant()) > 0.0)) throw Error(file, where, "is singular");
+        inverse_bind.matrix() = m;
+        inverse_bind.makeAffine();
+      }
+      Bone bone;
+      const std::string& name = gltf.nodes[node].name;
+      bone.name = name.empty() ? "node" + std::to_string(node) : name;
+      int p = h.parent[node];
+      while (p >= 0 && !joint_of_node.count(p)) p = h.parent[p];
+      bone.parent = p >= 0 ? base + joint_of_node[p] : -1;
+      bones.skeleton.push_back(bone);
+      bones.node.push_back(node);
+      bones.skin.push_back(static_cast<int>(s));
+      bones.inverse_bind.push_back(inverse_bind);
+      bones.bind.push_back(inverse_bind.inverse());
+    }
+  }
+  return bones;
+}
+
+// The skinned mesh, unwelded, with each vertex's (bone, weight) lists.
+struct Mesh {
+  std::vector<double> positions, normals;  // #V·3; normals 0 where the file has none
+  std::vector<char> has_normal;            // #V
+  std::vector<int> faces;                  // #F·3
+  std::vector<std::vector<int>> vertex_bones;
+  std::vector<std::vector<double>> vertex_weights;
+};
+
+// Triangles of a primitive's index list, per the glTF 2.0 specification,
+// section 3.7.2.1 (strips alternate their winding; fans share the first vertex).
+void triangulate(const std::string& file, const std::string& place, int mode, const std::vector<int>& index,
+                 int base, std::vector<int>& faces) {
+  const std::size_t n = index.size();
+  auto add = [&](std::size_t a, std::size_t b, std::size_t c) {
+    faces.push_back(base + index[a]), faces.push_back(base + index[b]), faces.push_back(base + index[c]);
+  };
+  if (mode == TINYGLTF_MODE_TRIANGLES) {
+    if (n % 3 != 0) throw Error(file, place, std::to_string(n) + " triangle vertices, not a multiple of 3");
+    for (std::size_t i = 0; i < n; i += 3) add(i, i + 1, i + 2);
+  } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+    for (std::size_t i = 0; i + 2 < n; ++i) add(i, i + 1 + i % 2, i + 2 - i % 2);
+  } else {
+    for (std::size_t i = 0; i + 2 < n; ++i) add(i + 1, i + 2, 0);
+  }
+}
+
+bool attribute(const tinygltf::Primitive& primitive, const std::string& name, int& accessor) {
+  const auto it = primitive.attributes.find(name);
+  if (it == primitive.attributes.end()) return false;
+  accessor = it->second;
+  return true;
+}
+
+// How many JOINTS_n / WEIGHTS_n pairs a primitive has; any set outside the
+// consecutive pairs from 0 is an error, so no influence is silently dropped.
+std::size_t influence_sets(const std::string& file, const std::string& place, const tinygltf::Primitive& primitive) {
+  std::size_t sets = 0;
+  int unused;
+  while (attribute(primitive, "JOINTS_" + std::to_string(sets), unused) &&
+         attribute(primitive, "WEIGHTS_" + std::to_string(sets), unused))
+    ++sets;
+  for (const auto& [name, accessor] : primitive.attributes) {
+    for (const std::string prefix : {"JOINTS_", "WEIGHTS_"}) {
+      if (name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string number = name.substr(prefix.size());
+      if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos ||
+          number.size() > 9 || std::stoul(number) >= sets)
+        throw Error(file, place + ".attributes." + name,
+                    "has no matching " + std::string(prefix == "JOINTS_" ? "WEIGHTS_" : "JOINTS_") +
+                        " set, or follows a missing set");
+    }
+  }
+  if (sets == 0) throw Error(file, place, "is skinned but has no JOINTS_0 and WEIGHTS_0");
+  return sets;
+}
+
+void read_primitive(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Primitive& primitive,
+                    const std::string& place, int skin, int skin_base, Mesh& mesh) {
+  const int mode = primitive.mode;
+  if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN)
+    throw Error(file, place, "mode " + std::to_string(mode) +
+                                 " (points or lines) is not supported; Kinema skins triangle meshes only");
+  int accessor;
+  if (!attribute(primitive, "POSITION", accessor)) throw Error(file, place, "has no POSITION attribute");
+  const AccessorValues positions = read_accessor(file, gltf, accessor, place + ".attributes.POSITION",
+                                                 {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+  const std::size_t n = positions.count;
+  const int base = static_cast<int>(mesh.has_normal.size());
+
+  std::vector<int> index;
+  if (primitive.indices >= 0) {
+    const AccessorValues indices =
+        read_accessor(file, gltf, primitive.indices, place + ".indices", {TINYGLTF_TYPE_SCALAR},
+                      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT,
+                       TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT},
+                      Numbers::Integers);
+    index.reserve(indices.count);
+    for (std::size_t k = 0; k < indices.count; ++k) {
+      if (indices.values[k] >= static_cast<double>(n))
+        throw Error(file, place + ".indices", "index " + std::to_string(k) + " is " +
+                                                  std::to_string(static_cast<long long>(indices.values[k])) +
+                                                  ", past the " + std::to_string(n) + " vertices");
+      index.push_back(static_cast<int>(indices.values[k]));
+    }
+  } else {
+    index.resize(n);
+    for (std::size_t k = 0; k < n; ++k) index[k] = static_cast<int>(k);
+  }
+  triangulate(file, place, mode, index, base, mesh.faces);
+
+  mesh.positions.insert(mesh.positions.end(), positions.values.begin(), positions.values.end());
+  if (attribute(primitive, "NORMAL", accessor)) {
+    const AccessorValues normals = read_accessor(file, gltf, accessor, place + ".attributes.NORMAL",
+                                                 {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+    if (normals.count != n)
+      throw Error(file, place + ".attributes.NORMAL", std::to_string(normals.count) + " normals for " +
+                                                          std::to_string(n) + " vertices");
+    mesh.normals.insert(mesh.normals.end(), normals.values.begin(), normals.values.end());
+    mesh.has_normal.insert(mesh.has_normal.end(), n, 1);
+  } else {
+    mesh.normals.insert(mesh.normals.end(), 3 * n, 0.0);
+    mesh.has_normal.insert(mesh.has_normal.end(), n, 0);
+  }
+
+  const std::size_t sets = influence_sets(file, place, primitive);
+  const std::size_t joints = gltf.skins[skin].joints.size();
+  mesh.vertex_bones.resize(base + n);
+  mesh.vertex_weights.resize(base + n);
+  for (std::size_t set = 0; set < sets; ++set) {
+    const std::string joints_name = place + ".attributes.JOINTS_" + std::to_string(set);
+    const std::string weights_name = place + ".attributes.WEIGHTS_" + std::to_string(set);
+    attribute(primitive, "JOINTS_" + std::to_string(set), accessor);
+    const AccessorValues joint =
+        read_accessor(file, gltf, accessor, joints_name, {TINYGLTF_TYPE_VEC4},
+                      {TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT}, Numbers::Integers);
+    attribute(primitive, "WEIGHTS_" + std::to_string(set), accessor);
+    const AccessorValues weight = read_accessor(
+        file, gltf, accessor, weights_name, {TINYGLTF_TYPE_VEC4},
+        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+        Numbers::Reals);
+    if (joint.count != n) throw Error(file, joints_name, std::to_string(joint.count) + " elements for " + std::to_string(n) + " vertices");
+    if (weight.count != n) throw Error(file, weights_name, std::to_string(weight.count) + " elements for " + std::to_string(n) + " vertices");
+    for (std::size_t v = 0; v < n; ++v) {
+      for (int c = 0; c < 4; ++c) {
+        const double j = joint[v][c], w = weight[v][c];
+        if (j >= static_cast<double>(joints))
+          throw Error(file, joints_name, "vertex " + std::to_string(v) + " names joint " +
+                                             std::to_string(static_cast<long long>(j)) + ", but skins[" +
+                                             std::to_string(skin) + "] has " + std::to_string(joints) + " joints");
+        if (w < 0.0) throw Error(file, weights_name, "vertex " + std::to_string(v) + " has a negative weight");
+        mesh.vertex_bones[base + v].push_back(skin_base + static_cast<int>(j));
+        mesh.vertex_weights[base + v].push_back(w);
+      }
+    }
+  }
+}
+
+// Every primitive of every skinned mesh node, by node index, then primitive
+// index. Mesh nodes without a skin are left out: Kinema poses skinned meshes,
+// and a rigid mesh has no bone to follow.
+Mesh read_mesh(const std::string& file, const tinygltf::Model& gltf, const Bones& bones) {
+  std::size_t buffer_bytes = 0;
+  for (const tinygltf::Buffer& buffer : gltf.buffers) buffer_bytes += buffer.data.size();
+  Mesh mesh;
+  for (std::size_t i = 0; i < gltf.nodes.size(); ++i) {
+    const tinygltf::Node& node = gltf.nodes[i];
+    if (node.mesh < 0 || node.skin < 0) continue;
+    const tinygltf::Mesh& m = gltf.meshes[node.mesh];
+    for (std::size_t p = 0; p < m.primitives.size(); ++p) {
+      const std::string place = at(at("meshes", node.mesh) + ".primitives", p);
+      read_primitive(file, gltf, m.primitives[p], place, node.skin, bones.skin_base[node.skin], mesh);
+      // Primitives may share accessors, so a small file could name far more
+      // vertices than it stores; a real one stores at least 4 bytes per vertex.
+      if (mesh.has_normal.size() > buffer_bytes / 4)
+        throw Error(file, at("nodes", i), "skinned meshes add up to " + std::to_string(mesh.has_normal.size()) +
+                                              " vertices, more than the file's buffers could describe");
+    }
+  }
+  if (mesh.has_normal.empty()) throw Error(file, "", "has no skinned mesh (no node with both a mesh and a skin)");
+  return mesh;
+}
+
+// Canonical frame whose +x is the unit vector x and whose other axes follow
+// the bind matrix's orientation as closely as a rigid frame can.
+Eigen::Matrix3d frame_along(const Eigen::Vector3d& x, const Eigen::Matrix3d& bind) {
+  Eigen::Vector3d y = x.unitOrthogonal();
+  for (const int c : {1, 2, 0}) {
+    const Eigen::Vector3d candidate = bind.col(c) - bind.col(c).dot(x) * x;  // Gram-Schmidt
+    if (candidate.norm() > 1e-6 * bind.col(c).norm()) {
+      y = candidate.normalized();
+      break;
+    }
+  }
+  Eigen::Matrix3d R;
+  R << x, y, x.cross(y);
+  return R;
+}
+
+// Rest frames (SPEC §4): origin at the joint's bind position, +x towards the
+// first child joint (in node order) that lies apart from it, length the
+// distance to it. A leaf keeps its parent's direction and length. A lone root
+// joint (no child, no parent) takes its bind frame's +x and a tenth of the
+// mesh's bounding-box diagonal.
+void rest_frames(const Bones& bones, const Hierarchy& h, const Eigen::MatrixXd& V, Skeleton& skeleton) {
+  const int count = static_cast<int>(skeleton.size());
+  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const double apart = 1e-9 * std::max(diagonal, 1.0);
+  std::vector<int> order(count);
+  for (int b = 0; b < count; ++b) order[b] = b;
+  // Ancestors come first in a depth-first walk, so this puts parents first.
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return h.preorder[bones.node[a]] < h.preorder[bones.node[b]]; });
+  std::vector<int> first_child(count, -1);
+  for (const int b : order) {
+    const int parent = skeleton[b].parent;
+    if (parent >= 0 && first_child[parent] < 0 &&
+        (bones.bind[b].translation() - bones.bind[parent].translation()).norm() > apart)
+      first_child[parent] = b;
+  }
+  for (const int b : order) {
+    const Eigen::Affine3d& bind = bones.bind[b];
+    const Eigen::Vector3d origin = bind.translation();
+    Eigen::Vector3d x;
+    Bone& bone = skeleton[b];
+    if (first_child[b] >= 0) {
+      const Eigen::Vector3d d = bones.bind[first_child[b]].translation() - origin;
+      bone.length = d.norm();
+      x = d / bone.length;
+    } else if (bone.parent >= 0) {
+      x = skeleton[bone.parent].rest_T.linear().col(0);
+      bone.length = skeleton[bone.parent].length;
+    } else {
+      const Eigen::Vector3d axis = bind.linear().col(0);
+      x = axis.norm() > 0.0 ? axis.normalized() : Eigen::Vector3d::UnitX();
+      bone.length = diagonal > 0.0 ? 0.1 * diagonal : 1.0;
+    }
+    bone.rest_T = Eigen::Affine3d::Identity();
+    bone.rest_T.linear() = frame_along(x, bind.linear());
+    bone.rest_T.translation() = origin;
+  }
+}
+
+TransformChannel read_channel(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Animation& animation,
+                              const tinygltf::AnimationChannel& channel, const std::string& place,
+                              const std::string& samplers_place, TransformChannel::Path path) {
+  if (channel.sampler < 0 || channel.sampler >= static_cast<int>(animation.samplers.size()))
+    throw Error(file, place, "sampler " + std::to_string(channel.sampler) + " does not exist");
+  const tinygltf::AnimationSampler& sampler = animation.samplers[channel.sampler];
+  const std::string sampler_place = at(samplers_place, channel.sampler);
+  TransformChannel out;
+  out.node = channel.target_node;
+  out.path = path;
+  if (sampler.interpolation == "LINEAR")
+    out.sampler = TransformChannel::Sampler::Linear;
+  else if (sampler.interpolation == "STEP")
+    out.sampler = TransformChannel::Sampler::Step;
+  else if (sampler.interpolation == "CUBICSPLINE")
+    out.sampler = TransformChannel::Sampler::CubicSpline;
+  else
+    throw Error(file, sampler_place, "interpolation \"" + sampler.interpolation + "\" is not LINEAR, STEP or CUBICSPLINE");
+
+  const AccessorValues input = read_accessor(file, gltf, sampler.input, sampler_place + ".input", {TINYGLTF_TYPE_SCALAR},
+                                             {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+  for (std::size_t k = 1; k < input.count; ++k)
+    if (!(input.values[k] > input.values[k - 1]))
+      throw Error(file, sampler_place + ".input", "key times are not strictly increasing at key " + std::to_string(k));
+  const bool rotation = path == TransformChannel::Path::Rotation;
+  const AccessorValues output =
+      rotation ? read_accessor(file, gltf, sampler.output, sampler_place + ".output", {TINYGLTF_TYPE_VEC4},
+                               {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE,
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT,
+                                TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                               Numbers::Reals)
+               : read_accessor(file, gltf, sampler.output, sampler_place + ".output", {TINYGLTF_TYPE_VEC3},
+                               {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+  const bool cubic = out.sampler == TransformChannel::Sampler::CubicSpline;
+  if (cubic && input.count < 2) throw Error(file, sampler_place, "CUBICSPLINE needs at least two keys");
+  if (output.count != input.count * (cubic ? 3 : 1))
+    throw Error(file, sampler_place + ".output", std::to_string(output.count) + " values for " +
+                                                     std::to_string(input.count) + " key times" +
+                                                     (cubic ? " (CUBICSPLINE needs 3 per key)" : ""));
+  out.times = input.values;
+  out.values = output.values;
+  if (rotation) {
+    // Key values (not cubic tangents) must be unit quaternions.
+    for (std::size_t k = 0; k < input.count; ++k) {
+      double* v = out.values.data() + 4 * (cubic ? 3 * k + 1 : k);
+      const Eigen::Quaterniond q = unit_quaternion(file, at(sampler_place + ".output", cubic ? 3 * k + 1 : k), v);
+      v[0] = q.x(), v[1] = q.y(), v[2] = q.z(), v[3] = q.w();
+    }
+  }
+  return out;
+}
+
+// One clip per animation. Channels on morph-target "weights" are left out:
+// Kinema has no morph targets, so they cannot change the skinned mesh; so is
+// a channel with no target node (only extensions define what it animates).
+Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t a, const Hierarchy& h,
+               const Bones& bones) {
+  const tinygltf::Animation& animation = gltf.animations[a];
+  const std::string place = at("animations", a);
+  auto transforms = std::make_shared<TransformAnimation>();
+  transforms->node_parent = h.parent;
+  transforms->node_rest = h.rest;
+  transforms->node_matrix = h.matrix;
+  transforms->node_has_matrix = h.has_matrix;
+  transforms->bone_node = bones.node;
+  transforms->inverse_bind = bones.inverse_bind;
+  std::set<std::pair<int, TransformChannel::Path>> animated;
+  for (std::size_t c = 0; c < animation.channels.size(); ++c) {
+    const tinygltf::AnimationChannel& channel = animation.channels[c];
+    const std::string channel_place = at(place + ".channels", c);
+    TransformChannel::Path path;
+    if (channel.target_path == "translation")
+      path = TransformChannel::Path::Translation;
+    else if (channel.target_path == "rotation")
+      path = TransformChannel::Path::Rotation;
+    else if (channel.target_path == "scale")
+      path = TransformChannel::Path::Scale;
+    else if (channel.target_path == "weights")
+      continue;
+    else
+      throw Error(file, channel_place + ".target.path", "\"" + channel.target_path + "\" is not translation, rotation, scale or weights");
+    if (channel.target_node < 0) continue;
+    if (channel.target_node >= static_cast<int>(gltf.nodes.size()))
+      throw Error(file, channel_place + ".target.node", "node " + std::to_string(channel.target_node) + " does not exist");
+    if (h.has_matrix[channel.target_node])
+      throw Error(file, channel_place, "animates node " + std::to_string(channel.target_node) +
+                                           ", which has a matrix (glTF allows only TRS nodes to be animated)");
+    if (!animated.emplace(channel.target_node, path).second)
+      throw Error(file, channel_place, "animates the " + channel.target_path + " of node " +
+                                           std::to_string(channel.target_node) + " a second time");
+    transforms->channels.push_back(read_channel(file, gltf, animation, channel, channel_place, place + ".samplers", path));
+  }
+  if (!transforms->channels.empty()) {
+    transforms->start = transforms->channels.front().times.front();
+    transforms->end = transforms->channels.front().times.back();
+    for (const TransformChannel& channel : transforms->channels) {
+      transforms->start = std::min(transforms->start, channel.times.front());
+      transforms->end = std::max(transforms->end, channel.times.back());
+    }
+  }
+  prepare_transform_animation(file, *transforms);
+  Clip clip;
+  clip.name = animation.name.empty() ? "animation" + std::to_string(a) : animation.name;
+  clip.transforms = std::move(transforms);
+  return clip;
+}
+
+}  // namespace
+
+Model load_gltf(const std::string& path) {
+  const tinygltf::Model gltf = parse_gltf_document(path);
+  const Hierarchy hierarchy = read_hierarchy(path, gltf);
+  Bones bones = read_bones(path, gltf, hierarchy);
+  Mesh mesh = read_mesh(path, gltf, bones);
+
+  Model model;
+  model.path = path;
+  model.format = "gltf";
+  const Eigen::Index n = static_cast<Eigen::Index>(mesh.has_normal.size());
+  model.V = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(mesh.positions.data(), n, 3);
+  model.F = Eigen::Map<const Eigen::Matrix<int, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+      mesh.faces.data(), static_cast<Eigen::Index>(mesh.faces.size() / 3), 3);
+  // The file's normals where it has them (made unit), computed ones elsewhere.
+  per_vertex_normals(model.V, model.F, model.N);
+  for (Eigen::Index v = 0; v < n; ++v) {
+    const Eigen::Vector3d normal(mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2]);
+    if (mesh.has_normal[v] && normal.norm() > 0.0) model.N.row(v) = normal.normalized().transpose();
+  }
+  model.skeleton = std::move(bones.skeleton);
+  rest_frames(bones, hierarchy, model.V, model.skeleton);
+  model.renormalised_vertices = build_compact_skin(static_cast<int>(model.skeleton.size()), mesh.vertex_bones,
+                                                   mesh.vertex_weights, kMaxInfluences, model.skin);
+  for (std::size_t a = 0; a < gltf.animations.size(); ++a) model.clips.push_back(read_clip(path, gltf, a, hierarchy, bones));
+  return model;
+}
+
+}  // namespace kinema
