@@ -4,15 +4,24 @@
 // skin_reference() is the double-precision reference every fast path (CPU
 // and GPU) is tested against.
 //
+// The instruction set is picked at run time (AVX-512, else AVX2+FMA, else
+// plain scalar code), so the portable build uses the best the CPU has; `simd`
+// forces one path (tests cover each). Meshes too small to gain from threads
+// run on the calling thread whatever `threads` says. skin_job.cpp documents
+// the kernels' data layout.
+//
 // Validate() rejects, with a kinema::Error naming the rule:
-//   - a null skin, positions or palette pointer, zero vertices
-//   - skin->influences outside [1, kMaxInfluences]
+//   - a null skin, rest_positions, positions or palette pointer, zero vertices
+//   - skin->influences outside [1, kMaxInfluences], or bones/weights arrays
+//     whose sizes differ
 //   - a bone index ≥ palette_bones (the palette has #bones + 1 entries)
 //   - normals requested (rest_normals set) without an output, or the reverse
 //   - threads < 1
+//   - a forced `simd` path this CPU lacks
 // Run() validates first and writes nothing when invalid.
 #include <Eigen/Core>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "kinema/runtime/bone.h"
@@ -25,6 +34,13 @@ enum class SkinningMethod { Lbs, Dqs };
 const char* skinning_method_name(SkinningMethod method);  // "lbs", "dqs"
 bool parse_skinning_method(const std::string& name, SkinningMethod& method);
 
+// Instruction-set paths of the fast skinning kernels.
+enum class SkinSimd { Automatic, Scalar, Avx2, Avx512 };
+
+const char* skin_simd_name(SkinSimd simd);  // "automatic", "scalar", "avx2", "avx512"
+bool skin_simd_supported(SkinSimd simd);    // this CPU can run it (Automatic: always)
+SkinSimd skin_simd_best();                  // what Automatic picks on this CPU
+
 struct SkinJob {
   // Inputs
   SkinningMethod method = SkinningMethod::Lbs;
@@ -34,6 +50,7 @@ struct SkinJob {
   const float* palette = nullptr;        // palette_bones·12, see bone_palette.h
   std::size_t palette_bones = 0;         // #bones + 1
   int threads = 1;
+  SkinSimd simd = SkinSimd::Automatic;
 
   // Outputs
   float* positions = nullptr;  // #V·3, pose space
@@ -48,10 +65,12 @@ struct SkinJob {
 // Inputs:
 //   method  LBS or DQS
 //   skin    #V compact influences
-//   V, N    #V×3 rest positions and unit normals
-//   T       #bones pose transforms (DQS uses their rotation and translation)
+//   V, N    #V×3 rest positions and unit normals (N may have 0 rows: positions only)
+//   T       #bones pose transforms; bone index #bones is the identity.
+//           LBS: normals by the inverse transpose of the blended 3×3 matrix.
+//           DQS: dual_quaternion_from_transform (polar rotation, translation)
 // Outputs:
-//   U, NU   #V×3 posed positions and unit normals
+//   U, NU   #V×3 posed positions and unit normals (NU has N's rows)
 void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen::MatrixXd& V,
                     const Eigen::MatrixXd& N, const Transforms& T, Eigen::MatrixXd& U,
                     Eigen::MatrixXd& NU);

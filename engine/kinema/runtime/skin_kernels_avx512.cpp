@@ -1,0 +1,20 @@
+// AVX-512 (F, VL, DQ, BW) kernels: the body of skin_simd_kernels.h with 32
+// registers, called only when the CPU has them.
+#include <immintrin.h>
+
+#include "kinema/runtime/skin_kernels.h"
+
+#pragma GCC push_options
+#pragma GCC target("avx2,fma,avx512f,avx512vl,avx512dq,avx512bw")
+
+namespace kinema {
+namespace {
+#include "kinema/runtime/skin_simd_kernels.h"
+}  // namespace
+
+void skin_lbs_avx512(const SkinKernelArgs& args) { run_blocks<LbsLoop>(args, skin_lbs_scalar); }
+void skin_dqs_avx512(const SkinKernelArgs& args) { run_blocks<DqsLoop>(args, skin_dqs_scalar); }
+
+}  // namespace kinema
+
+#pragma GCC pop_options
