@@ -1,0 +1,397 @@
+#include "kinema/gpu/scene_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <utility>
+
+#include "kinema/runtime/error.h"
+#include "kinema/shaders/scene_line_frag.h"
+#include "kinema/shaders/scene_line_vert.h"
+#include "kinema/shaders/scene_lit_frag.h"
+#include "kinema/shaders/scene_lit_vert.h"
+
+namespace kinema::gpu {
+
+namespace {
+
+struct PushConstants {
+  glm::mat4 view_projection;
+  glm::vec4 light_direction;
+};
+
+const glm::vec4 kMeshColour(0.72f, 0.74f, 0.78f, 1.0f);
+const glm::vec4 kWireColour(0.1f, 0.12f, 0.16f, 1.0f);
+const glm::vec4 kGridColour(0.45f, 0.45f, 0.48f, 1.0f);
+const glm::vec4 kSelectedColour(1.0f, 0.75f, 0.1f, 1.0f);
+// Bones by depth in the tree, cycling.
+const glm::vec4 kDepthColours[] = {{0.25f, 0.5f, 0.95f, 1.0f}, {0.3f, 0.8f, 0.45f, 1.0f}, {0.9f, 0.35f, 0.35f, 1.0f},
+                                   {0.75f, 0.45f, 0.9f, 1.0f}, {0.3f, 0.8f, 0.85f, 1.0f}, {0.85f, 0.6f, 0.3f, 1.0f}};
+
+ShaderModule make_module(VkDevice device, const std::uint32_t* code, std::size_t bytes) {
+  VkShaderModuleCreateInfo info{};
+  info.sType = VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO;
+  info.codeSize = bytes;
+  info.pCode = code;
+  VkShaderModule module = VK_NULL_HANDLE;
+  check(vkCreateShaderModule(device, &info, nullptr, &module), "vkCreateShaderModule");
+  return ShaderModule(module, {device});
+}
+
+struct PipelineShape {
+  VkShaderModule vertex, fragment;
+  std::vector<std::uint32_t> strides;  // binding b feeds location b
+  std::vector<VkFormat> formats;
+  VkPrimitiveTopology topology;
+  VkPolygonMode polygon_mode;
+};
+
+Pipeline make_pipeline(VkDevice device, VkPipelineLayout layout, VkRenderPass render_pass, std::uint32_t subpass,
+                       VkSampleCountFlagBits samples, const PipelineShape& shape) {
+  VkPipelineShaderStageCreateInfo stages[2] = {};
+  stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = shape.vertex;
+  stages[0].pName = "main";
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = shape.fragment;
+  stages[1].pName = "main";
+
+  std::vector<VkVertexInputBindingDescription> bindings;
+  std::vector<VkVertexInputAttributeDescription> attributes;
+  for (std::uint32_t b = 0; b < shape.strides.size(); ++b) {
+    bindings.push_back({b, shape.strides[b], VK_VERTEX_INPUT_RATE_VERTEX});
+    attributes.push_back({b, b, shape.formats[b], 0});
+  }
+  VkPipelineVertexInputStateCreateInfo input{};
+  input.sType = VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO;
+  input.vertexBindingDescriptionCount = static_cast<std::uint32_t>(bindings.size());
+  input.pVertexBindingDescriptions = bindings.data();
+  input.vertexAttributeDescriptionCount = static_cast<std::uint32_t>(attributes.size());
+  input.pVertexAttributeDescriptions = attributes.data();
+  VkPipelineInputAssemblyStateCreateInfo assembly{};
+  assembly.sType = VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO;
+  assembly.topology = shape.topology;
+  VkPipelineViewportStateCreateInfo viewport{};
+  viewport.sType = VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO;
+  viewport.viewportCount = 1;
+  viewport.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo raster{};
+  raster.sType = VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO;
+  raster.polygonMode = shape.polygon_mode;
+  raster.cullMode = VK_CULL_MODE_NONE;  // rigs come with either winding
+  raster.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  raster.lineWidth = 1.0f;
+  VkPipelineMultisampleStateCreateInfo multisample{};
+  multisample.sType = VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO;
+  multisample.rasterizationSamples = samples;
+  VkPipelineDepthStencilStateCreateInfo depth{};
+  depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
+  depth.depthTestEnable = VK_TRUE;
+  depth.depthWriteEnable = VK_TRUE;
+  depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  VkPipelineColorBlendAttachmentState blend_attachment{};
+  blend_attachment.colorWriteMask =
+      VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo blend{};
+  blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
+  blend.attachmentCount = 1;
+  blend.pAttachments = &blend_attachment;
+  const VkDynamicState dynamic_states[] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dynamic{};
+  dynamic.sType = VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO;
+  dynamic.dynamicStateCount = 2;
+  dynamic.pDynamicStates = dynamic_states;
+
+  VkGraphicsPipelineCreateInfo info{};
+
+  info.sType = VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO;
+  info.stageCount = 2;
+  info.pStages = stages;
+  info.pVertexInputState = &input;
+  info.pInputAssemblyState = &assembly;
+  info.pViewportState = &viewport;
+  info.pRasterizationState = &raster;
+  info.pMultisampleState = &multisample;
+  info.pDepthStencilState = &depth;
+  info.pColorBlendState = &blend;
+  info.pDynamicState = &dynamic;
+  info.layout = layout;
+  info.renderPass = render_pass;
+  info.subpass = subpass;
+  VkPipeline pipeline = VK_NULL_HANDLE;
+  check(vkCreateGraphicsPipelines(device, VK_NULL_HANDLE, 1, &info, nullptr, &pipeline), "vkCreateGraphicsPipelines");
+  return Pipeline(pipeline, {device});
+}
+
+// Triangles in structure-of-arrays form, as the lit pipeline's three bindings read them.
+struct Solids {
+  std::vector<glm::vec3> positions, normals;
+  std::vector<glm::vec4> colours;
+  void triangle(const glm::vec3& a, const glm::vec3& b, const glm::vec3& c, const glm::vec4& colour) {
+    glm::vec3 n = glm::cross(b - a, c - a);
+    const float length = glm::length(n);
+    n = length > 0.0f ? n / length : glm::vec3(0, 1, 0);
+    for (const glm::vec3& p : {a, b, c}) {
+      positions.push_back(p);
+      normals.push_back(n);
+      colours.push_back(colour);
+    }
+  }
+  // Apexes a, b around a ring of four points.
+  void octahedron(const glm::vec3& a, const glm::vec3& b, const glm::vec3 ring[4], const glm::vec4& colour) {
+    for (int k = 0; k < 4; ++k) {
+      triangle(a, ring[(k + 1) % 4], ring[k], colour);
+      triangle(b, ring[k], ring[(k + 1) % 4], colour);
+    }
+  }
+};
+
+struct Lines {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec4> colours;
+  void segment(const glm::vec3& a, const glm::vec3& b, const glm::vec4& colour) {
+    positions.push_back(a);
+    positions.push_back(b);
+    colours.push_back(colour);
+    colours.push_back(colour);
+  }
+};
+
+glm::vec3 to_glm(const Eigen::Vector3d& v) { return glm::vec3(float(v.x()), float(v.y()), float(v.z())); }
+
+int tree_depth(const Skeleton& skeleton, int bone) {
+  int depth = 0;
+  // Bounded by #bones so that a malformed parent cycle cannot loop forever.
+  for (int p = skeleton[bone].parent; p >= 0 && p < int(skeleton.size()) && depth < int(skeleton.size());
+       p = skeleton[p].parent)
+    ++depth;
+  return depth;
+}
+
+void add_bones(const Skeleton& skeleton, const Transforms& T, int selected, Solids& solids) {
+  for (std::size_t i = 0; i < skeleton.size() && i < T.size(); ++i) {
+    const Bone& bone = skeleton[i];
+    if (!(bone.length > 0.0)) continue;
+    const Eigen::Affine3d M = T[i] * bone.rest_T;
+    const double L = bone.length;
+    auto at = [&](double x, double y, double z) { return to_glm(M * Eigen::Vector3d(x, y, z)); };
+    const glm::vec3 ring[4] = {at(0.15 * L, 0.1 * L, 0), at(0.15 * L, 0, 0.1 * L), at(0.15 * L, -0.1 * L, 0),
+                               at(0.15 * L, 0, -0.1 * L)};
+    const glm::vec4 colour = int(i) == selected ? kSelectedColour
+                                                : kDepthColours[tree_depth(skeleton, int(i)) % std::size(kDepthColours)];
+    solids.octahedron(at(0, 0, 0), at(L, 0, 0), ring, colour);
+  }
+}
+
+void add_marker(const Marker& marker, Solids& solids) {
+  const glm::vec3 p = marker.position;
+  const float r = marker.radius;
+  const glm::vec3 ring[4] = {p + glm::vec3(r, 0, 0), p + glm::vec3(0, 0, r), p + glm::vec3(-r, 0, 0),
+                             p + glm::vec3(0, 0, -r)};
+  solids.octahedron(p + glm::vec3(0, r, 0), p - glm::vec3(0, r, 0), ring, marker.colour);
+}
+
+void add_grid(const glm::vec3& box_min, const glm::vec3& box_max, Lines& lines) {
+  const glm::vec3 size = box_max - box_min;
+  const float half = 0.75f * std::max({size.x, size.z, 0.5f * size.y, 1e-6f});
+  // A round spacing giving roughly ten to twenty cells across.
+  const float spacing = std::pow(10.0f, std::floor(std::log10(half / 5.0f)));
+  const int cells = static_cast<int>(std::ceil(half / spacing));
+  const glm::vec3 centre = 0.5f * (box_min + box_max);
+  const float cx = std::round(centre.x / spacing) * spacing, cz = std::round(centre.z / spacing) * spacing;
+  const float y = box_min.y, extent = cells * spacing;
+  for (int k = -cells; k <= cells; ++k) {
+    const float o = k * spacing;
+    lines.segment({cx + o, y, cz - extent}, {cx + o, y, cz + extent}, kGridColour);
+    lines.segment({cx - extent, y, cz + o}, {cx + extent, y, cz + o}, kGridColour);
+  }
+}
+
+// Host-visible buffer for per-frame data, grown when too small.
+void fit(const Context& context, Buffer& buffer, VkDeviceSize bytes) {
+  if (bytes == 0 || (buffer.get() != VK_NULL_HANDLE && buffer.size() >= bytes)) return;
+  buffer = Buffer(context, std::max<VkDeviceSize>(bytes, 4096), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT,
+                  Placement::HostVisible);
+}
+
+template <typename T>
+Buffer static_buffer(const Context& context, const std::vector<T>& data, VkBufferUsageFlags usage) {
+  Buffer buffer(context, data.size() * sizeof(T), usage, Placement::DeviceLocal);
+  buffer.upload(data.data(), buffer.size());
+  return buffer;
+}
+
+}  // namespace
+
+glm::vec3 bone_colour(int bone) {
+  const float hue = std::fmod(0.61803398875f * float(bone) + 0.1f, 1.0f) * 6.0f;
+  const float x = 1.0f - std::abs(std::fmod(hue, 2.0f) - 1.0f);
+  glm::vec3 rgb = hue < 1 ? glm::vec3(1, x, 0) : hue < 2 ? glm::vec3(x, 1, 0) : hue < 3 ? glm::vec3(0, 1, x)
+                : hue < 4 ? glm::vec3(0, x, 1) : hue < 5 ? glm::vec3(x, 0, 1) : glm::vec3(1, 0, x);
+  return 0.15f + 0.8f * rgb;
+}
+
+SceneRenderer::SceneRenderer(const Context& context, VkRenderPass render_pass, std::uint32_t subpass,
+                             VkSampleCountFlagBits samples, std::uint32_t frames_in_flight)
+    : context_(context), polygon_mode_line_(context.features().fillModeNonSolid == VK_TRUE) {
+  if (frames_in_flight < 1) throw Error("vulkan", "scene renderer", "frames_in_flight must be at least 1");
+  VkDevice device = context.device();
+  const VkPushConstantRange push{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(PushConstants)};
+  VkPipelineLayoutCreateInfo layout_info{};
+  layout_info.sType = VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO;
+  layout_info.pushConstantRangeCount = 1;
+  layout_info.pPushConstantRanges = &push;
+  VkPipelineLayout layout = VK_NULL_HANDLE;
+  check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout), "vkCreatePipelineLayout");
+  layout_ = PipelineLayout(layout, {device});
+
+  lit_vert_ = make_module(device, kinema_shader_scene_lit_vert, sizeof(kinema_shader_scene_lit_vert));
+  lit_frag_ = make_module(device, kinema_shader_scene_lit_frag, sizeof(kinema_shader_scene_lit_frag));
+  line_vert_ = make_module(device, kinema_shader_scene_line_vert, sizeof(kinema_shader_scene_line_vert));
+  line_frag_ = make_module(device, kinema_shader_scene_line_frag, sizeof(kinema_shader_scene_line_frag));
+  const VkFormat vec3 = VK_FORMAT_R32G32B32_SFLOAT, vec4 = VK_FORMAT_R32G32B32A32_SFLOAT;
+  lit_ = make_pipeline(device, layout, render_pass, subpass, samples,
+                       {lit_vert_.get(), lit_frag_.get(), {12, 12, 16}, {vec3, vec3, vec4},
+                        VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_POLYGON_MODE_FILL});
+  lines_ = make_pipeline(device, layout, render_pass, subpass, samples,
+                         {line_vert_.get(), line_frag_.get(), {12, 16}, {vec3, vec4},
+                          VK_PRIMITIVE_TOPOLOGY_LINE_LIST, VK_POLYGON_MODE_FILL});
+  if (polygon_mode_line_)
+    wire_ = make_pipeline(device, layout, render_pass, subpass, samples,
+                          {line_vert_.get(), line_frag_.get(), {12, 16}, {vec3, vec4},
+                           VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_POLYGON_MODE_LINE});
+  frames_.resize(frames_in_flight);
+}
+
+void SceneRenderer::set_mesh(const GpuSkinner& skinner, const Eigen::MatrixXi& F, const CompactSkin& skin) {
+  const std::size_t vertices = skinner.vertex_count();
+  if (vertices == 0) throw Error("scene renderer", "mesh", "the skinner has no mesh uploaded");
+  if (F.rows() == 0 || F.cols() != 3)
+    throw Error("scene renderer", "faces", "expected #F×3 triangles, got " + std::to_string(F.rows()) + "×" +
+                                               std::to_string(F.cols()));
+  if (skin.vertex_count() != vertices)
+    throw Error("scene renderer", "influences", "the skin does not match the skinner's vertex count");
+  std::vector<std::uint32_t> triangles(F.size());
+  std::set<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    for (int c = 0; c < 3; ++c) {
+      const int index = F(f, c);
+      if (index < 0 || std::size_t(index) >= vertices)
+        throw Error("scene renderer", "face " + std::to_string(f),
+                    "vertex index " + std::to_string(index) + " outside [0, " + std::to_string(vertices) + ")");
+      triangles[f * 3 + c] = std::uint32_t(index);
+    }
+    if (!polygon_mode_line_)
+      for (int c = 0; c < 3; ++c) {
+        const std::uint32_t a = std::uint32_t(F(f, c)), b = std::uint32_t(F(f, (c + 1) % 3));
+        edges.insert({std::min(a, b), std::max(a, b)});
+      }
+  }
+  std::vector<glm::vec4> plain(vertices, kMeshColour), wire(vertices, kWireColour), weighted(vertices);
+  for (std::size_t j = 0; j < vertices; ++j) {
+    glm::vec3 colour(0.0f);
+    for (int k = 0; k < skin.influences; ++k)
+      colour += skin.weights[j * skin.influences + k] * bone_colour(skin.bones[j * skin.influences + k]);
+    weighted[j] = glm::vec4(colour, 1.0f);
+  }
+  const VkBufferUsageFlags vertex = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, index = VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
+  triangle_indices_ = static_buffer(context_, triangles, index);
+  mesh_index_count_ = std::uint32_t(triangles.size());
+  if (!polygon_mode_line_) {
+    std::vector<std::uint32_t> edge_list;
+    for (const auto& [a, b] : edges) edge_list.insert(edge_list.end(), {a, b});
+    edge_indices_ = static_buffer(context_, edge_list, index);
+    edge_index_count_ = std::uint32_t(edge_list.size());
+  }
+  plain_colours_ = static_buffer(context_, plain, vertex);
+  weight_colours_ = static_buffer(context_, weighted, vertex);
+  wire_colours_ = static_buffer(context_, wire, vertex);
+  skinner_ = &skinner;
+}
+
+void SceneRenderer::prepare(std::uint32_t frame_index, const SceneView& view) {
+  if (frame_index >= frames_.size()) throw Error("scene renderer", "prepare", "frame slot out of range");
+  Frame& frame = frames_[frame_index];
+  frame.camera = view.camera;
+  frame.show_mesh = view.show_mesh;
+  frame.weight_colours = view.weight_colours;
+  frame.wireframe = view.wireframe;
+
+  Solids solids;
+  if (view.show_bones && view.skeleton && view.T) add_bones(*view.skeleton, *view.T, view.selected_bone, solids);
+  for (const Marker& marker : view.markers) add_marker(marker, solids);
+  Lines lines;
+  if (view.show_grid) add_grid(view.box_min, view.box_max, lines);
+  for (const LineSegment& line : view.lines) lines.segment(line.a, line.b, line.colour);
+
+  frame.solid_vertices = std::uint32_t(solids.positions.size());
+  const VkDeviceSize n = solids.positions.size();
+  fit(context_, frame.solids, n * (12 + 12 + 16));
+  if (n) {
+    frame.solids.upload(solids.positions.data(), n * 12, 0);
+    frame.solids.upload(solids.normals.data(), n * 12, n * 12);
+    frame.solids.upload(solids.colours.data(), n * 16, n * 24);
+  }
+  frame.line_vertices = std::uint32_t(lines.positions.size());
+  const VkDeviceSize m = lines.positions.size();
+  fit(context_, frame.lines, m * (12 + 16));
+  if (m) {
+    frame.lines.upload(lines.positions.data(), m * 12, 0);
+    frame.lines.upload(lines.colours.data(), m * 16, m * 12);
+  }
+}
+
+void SceneRenderer::record(VkCommandBuffer cmd, std::uint32_t frame_index, VkExtent2D extent) const {
+  if (frame_index >= frames_.size()) throw Error("scene renderer", "record", "frame slot out of range");
+  const Frame& frame = frames_[frame_index];
+  const VkViewport viewport{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
+  const VkRect2D scissor{{0, 0}, extent};
+  vkCmdSetViewport(cmd, 0, 1, &viewport);
+  vkCmdSetScissor(cmd, 0, 1, &scissor);
+  // A headlight a little above the eye keeps every visible side lit.
+  const glm::vec3 towards_eye = frame.camera.eye - frame.camera.target;
+  PushConstants push{frame.camera.view_projection(),
+                     glm::vec4(towards_eye + 0.5f * glm::length(towards_eye) * glm::vec3(0, 1, 0), 0.0f)};
+  vkCmdPushConstants(cmd, layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(push),
+                     &push);
+  const VkDeviceSize zero = 0;
+
+  if (frame.show_mesh && skinner_) {
+    if (frame.wireframe) {
+      const VkBuffer buffers[2] = {skinner_->positions_buffer(), wire_colours_.get()};
+      const VkDeviceSize offsets[2] = {0, 0};
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, polygon_mode_line_ ? wire_.get() : lines_.get());
+      vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
+      vkCmdBindIndexBuffer(cmd, polygon_mode_line_ ? triangle_indices_.get() : edge_indices_.get(), 0,
+                           VK_INDEX_TYPE_UINT32);
+      vkCmdDrawIndexed(cmd, polygon_mode_line_ ? mesh_index_count_ : edge_index_count_, 1, 0, 0, 0);
+    } else {
+      const VkBuffer buffers[3] = {skinner_->positions_buffer(), skinner_->normals_buffer(),
+                                   frame.weight_colours ? weight_colours_.get() : plain_colours_.get()};
+      const VkDeviceSize offsets[3] = {0, 0, 0};
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lit_.get());
+      vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
+      vkCmdBindIndexBuffer(cmd, triangle_indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+      vkCmdDrawIndexed(cmd, mesh_index_count_, 1, 0, 0, 0);
+    }
+  }
+  if (frame.solid_vertices) {
+    const VkDeviceSize n = frame.solid_vertices;
+    const VkBuffer buffers[3] = {frame.solids.get(), frame.solids.get(), frame.solids.get()};
+    const VkDeviceSize offsets[3] = {zero, n * 12, n * 24};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lit_.get());
+    vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
+    vkCmdDraw(cmd, frame.solid_vertices, 1, 0, 0);
+  }
+  if (frame.line_vertices) {
+    const VkDeviceSize m = frame.line_vertices;
+    const VkBuffer buffers[2] = {frame.lines.get(), frame.lines.get()};
+    const VkDeviceSize offsets[2] = {zero, m * 12};
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_.get());
+    vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
+    vkCmdDraw(cmd, frame.line_vertices, 1, 0, 0);
+  }
+}
+
+}  // namespace kinema::gpu
