@@ -1,0 +1,44 @@
+#pragma once
+// Orbit camera maths for the viewport: view and projection matrices, rays
+// through pixels, orbit / pan / zoom gestures, framing a box.
+//
+// Conventions: right-handed world, +y up; Vulkan clip space (x right, y down,
+// depth 0 near .. 1 far). Pixels have (0, 0) at the top-left of the viewport.
+#include <Eigen/Geometry>
+
+#include "editor/document.h"
+
+namespace kinema::editor {
+
+// Camera position in world space.
+Eigen::Vector3d camera_eye(const Camera& camera);
+
+// World -> view (camera looks down -z).
+Eigen::Matrix4d view_matrix(const Camera& camera);
+
+// View -> Vulkan clip space for a viewport of width / height pixels.
+Eigen::Matrix4d projection_matrix(const Camera& camera, double width, double height);
+
+// The ray through pixel (px, py) of a width × height viewport: origin at the
+// eye, unit direction.
+void pixel_ray(const Camera& camera, double width, double height, double px, double py,
+               Eigen::Vector3d& origin, Eigen::Vector3d& direction);
+
+// Pixel position of a world point (false when it is behind the camera).
+bool project_to_pixel(const Camera& camera, double width, double height, const Eigen::Vector3d& p,
+                      Eigen::Vector2d& pixel);
+
+// Gestures, in pixels of mouse motion.
+void orbit(Camera& camera, double dx, double dy);
+void pan(Camera& camera, double dx, double dy, double height);
+void zoom(Camera& camera, double steps);  // positive steps move closer
+
+// Points the camera at the centre of the box [lo, hi] from far enough to see all of it.
+void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera);
+
+// The point where the pixel's ray meets the plane through `anchor` facing the
+// camera: how a dragged IK target follows the mouse at its own depth.
+Eigen::Vector3d drag_on_view_plane(const Camera& camera, double width, double height, double px, double py,
+                                   const Eigen::Vector3d& anchor);
+
+}  // namespace kinema::editor

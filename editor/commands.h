@@ -1,0 +1,87 @@
+#pragma once
+// Edits of a document, as commands, and the undo history that applies them.
+//
+// A command changes only the undoable DocumentState. Every one validates its
+// arguments against the state first and throws kinema::Error (file "edit",
+// place = the command) without touching anything when they do not fit.
+// History keeps the state before and after each command, so undo and redo
+// restore it exactly. A gesture (a slider or target drag) issues one command
+// per frame with the same merge key; each replaces the previous one of the
+// same gesture, applied afresh to the state before the gesture began, so the
+// gesture is one undo step and its result does not depend on how many frames
+// it took.
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "editor/document.h"
+
+namespace kinema::editor {
+
+struct Command {
+  std::string label;      // for menus and the history list
+  std::string merge_key;  // empty: never merges
+  std::function<void(DocumentState&)> apply;
+};
+
+class History {
+ public:
+  // Applies a command; on kinema::Error the state is left as it was and the error rethrown.
+  void execute(DocumentState& state, const Command& command);
+  // Ends the current gesture: the next command starts a new undo step.
+  void end_gesture() { open_gesture_ = false; }
+  bool undo(DocumentState& state);
+  bool redo(DocumentState& state);
+  std::size_t undo_depth() const { return done_.size(); }
+  std::size_t redo_depth() const { return undone_.size(); }
+  std::string undo_label() const { return done_.empty() ? "" : done_.back().command.label; }
+  std::string redo_label() const { return undone_.empty() ? "" : undone_.back().command.label; }
+  // Unsaved changes: the state differs (by history) from the last mark_saved().
+  bool dirty() const { return (done_.empty() ? 0 : done_.back().id) != saved_id_; }
+  void mark_saved() { saved_id_ = done_.empty() ? 0 : done_.back().id; }
+  void clear() { done_.clear(); undone_.clear(); saved_id_ = 0; open_gesture_ = false; }
+
+ private:
+  struct Entry {
+    Command command;
+    DocumentState before, after;
+    long id = 0;
+  };
+  std::vector<Entry> done_, undone_;
+  long next_id_ = 1, saved_id_ = 0;
+  bool open_gesture_ = false;
+};
+
+// Pose. Angles are clamped into the bone's limits (the projection every IK
+// solver uses); a bone with keys is marked posed so its track stops driving it.
+Command set_angles(int bone, const Eigen::Vector3d& xzx);
+Command set_bones_angles(const std::vector<int>& bones, const std::vector<Eigen::Vector3d>& xzx,
+                         const std::string& label, const std::string& merge_key = "");
+Command reset_bone(int bone);   // to the rest angles (0, clamped into the limits)
+Command reset_pose();           // every bone to rest
+Command revert_to_keys();       // drops every pose override: tracks drive their bones again
+
+// Limits. Changing them re-clamps the bone's angles and its keys.
+Command set_limits(int bone, const Eigen::Vector3d& xzx_min, const Eigen::Vector3d& xzx_max);
+Command lock_angle(int bone, int axis, double value);  // min = max = value
+Command free_angle(int bone, int axis);                // ±infinity
+
+// IK targets.
+Command add_ik_target(int bone, const Eigen::Vector3d& position);
+Command remove_ik_target(int index);
+Command move_ik_target(int index, const Eigen::Vector3d& position);  // merges per target
+Command set_target_pinned(int index, bool pinned);
+
+// Keys. Times lie in [0, clip_length]; two keys of a track never share a time.
+// insert_keys replaces a key already at that time and clears the bones' overrides.
+Command insert_keys(const std::vector<int>& bones, const std::vector<Eigen::Vector3d>& xzx, double time,
+                    const std::string& label = "Insert keys");
+Command delete_keys(const std::vector<KeyRef>& keys);
+Command move_keys(const std::vector<KeyRef>& keys, double dt);  // merges while dragging
+Command set_interpolation(int bone, Interpolation interpolation);
+Command set_clip_length(double seconds);
+// Replaces every track by the given ones (a baked glTF clip) and sets the length.
+Command replace_tracks(const std::vector<Track>& tracks, double clip_length, const std::string& label);
+
+}  // namespace kinema::editor

@@ -1,0 +1,285 @@
+#include "editor/document_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "kinema/offline/file_io.h"
+#include "kinema/offline/load_model.h"
+#include "kinema/runtime/error.h"
+
+namespace kinema::editor {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr std::size_t kMaxDocumentBytes = std::size_t(256) << 20;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+json vec(const Eigen::Vector3d& v) {
+  json a = json::array();
+  for (int i = 0; i < 3; ++i) a.push_back(std::isfinite(v[i]) ? json(v[i]) : json(nullptr));
+  return a;
+}
+
+std::string extension_of(const std::string& path) {
+  std::string e = fs::path(path).extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return e;
+}
+
+// Reads the document's fields with the place of each problem.
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const std::string& place, const std::string& problem) const {
+    throw Error(file_, place, problem);
+  }
+
+  const json& member(const json& object, const char* key, const std::string& place) const {
+    if (!object.is_object()) fail(place, "must be an object");
+    auto it = object.find(key);
+    if (it == object.end()) fail(place, std::string("missing \"") + key + "\"");
+    return *it;
+  }
+
+  double number(const json& v, const std::string& place) const {
+    if (!v.is_number()) fail(place, "must be a number");
+    const double d = v.get<double>();
+    if (!std::isfinite(d)) fail(place, "must be finite");
+    return d;
+  }
+
+  int integer(const json& v, const std::string& place) const {
+    if (!v.is_number_integer()) fail(place, "must be an integer");
+    const auto i = v.get<long long>();
+    if (i < std::numeric_limits<int>::min() || i > std::numeric_limits<int>::max()) fail(place, "out of range");
+    return static_cast<int>(i);
+  }
+
+  bool boolean(const json& v, const std::string& place) const {
+    if (!v.is_boolean()) fail(place, "must be true or false");
+    return v.get<bool>();
+  }
+
+  const json& array(const json& v, const std::string& place) const {
+    if (!v.is_array()) fail(place, "must be a list");
+    return v;
+  }
+
+  // null stands for `missing` (an infinite limit); otherwise a finite number.
+  Eigen::Vector3d vector(const json& v, const std::string& place, double null_value = std::nan("")) const {
+    if (!v.is_array() || v.size() != 3) fail(place, "must be a list of 3 numbers");
+    Eigen::Vector3d out;
+    for (int i = 0; i < 3; ++i) {
+      const std::string at = place + "[" + std::to_string(i) + "]";
+      if (v[i].is_null() && !std::isnan(null_value))
+        out[i] = null_value;
+      else
+        out[i] = number(v[i], at);
+    }
+    return out;
+  }
+
+ private:
+  std::string file_;
+};
+
+std::string rig_reference(const json& root, const Reader& r) {
+  const json& rig = r.member(root, "rig", "");
+  if (!rig.is_string() || rig.get<std::string>().empty()) r.fail("rig", "must name the rig file");
+  const std::string reference = rig.get<std::string>();
+  if (fs::path(reference).is_absolute()) r.fail("rig", "must be relative to the document, not \"" + reference + "\"");
+  return reference;
+}
+
+json parse(const std::string& text, const std::string& path) {
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw Error(path, "byte " + std::to_string(e.byte), "not valid JSON");
+  }
+}
+
+}  // namespace
+
+std::string document_to_json(const Document& doc, const std::string& path) {
+  const fs::path folder = fs::absolute(fs::path(path)).parent_path();
+  json root;
+  root["format"] = "kinema-document";
+  root["version"] = 1;
+  root["rig"] = fs::absolute(doc.rig->path).lexically_normal().lexically_relative(folder.lexically_normal()).generic_string();
+  json bones = json::array();
+  for (std::size_t i = 0; i < doc.state.skeleton.size(); ++i) {
+    const Bone& b = doc.state.skeleton[i];
+    bones.push_back({{"name", b.name}, {"xzx", vec(b.xzx)}, {"xzx_min", vec(b.xzx_min)},
+                     {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}});
+  }
+  root["bones"] = bones;
+  root["clip_length"] = doc.state.clip_length;
+  json tracks = json::array();
+  for (const Track& track : doc.state.tracks) {
+    json keys = json::array();
+    for (const Keyframe& k : track.keys) keys.push_back({{"t", k.first}, {"xzx", vec(k.second)}});
+    tracks.push_back({{"bone", track.bone}, {"interpolation", interpolation_name(track.interpolation)}, {"keys", keys}});
+  }
+  root["tracks"] = tracks;
+  json targets = json::array();
+  for (const IkTarget& t : doc.state.targets)
+    targets.push_back({{"bone", t.bone}, {"position", vec(t.position)}, {"pinned", t.pinned}});
+  root["ik_targets"] = targets;
+  root["camera"] = {{"target", vec(doc.camera.target)}, {"yaw", doc.camera.yaw}, {"pitch", doc.camera.pitch},
+                    {"distance", doc.camera.distance}, {"fov", doc.camera.fov}};
+  root["display"] = {{"mesh", doc.display.mesh}, {"wireframe", doc.display.wireframe}, {"bones", doc.display.bones},
+                     {"weight_colours", doc.display.weight_colours},
+                     {"skinning", skinning_method_name(doc.display.skinning)}};
+  root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}, {"clip", doc.playback_clip}};
+  root["ik"] = {{"solver", doc.ik_solver}, {"iterations", doc.ik_iterations}};
+  return root.dump(1) + "\n";
+}
+
+void document_from_json(const std::string& text, const std::string& path, Document& doc) {
+  const Reader r(path);
+  const json root = parse(text, path);
+  if (!root.is_object() || root.value("format", "") != "kinema-document")
+    r.fail("format", "not a Kinema document (expected \"format\": \"kinema-document\")");
+  if (r.integer(r.member(root, "version", ""), "version") != 1) r.fail("version", "only version 1 is known");
+
+  Document out = doc;  // filled completely, then swapped in
+  const Skeleton& rig = doc.rig->skeleton;
+  DocumentState& s = out.state;
+  s.skeleton = rig;
+  s.posed.assign(rig.size(), 0);
+  const json& bones = r.array(r.member(root, "bones", ""), "bones");
+  if (bones.size() != rig.size())
+    r.fail("bones", "lists " + std::to_string(bones.size()) + " bones but the rig has " + std::to_string(rig.size()));
+  for (std::size_t i = 0; i < rig.size(); ++i) {
+    const std::string at = "bones[" + std::to_string(i) + "]";
+    const json& b = bones[i];
+    if (r.member(b, "name", at) != rig[i].name)
+      r.fail(at + ".name", "does not match the rig's bone \"" + rig[i].name + "\" (was the rig changed?)");
+    Bone& bone = s.skeleton[i];
+    bone.xzx_min = r.vector(r.member(b, "xzx_min", at), at + ".xzx_min", -kInf);
+    bone.xzx_max = r.vector(r.member(b, "xzx_max", at), at + ".xzx_max", kInf);
+    bone.xzx = r.vector(r.member(b, "xzx", at), at + ".xzx");
+    for (int a = 0; a < 3; ++a) {
+      if (bone.xzx_min[a] > bone.xzx_max[a]) r.fail(at, "a minimum exceeds its maximum");
+      if (bone.xzx[a] < bone.xzx_min[a] || bone.xzx[a] > bone.xzx_max[a])
+        r.fail(at + ".xzx", "angle " + std::to_string(a + 1) + " lies outside its limits");
+    }
+    s.posed[i] = r.boolean(r.member(b, "posed", at), at + ".posed");
+  }
+  s.clip_length = r.number(r.member(root, "clip_length", ""), "clip_length");
+  if (s.clip_length <= 0) r.fail("clip_length", "must be positive");
+
+  s.tracks.clear();
+  const json& tracks = r.array(r.member(root, "tracks", ""), "tracks");
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const std::string at = "tracks[" + std::to_string(i) + "]";
+    Track track;
+    track.bone = r.integer(r.member(tracks[i], "bone", at), at + ".bone");
+    if (track.bone < 0 || track.bone >= static_cast<int>(rig.size())) r.fail(at + ".bone", "no such bone");
+    const json& name = r.member(tracks[i], "interpolation", at);
+    if (!name.is_string() || !parse_interpolation(name.get<std::string>(), track.interpolation))
+      r.fail(at + ".interpolation", "must be \"catmull-rom\", \"linear\" or \"step\"");
+    const json& keys = r.array(r.member(tracks[i], "keys", at), at + ".keys");
+    if (keys.empty()) r.fail(at + ".keys", "a track needs at least one key");
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const std::string kat = at + ".keys[" + std::to_string(k) + "]";
+      const double t = r.number(r.member(keys[k], "t", kat), kat + ".t");
+      if (t < 0 || t > s.clip_length) r.fail(kat + ".t", "lies outside [0, clip_length]");
+      track.keys.push_back({t, r.vector(r.member(keys[k], "xzx", kat), kat + ".xzx")});
+    }
+    std::sort(track.keys.begin(), track.keys.end(), [](const Keyframe& a, const Keyframe& b) { return a.first < b.first; });
+    for (std::size_t k = 1; k < track.keys.size(); ++k)
+      if (track.keys[k].first == track.keys[k - 1].first) r.fail(at + ".keys", "two keys at the same time");
+    for (const Track& other : s.tracks)
+      if (other.bone == track.bone) r.fail(at + ".bone", "a second track for the same bone");
+    s.tracks.push_back(std::move(track));
+  }
+  std::sort(s.tracks.begin(), s.tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
+
+  s.targets.clear();
+  const json& targets = r.array(r.member(root, "ik_targets", ""), "ik_targets");
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const std::string at = "ik_targets[" + std::to_string(i) + "]";
+    IkTarget t;
+    t.bone = r.integer(r.member(targets[i], "bone", at), at + ".bone");
+    if (t.bone < 0 || t.bone >= static_cast<int>(rig.size())) r.fail(at + ".bone", "no such bone");
+    for (const IkTarget& other : s.targets)
+      if (other.bone == t.bone) r.fail(at + ".bone", "a second target on the same bone");
+    t.position = r.vector(r.member(targets[i], "position", at), at + ".position");
+    t.pinned = r.boolean(r.member(targets[i], "pinned", at), at + ".pinned");
+    s.targets.push_back(t);
+  }
+
+  const json& camera = r.member(root, "camera", "");
+  out.camera.target = r.vector(r.member(camera, "target", "camera"), "camera.target");
+  out.camera.yaw = r.number(r.member(camera, "yaw", "camera"), "camera.yaw");
+  out.camera.pitch = r.number(r.member(camera, "pitch", "camera"), "camera.pitch");
+  out.camera.distance = r.number(r.member(camera, "distance", "camera"), "camera.distance");
+  out.camera.fov = r.number(r.member(camera, "fov", "camera"), "camera.fov");
+  if (out.camera.distance <= 0) r.fail("camera.distance", "must be positive");
+  if (out.camera.fov <= 0 || out.camera.fov >= 180) r.fail("camera.fov", "must lie in (0, 180) degrees");
+
+  const json& display = r.member(root, "display", "");
+  out.display.mesh = r.boolean(r.member(display, "mesh", "display"), "display.mesh");
+  out.display.wireframe = r.boolean(r.member(display, "wireframe", "display"), "display.wireframe");
+  out.display.bones = r.boolean(r.member(display, "bones", "display"), "display.bones");
+  out.display.weight_colours = r.boolean(r.member(display, "weight_colours", "display"), "display.weight_colours");
+  const json& skinning = r.member(display, "skinning", "display");
+  if (!skinning.is_string() || !parse_skinning_method(skinning.get<std::string>(), out.display.skinning))
+    r.fail("display.skinning", "must be \"lbs\" or \"dqs\"");
+
+  const json& playback = r.member(root, "playback", "");
+  out.time = r.number(r.member(playback, "time", "playback"), "playback.time");
+  out.loop = r.boolean(r.member(playback, "loop", "playback"), "playback.loop");
+  out.speed = r.number(r.member(playback, "speed", "playback"), "playback.speed");
+  out.playback_clip = r.integer(r.member(playback, "clip", "playback"), "playback.clip");
+  if (out.playback_clip < -1 || out.playback_clip >= static_cast<int>(doc.rig->clips.size()) ||
+      (out.playback_clip >= 0 && !doc.rig->clips[out.playback_clip].transforms))
+    r.fail("playback.clip", "must be -1 (the keys) or one of the rig's glTF clips");
+
+  const json& ik = r.member(root, "ik", "");
+  const json& solver = r.member(ik, "solver", "ik");
+  if (!solver.is_string()) r.fail("ik.solver", "must be a solver name");
+  out.ik_solver = solver.get<std::string>();
+  out.ik_iterations = r.integer(r.member(ik, "iterations", "ik"), "ik.iterations");
+  if (out.ik_iterations < 1 || out.ik_iterations > 100000) r.fail("ik.iterations", "must lie in [1, 100000]");
+
+  out.path = path;
+  out.selected_bone = -1;
+  out.selected_keys.clear();
+  out.playing = false;
+  doc = std::move(out);
+}
+
+void save_document(Document& doc, const std::string& path) {
+  write_file_atomically(path, document_to_json(doc, path));
+  doc.path = path;
+}
+
+Document open_document(const std::string& path) {
+  const std::string extension = extension_of(path);
+  if (extension != ".kinema") {
+    Document doc = make_document(std::make_shared<const Model>(load_model(path)));
+    return doc;
+  }
+  const std::string text = read_file(path, kMaxDocumentBytes);
+  const Reader r(path);
+  const json root = parse(text, path);
+  const std::string reference = rig_reference(root, r);
+  const fs::path folder = fs::path(path).parent_path();
+  const std::string rig_path = (folder / reference).lexically_normal().string();
+  if (!fs::exists(rig_path)) r.fail("rig", "the rig \"" + rig_path + "\" does not exist");
+  Document doc = make_document(std::make_shared<const Model>(load_model(rig_path)));
+  document_from_json(text, path, doc);
+  return doc;
+}
+
+}  // namespace kinema::editor
