@@ -6,7 +6,8 @@
 //                   analytic Jacobian, Nielsen damping, joint limits through an
 //                   active set and clamping; accepts only decreasing steps;
 //                   unreachable targets settle at the closest reachable pose,
-//                   never NaN (levenberg_marquardt.h)
+//                   never NaN; restarts from random admissible angles out of
+//                   local minima (levenberg_marquardt.h)
 //   "pgd"           the seed's projected gradient descent, exactly: the
 //                   finite-difference Jacobian (kinematics_jacobian.h) and the
 //                   halving line search from max_step 10000

@@ -14,16 +14,24 @@
 // failure). Unreachable targets therefore settle at a stationary pose of E,
 // the closest reachable one along the way, with every value finite.
 //
-// Stops when E ≤ stop_objective (converged), when the step is below 1e-12
-// degrees relative to the angles, when λ has grown past any useful value
-// (no decreasing step exists: a stationary point), when the projected
-// gradient vanishes, or after max_iters iterations.
+// A descent ends when E ≤ stop_objective (converged), when the step is below
+// 1e-12 relative to the angles, when λ has grown past any useful value (no
+// decreasing step exists), when the projected gradient vanishes, or when it
+// stalls (4 accepted steps in a row each cutting E by less than 10%; Gauss–
+// Newton converges fast onto a goal it can reach, so this means a minimum
+// above zero). Joint limits make such local minima common on real rigs (a
+// lamp twisted the wrong way round cannot untwist past its limit), so the
+// solver then restarts from angles drawn uniformly within the limits (free
+// angles within ±180°) by a fixed-seed generator. Restarts use up to 3/4 of
+// max_iters; the rest polishes the best pose without the stall test, which an
+// unreachable goal needs to settle precisely. It returns the best pose of all
+// descents.
 //
 // Inputs:
 //   skeleton        #bones list of bones (rest frames, lengths, limits)
 //   b               #k end-effector bones
 //   q               3·#k goal positions, pose space
-//   max_iters       iterations at most (each solves one damped system)
+//   max_iters       iterations at most, in all descents (each solves one damped system)
 //   stop_objective  E at which the goals count as reached
 //   a               3·#bones start angles, degrees (projected into the limits first)
 // Outputs:
@@ -38,11 +46,13 @@
 namespace kinema {
 
 struct LevenbergMarquardtReport {
-  int iterations = 0;
+  int iterations = 0;      // in all descents
+  int starts = 0;          // descents run: 1 + restarts
   bool converged = false;  // E ≤ stop_objective
   double objective = 0.0;  // E at the returned angles
-  // 1 + iterations values: E at the start, then after each iteration (equal
-  // to the previous one when the trial step was rejected)
+  // 1 + iterations values: E at the start, then the best E so far after each
+  // iteration (never increasing: steps that raise E are rejected, and a restart
+  // that starts higher does not replace the best pose)
   std::vector<double> objective_history;
 };
 
