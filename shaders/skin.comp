@@ -50,9 +50,13 @@ void main() {
       r2 += w * palette[3 * b + 2];
     }
     p = vec3(dot(r0, vec4(v, 1.0)), dot(r1, vec4(v, 1.0)), dot(r2, vec4(v, 1.0)));
-    // Cofactor of the blended 3x3 part: det·A^-T, the normal's transform up to scale.
+    // Cofactor of the blended 3x3 part A is det(A)·A^-T: the inverse transpose
+    // up to scale, without a division. A blend that folds space (det < 0) must
+    // not flip the normal, hence the sign.
     vec3 a0 = vec3(r0.x, r1.x, r2.x), a1 = vec3(r0.y, r1.y, r2.y), a2 = vec3(r0.z, r1.z, r2.z);
-    m = mat3(cross(a1, a2), cross(a2, a0), cross(a0, a1)) * n;
+    vec3 c0 = cross(a1, a2);
+    float orientation = dot(a0, c0) < 0.0 ? -1.0 : 1.0;
+    m = orientation * (mat3(c0, cross(a2, a0), cross(a0, a1)) * n);
   } else {
     uint pivot = bone_of(first);
     vec4 q0 = dual_quaternions[2 * pivot];

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "kinema/runtime/bone_palette.h"
+#include "kinema/runtime/dual_quaternion.h"
 #include "kinema/runtime/error.h"
 #include "kinema/shaders/skin_comp.h"
 
@@ -208,16 +209,12 @@ void GpuSkinner::update_palette(const Transforms& T) {
   std::vector<float> palette;
   bone_palette(T, palette);
   palette_.upload(palette.data(), palette.size() * sizeof(float));
-  // Dual quaternions in double precision from the rigid part of each T.
+  // Dual quaternions in double precision, exactly as the CPU reference derives them.
   std::vector<float> dq((bone_count_ + 1) * 8);
   for (std::size_t i = 0; i <= bone_count_; ++i) {
-    const Eigen::Affine3d M = i < bone_count_ ? T[i] : Eigen::Affine3d::Identity();
-    const Eigen::Quaterniond q = Eigen::Quaterniond(M.rotation()).normalized();
-    const Eigen::Vector3d t = M.translation();
-    // dual = ½ (0, t) · q
-    Eigen::Quaterniond d = Eigen::Quaterniond(0.0, t.x(), t.y(), t.z()) * q;
-    d.coeffs() *= 0.5;
-    const double values[8] = {q.x(), q.y(), q.z(), q.w(), d.x(), d.y(), d.z(), d.w()};
+    const DualQuaternion Q = dual_quaternion_from_transform(i < bone_count_ ? T[i] : Eigen::Affine3d::Identity());
+    const double values[8] = {Q.real.x(), Q.real.y(), Q.real.z(), Q.real.w(),
+                              Q.dual.x(), Q.dual.y(), Q.dual.z(), Q.dual.w()};
     for (int c = 0; c < 8; ++c) dq[i * 8 + c] = static_cast<float>(values[c]);
   }
   dual_quaternions_.upload(dq.data(), dq.size() * sizeof(float));
