@@ -95,6 +95,15 @@ void lbs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
     for (int i = 0; i < 8; ++i) {
       const std::uint16_t* bones = a.bones + (j + i) * kInfluences;
       const float* weights = a.weights + (j + i) * kInfluences;
+#ifdef KINEMA_SKIN_ZMM_BLEND
+      // One 16-float record per bone: one FMA per influence instead of two.
+      __m512 blend = _mm512_mul_ps(_mm512_set1_ps(weights[0]), _mm512_load_ps(a.bone_data + kLbsBoneFloats * bones[0]));
+      for (int k = 1; k < kInfluences; ++k)
+        blend = _mm512_fmadd_ps(_mm512_set1_ps(weights[k]), _mm512_load_ps(a.bone_data + kLbsBoneFloats * bones[k]), blend);
+      top[i] = _mm512_castps512_ps256(blend);
+      row2[i] = _mm512_castps512_ps128(_mm512_shuffle_f32x4(blend, blend, 2));
+      continue;
+#endif
       const float* m = a.bone_data + kLbsBoneFloats * bones[0];
       __m256 w = _mm256_broadcast_ss(weights);
       __m256 acc = _mm256_mul_ps(w, _mm256_load_ps(m));

@@ -1,0 +1,133 @@
+// CPU skinning throughput in vertices per second (items_per_second).
+//
+// Synthetic rig, fixed seed: 1,000,000 vertices, 64 bones with random rigid
+// transforms, 4 influences per vertex (distinct random bones, random positive
+// weights summing to 1), random unit normals. Names read
+//   skin/<lbs|dqs>/<positions|normals>/threads:<N>[/simd:<path>]
+// where no simd part means the path picked at run time; simd:scalar is the
+// straightforward one-vertex-at-a-time compact float loop. The dense baseline,
+// skin/lbs/positions/threads:1/dense_seed_10k, is the seed-style loop of
+// linear_blend_skinning.h on a dense #V×64 weight matrix; it is so slow that
+// it runs on the first 10,000 vertices only. Results: docs/benchmarks-skinning.md.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "kinema/runtime/bone_palette.h"
+#include "kinema/runtime/linear_blend_skinning.h"
+#include "kinema/runtime/skin_job.h"
+
+namespace {
+
+constexpr std::size_t kVertices = 1000000;
+constexpr int kBones = 64;
+constexpr int kInfluences = 4;
+constexpr std::size_t kDenseVertices = 10000;
+
+struct SyntheticRig {
+  kinema::Transforms T;
+  kinema::CompactSkin skin;
+  std::vector<float> rest, rest_normals, palette, positions, normals;
+
+  SyntheticRig() {
+    std::mt19937 random(20080101u);
+    std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+    for (int i = 0; i < kBones; ++i) {
+      Eigen::Affine3d M(Eigen::Quaterniond(unit(random), unit(random), unit(random), unit(random)).normalized());
+      M.translation() = Eigen::Vector3d(unit(random), unit(random), unit(random));
+      T.push_back(M);
+    }
+    kinema::bone_palette(T, palette);
+    skin.influences = kInfluences;
+    std::vector<std::uint16_t> order(kBones);
+    std::iota(order.begin(), order.end(), 0);
+    for (std::size_t j = 0; j < kVertices; ++j) {
+      std::shuffle(order.begin(), order.end(), random);  // distinct bones per vertex
+      float w[kInfluences], sum = 0.0f;
+      for (float& x : w) sum += (x = 0.01f + std::abs(unit(random)));
+      for (int k = 0; k < kInfluences; ++k) {
+        skin.bones.push_back(order[k]);
+        skin.weights.push_back(w[k] / sum);
+      }
+      const Eigen::Vector3f n = Eigen::Vector3f(unit(random), unit(random), unit(random)).normalized();
+      for (int c = 0; c < 3; ++c) {
+        rest.push_back(unit(random));
+        rest_normals.push_back(n[c]);
+      }
+    }
+    positions.resize(rest.size());
+    normals.resize(rest.size());
+  }
+};
+
+const SyntheticRig& rig() {
+  static const SyntheticRig instance;
+  return instance;
+}
+
+void skin(benchmark::State& state, kinema::SkinningMethod method, bool with_normals, int threads,
+          kinema::SkinSimd simd) {
+  if (!kinema::skin_simd_supported(simd)) {
+    state.SkipWithError("this CPU lacks the path");
+    return;
+  }
+  SyntheticRig& r = const_cast<SyntheticRig&>(rig());  // outputs only
+  kinema::SkinJob job;
+  job.method = method;
+  job.skin = &r.skin;
+  job.rest_positions = r.rest.data();
+  job.rest_normals = with_normals ? r.rest_normals.data() : nullptr;
+  job.palette = r.palette.data();
+  job.palette_bones = r.palette.size() / 12;
+  job.threads = threads;
+  job.simd = simd;
+  job.positions = r.positions.data();
+  job.normals = with_normals ? r.normals.data() : nullptr;
+  for (auto _ : state) {
+    job.Run();
+    benchmark::DoNotOptimize(r.positions.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kVertices));
+}
+
+void dense_seed(benchmark::State& state) {
+  const SyntheticRig& r = rig();
+  kinema::Skeleton skeleton(kBones);
+  for (int i = 0; i < kBones; ++i) skeleton[i].weight_index = i;
+  Eigen::MatrixXd V(kDenseVertices, 3), W = Eigen::MatrixXd::Zero(kDenseVertices, kBones), U;
+  for (std::size_t j = 0; j < kDenseVertices; ++j) {
+    for (int c = 0; c < 3; ++c) V(j, c) = r.rest[3 * j + c];
+    for (int k = 0; k < kInfluences; ++k) W(j, r.skin.bones[j * kInfluences + k]) = r.skin.weights[j * kInfluences + k];
+  }
+  for (auto _ : state) {
+    kinema::linear_blend_skinning(V, skeleton, r.T, W, U);
+    benchmark::DoNotOptimize(U.data());
+  }
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kDenseVertices));
+}
+
+const bool registered = [] {
+  using kinema::SkinSimd;
+  for (kinema::SkinningMethod method : {kinema::SkinningMethod::Lbs, kinema::SkinningMethod::Dqs})
+    for (bool with_normals : {false, true})
+      for (int threads : {1, 2})
+        for (SkinSimd simd : {SkinSimd::Automatic, SkinSimd::Avx2, SkinSimd::Scalar}) {
+          std::string name = std::string("skin/") + kinema::skinning_method_name(method) + "/" +
+                             (with_normals ? "normals" : "positions") + "/threads:" + std::to_string(threads);
+          if (simd != SkinSimd::Automatic) name += std::string("/simd:") + kinema::skin_simd_name(simd);
+          benchmark::RegisterBenchmark(name.c_str(), skin, method, with_normals, threads, simd)
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+        }
+  benchmark::RegisterBenchmark("skin/lbs/positions/threads:1/dense_seed_10k", dense_seed)
+      ->Unit(benchmark::kMillisecond)
+      ->UseRealTime();
+  return true;
+}();
+
+}  // namespace
