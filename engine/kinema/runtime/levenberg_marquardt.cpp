@@ -20,7 +20,7 @@ class Descent {
       : skeleton_(skeleton), b_(b), q_(q), lo_(lo), hi_(hi), n_(lo.size()), rows_(q.size()),
         work_(skeleton), x_(rows_), x_trial_(rows_), r_(rows_), g_(n_), delta_(n_),
         trial_(n_), step_(n_), Jstep_(rows_), y_(rows_), J_(rows_, n_), J_trial_(rows_, n_),
-        J_free_(rows_, n_), small_system_(rows_, rows_), small_solver_(rows_) {
+        small_system_(rows_, rows_), small_solver_(rows_) {
     free_.reserve(n_);
   }
 
@@ -68,8 +68,14 @@ class Descent {
         history.push_back(best_E);
         break;
       }
-      for (Eigen::Index c = 0; c < nf; ++c) J_free_.col(c) = J_.col(free_[c]);
-      const auto Jf = J_free_.leftCols(nf);
+      // The free columns, gathered only when some angle is held.
+      if (nf < n_) {
+        if (J_free_.size() == 0) J_free_.resize(rows_, n_);
+        for (Eigen::Index c = 0; c < nf; ++c) J_free_.col(c) = J_.col(free_[c]);
+      }
+      const Eigen::Ref<const Eigen::MatrixXd> Jf =
+          nf < n_ ? Eigen::Ref<const Eigen::MatrixXd>(J_free_.leftCols(nf))
+                  : Eigen::Ref<const Eigen::MatrixXd>(J_);
 
       // Fewer residuals than free angles: solve the 3k × 3k form.
       const bool dual = nf > rows_;
