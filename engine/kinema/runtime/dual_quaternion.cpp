@@ -7,8 +7,9 @@ namespace kinema {
 namespace {
 
 // The orthonormal matrix nearest to L (polar decomposition), a rotation.
+// Matrices orthonormal to float precision (a palette's rotations) skip the SVD.
 Eigen::Matrix3d nearest_rotation(const Eigen::Matrix3d& L) {
-  if ((L.transpose() * L - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-9 &&
+  if ((L.transpose() * L - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() < 1e-5 &&
       L.determinant() > 0.0)
     return L;
   Eigen::JacobiSVD<Eigen::Matrix3d> svd(L, Eigen::ComputeFullU | Eigen::ComputeFullV);

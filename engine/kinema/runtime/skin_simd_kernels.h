@@ -146,28 +146,30 @@ void lbs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
 template <int kInfluences>
 void dqs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
   const __m256 sign_bit = _mm256_set1_ps(-0.0f);
+  const __m256i slot_offsets = _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(kInfluences));
   for (std::size_t j = begin; j < end; j += 8) {
-    __m256 q[8];  // per vertex: blended real (x, y, z, w) | dual (x, y, z, w)
-    for (int i = 0; i < 8; ++i) {
-      const std::uint16_t* bones = a.bones + (j + i) * kInfluences;
-      const float* weights = a.weights + (j + i) * kInfluences;
-      const __m256 first = _mm256_load_ps(a.bone_data + kDqsBoneFloats * bones[0]);
-      // The first's real part in both halves, to take dot products against it.
-      const __m256 reference = _mm256_permute2f128_ps(first, first, 0x00);
-      __m256 acc = _mm256_mul_ps(_mm256_broadcast_ss(weights), first);
-      for (int k = 1; k < kInfluences; ++k) {
-        const __m256 bone = _mm256_load_ps(a.bone_data + kDqsBoneFloats * bones[k]);
-        __m256 dot = _mm256_mul_ps(bone, reference);  // low half: real·first.real
-        dot = _mm256_add_ps(dot, _mm256_permute_ps(dot, _MM_SHUFFLE(2, 3, 0, 1)));
-        dot = _mm256_add_ps(dot, _mm256_permute_ps(dot, _MM_SHUFFLE(1, 0, 3, 2)));
-        dot = _mm256_permute2f128_ps(dot, dot, 0x00);
-        // Antipodality: blend on the first's side; flip the weight's sign, not the bone.
-        const __m256 w = _mm256_xor_ps(_mm256_broadcast_ss(weights + k), _mm256_and_ps(dot, sign_bit));
-        acc = _mm256_fmadd_ps(w, bone, acc);
+    // Slot by slot: the 8 vertices' bone quaternions, transposed, so the
+    // antipodality test is 4 FMAs for 8 vertices rather than a horizontal
+    // dot product per vertex.
+    const std::uint16_t* bones = a.bones + j * kInfluences;
+    const float* weights = a.weights + j * kInfluences;
+    __m256 q[8], first[4];  // SoA components: ux uy uz w dx dy dz dw
+    for (int k = 0; k < kInfluences; ++k) {
+      __m256 bone[8];
+      for (int i = 0; i < 8; ++i) bone[i] = _mm256_load_ps(a.bone_data + kDqsBoneFloats * bones[i * kInfluences + k]);
+      transpose8(bone);
+      __m256 w = _mm256_i32gather_ps(weights + k, slot_offsets, 4);
+      if (k == 0) {
+        for (int c = 0; c < 4; ++c) first[c] = bone[c];
+        for (int c = 0; c < 8; ++c) q[c] = _mm256_mul_ps(w, bone[c]);
+        continue;
       }
-      q[i] = acc;
+      const __m256 dot = _mm256_fmadd_ps(bone[0], first[0], _mm256_fmadd_ps(bone[1], first[1],
+                         _mm256_fmadd_ps(bone[2], first[2], _mm256_mul_ps(bone[3], first[3]))));
+      // Antipodality: blend on the first's side; flip the weight's sign, not the bone.
+      w = _mm256_xor_ps(w, _mm256_and_ps(dot, sign_bit));
+      for (int c = 0; c < 8; ++c) q[c] = _mm256_fmadd_ps(w, bone[c], q[c]);
     }
-    transpose8(q);  // ux uy uz w dx dy dz dw
     __m256 ux = q[0], uy = q[1], uz = q[2], w = q[3], dx = q[4], dy = q[5], dz = q[6], dw = q[7];
     const __m256 norm2 = _mm256_fmadd_ps(ux, ux, _mm256_fmadd_ps(uy, uy, _mm256_fmadd_ps(uz, uz, _mm256_mul_ps(w, w))));
     const __m256 estimate = _mm256_rsqrt_ps(norm2);
