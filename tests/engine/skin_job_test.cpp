@@ -129,6 +129,17 @@ TEST(SkinJobValidate, RejectsBoneIndexOutsideThePalette) {
   expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 3 is outside the palette's 3 entries");
 }
 
+TEST(SkinJobValidate, RejectsAnOutOfRangeBoneAnywhereInALargeSkin) {
+  // The index scan runs in wide vectors with a scalar tail: try both parts.
+  for (std::size_t slot : {0, 63, 64, 1000, 1998, 1999}) {
+    Rig rig({Eigen::Affine3d::Identity()}, 2, std::vector<std::uint16_t>(2000, 1),
+            std::vector<float>(2000, 0.5f), std::vector<float>(3000, 0.0f), {});
+    EXPECT_NO_THROW(rig.job(SkinningMethod::Lbs).Validate());
+    rig.skin.bones[slot] = 40000;
+    expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 40000");
+  }
+}
+
 TEST(SkinJobValidate, RejectsRestNormalsWithoutOutput) {
   Rig rig = two_bone_rig();
   SkinJob job = rig.job(SkinningMethod::Lbs);

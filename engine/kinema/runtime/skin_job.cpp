@@ -131,8 +131,9 @@ void SkinJob::Validate() const {
   if (skin->vertex_count() == 0) reject("the skin has no vertices");
   if (skin->bones.size() % static_cast<std::size_t>(skin->influences) != 0)
     reject("the skin's influence arrays are not a whole number of vertices");
-  std::uint16_t max_bone = 0;
-  for (const std::uint16_t bone : skin->bones) max_bone = std::max(max_bone, bone);
+  const std::uint16_t max_bone = skin_simd_supported(SkinSimd::Avx2)
+                                     ? skin_max_bone_avx2(skin->bones.data(), skin->bones.size())
+                                     : skin_max_bone_scalar(skin->bones.data(), skin->bones.size());
   if (max_bone >= palette_bones)
     reject("bone index " + std::to_string(max_bone) + " is outside the palette's " +
            std::to_string(palette_bones) + " entries");

@@ -1,6 +1,7 @@
 // The portable path: one vertex at a time, plain float code. It is also the
 // tail loop of the SIMD paths, so every path gives the same result per vertex
 // up to rounding.
+#include <algorithm>
 #include <cmath>
 
 #include "kinema/runtime/skin_kernels.h"
@@ -22,6 +23,12 @@ void cross(const float a[3], const float b[3], float out[3]) {
 }
 
 }  // namespace
+
+std::uint16_t skin_max_bone_scalar(const std::uint16_t* bones, std::size_t count) {
+  std::uint16_t largest = 0;
+  for (std::size_t i = 0; i < count; ++i) largest = std::max(largest, bones[i]);
+  return largest;
+}
 
 void skin_lbs_scalar(const SkinKernelArgs& a) {
   const int influences = a.influences;
