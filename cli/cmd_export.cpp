@@ -1,0 +1,53 @@
+// kinema export FILE [--clip K] [--fps F] --out OUT.gltf|OUT.glb: glTF 2.0 for other tools.
+#include <iostream>
+
+#include "command.h"
+#include "common.h"
+#include "kinema/offline/export_gltf.h"
+#include "kinema/offline/load_model.h"
+
+namespace kinema::cli {
+namespace {
+
+int run_export(const std::vector<std::string>& args) {
+  const Arguments arguments = parse_arguments(args, {"--clip", "--fps", "--out"}, {});
+  const std::string input = single_input(arguments);
+  const std::string output = required_output(arguments);
+  const double fps = arguments.number("--fps", 60.0);
+  if (fps < 1.0 || fps > 1000.0) throw UsageError("--fps expects a rate in [1, 1000], got " + std::to_string(fps));
+
+  const Model model = load_model(input);
+  std::vector<int> clips;
+  if (arguments.has("--clip")) {
+    clips.push_back(chosen_clip(model, arguments));
+  } else {
+    for (size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
+  }
+  export_gltf(model, clips, fps, output);
+  std::cerr << "wrote " << output << " (" << model.skeleton.size() << " joints, " << model.V.rows()
+            << " vertices, " << clips.size() << " animation" << (clips.size() == 1 ? "" : "s") << ")\n";
+  return 0;
+}
+
+}  // namespace
+
+KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
+               "usage: kinema export FILE [--clip K] [--fps F] --out OUT.gltf|OUT.glb\n\n"
+               "Writes glTF 2.0: the rest mesh (positions, normals, triangles), a skin\n"
+               "with one joint per bone (inverse bind matrix rest_T^-1), JOINTS_n/WEIGHTS_n\n"
+               "from the compact influences, and each clip as an animation. A .glb\n"
+               "extension writes binary glTF; anything else a .gltf with the buffer\n"
+               "embedded as base64. Vertices without weights are bound to a root joint\n"
+               "that never moves, so they stay at rest.\n"
+               "  --clip K   export only clip K (index or name); default: every clip\n"
+               "  --fps F    sampling rate in [1, 1000] (default 60)\n"
+               "Clips are sampled at every key and at least F times a second, with more\n"
+               "samples where needed, and written as LINEAR rotation channels (translation\n"
+               "and scale where they move), since viewers slerp quaternions rather than\n"
+               "interpolate Euler angles. Poses are exact at samples; between them the\n"
+               "sampling keeps joints within 2e-5 of the model size (bounding box\n"
+               "diagonal): vertices and tips measured within 7e-6 on the course robot arm.\n"
+               "The file is written whole (temporary file + rename) or not at all.\n",
+               run_export);
+
+}  // namespace kinema::cli

@@ -1,0 +1,497 @@
+#include "kinema/offline/export_gltf.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "kinema/offline/file_io.h"
+#include "kinema/runtime/error.h"
+#include "kinema/runtime/parents_first_order.h"
+#include "kinema/runtime/per_vertex_normals.h"
+#include "kinema/runtime/pose_at.h"
+
+namespace kinema {
+
+namespace {
+
+using json = nlohmann::json;
+
+constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
+
+// Below these a sampled component counts as equal to the node's static value,
+// so no channel is written for it (relative to the model size for translations).
+constexpr double kSameTranslation = 1e-9, kSameRotation = 1e-9, kSameScale = 1e-9;
+
+// Adaptive sampling: an interval between samples is halved while playback at
+// its midpoint strays more than this (relative to the model size), at most
+// kMaxRefinements times (1024 times the base rate).
+constexpr double kRefineTolerance = 2e-5;
+constexpr int kMaxRefinements = 10;
+
+// The binary buffer with its views and accessors, built up together. Values
+// are stored in the host's byte order, which glTF's little-endian matches on
+// every platform Kinema builds for.
+struct Buffer {
+  std::string bin;
+  json views = json::array();
+  json accessors = json::array();
+};
+
+template <typename T>
+int add_accessor(Buffer& buffer, const std::vector<T>& values, int component_type, const char* type,
+                 std::size_t count, int target, const json& min = nullptr, const json& max = nullptr) {
+  while (buffer.bin.size() % 4) buffer.bin.push_back('\0');
+  json view = {{"buffer", 0}, {"byteOffset", buffer.bin.size()}, {"byteLength", values.size() * sizeof(T)}};
+  if (target) view["target"] = target;
+  buffer.bin.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
+  buffer.views.push_back(view);
+  json accessor = {{"bufferView", buffer.views.size() - 1},
+                   {"componentType", component_type},
+                   {"count", count},
+                   {"type", type}};
+  if (!min.is_null()) {
+    accessor["min"] = min;
+    accessor["max"] = max;
+  }
+  buffer.accessors.push_back(accessor);
+  return static_cast<int>(buffer.accessors.size()) - 1;
+}
+
+// Per-component bounds of `width`-wide float elements, exactly as stored.
+std::pair<json, json> bounds(const std::vector<float>& values, int width) {
+  std::vector<float> lo(width, std::numeric_limits<float>::infinity()), hi(width, -std::numeric_limits<float>::infinity());
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    lo[k % width] = std::min(lo[k % width], values[k]);
+    hi[k % width] = std::max(hi[k % width], values[k]);
+  }
+  json min = json::array(), max = json::array();
+  for (int c = 0; c < width; ++c) min.push_back(double(lo[c])), max.push_back(double(hi[c]));
+  return {min, max};
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? alphabet[(v >> (18 - 6 * k)) & 63] : '=');
+  }
+  return out;
+}
+
+void append_u32(std::string& out, std::uint32_t v) {
+  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
+}
+
+std::string glb(std::string json_text, std::string bin) {
+  while (json_text.size() % 4) json_text.push_back(' ');
+  while (bin.size() % 4) bin.push_back('\0');
+  std::string out = "glTF";
+  append_u32(out, 2);
+  append_u32(out, static_cast<std::uint32_t>(12 + 8 + json_text.size() + 8 + bin.size()));
+  append_u32(out, static_cast<std::uint32_t>(json_text.size()));
+  append_u32(out, 0x4E4F534Au);  // "JSON"
+  out += json_text;
+  append_u32(out, static_cast<std::uint32_t>(bin.size()));
+  append_u32(out, 0x004E4942u);  // "BIN\0"
+  out += bin;
+  return out;
+}
+
+// A joint node's local transform, decomposed as glTF stores it.
+struct LocalTRS {
+  Eigen::Vector3d translation;
+  Eigen::Quaterniond rotation;
+  Eigen::Vector3d scale;
+};
+
+// L_i = G_parent⁻¹ · G_i with G_i = T_i · rest_T_i, for every bone.
+void joint_locals(const Skeleton& skeleton, const Transforms& T, std::vector<LocalTRS>& locals) {
+  const std::size_t n = skeleton.size();
+  std::vector<Eigen::Affine3d> G(n);
+  for (std::size_t i = 0; i < n; ++i) G[i] = T[i] * skeleton[i].rest_T;
+  locals.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int parent = skeleton[i].parent;
+    const Eigen::Affine3d local = parent < 0 ? G[i] : G[parent].inverse() * G[i];
+    Eigen::Matrix3d rotation, scaling;
+    local.computeRotationScaling(&rotation, &scaling);
+    locals[i] = {local.translation(), Eigen::Quaterniond(rotation).normalized(), scaling.diagonal()};
+  }
+}
+
+double quaternion_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return std::min((a.coeffs() - b.coeffs()).norm(), (a.coeffs() + b.coeffs()).norm());
+}
+
+// Key times of a clip and whether each belongs to a stepped track or channel.
+std::vector<std::pair<double, bool>> clip_key_times(const Clip& clip) {
+  std::vector<std::pair<double, bool>> keys;
+  for (const Track& track : clip.tracks)
+    for (const Keyframe& key : track.keys) keys.push_back({key.first, track.interpolation == Interpolation::Step});
+  if (clip.transforms)
+    for (const TransformChannel& channel : clip.transforms->channels)
+      for (const double t : channel.times) keys.push_back({t, channel.sampler == TransformChannel::Sampler::Step});
+  return keys;
+}
+
+double grid_steps(const Clip& clip, double fps) { return std::ceil((clip.end() - clip.start()) * fps - 1e-9); }
+
+// Every key time, a uniform grid of at least fps per second, and the float just
+// before each stepped key; as floats (what the file stores), sorted, unique.
+std::vector<float> sample_times(const Clip& clip, double fps) {
+  const double start = clip.start(), end = clip.end();
+  const std::size_t steps = static_cast<std::size_t>(std::max(1.0, grid_steps(clip, fps)));
+  std::vector<float> times;
+  for (std::size_t k = 0; k <= steps; ++k) times.push_back(static_cast<float>(start + (end - start) * k / steps));
+  for (const auto& [t, stepped] : clip_key_times(clip)) {
+    times.push_back(static_cast<float>(t));
+    if (stepped) times.push_back(std::nextafter(static_cast<float>(t), -std::numeric_limits<float>::infinity()));
+  }
+  const float first = static_cast<float>(start);
+  times.erase(std::remove_if(times.begin(), times.end(), [&](float t) { return t < first; }), times.end());
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
+// Joint globals composed from locals, parents first, as a viewer composes them.
+void compose(const Skeleton& skeleton, const std::vector<int>& order, const std::vector<LocalTRS>& locals,
+             std::vector<Eigen::Affine3d>& G) {
+  G.resize(locals.size());
+  for (const int i : order) {
+    const LocalTRS& L = locals[i];
+    const Eigen::Affine3d local = Eigen::Translation3d(L.translation) * L.rotation * Eigen::Scaling(L.scale);
+    G[i] = skeleton[i].parent < 0 ? local : G[skeleton[i].parent] * local;
+  }
+}
+
+// What glTF LINEAR playback gives a fraction s of the way from sample a to b.
+std::vector<LocalTRS> interpolate(const std::vector<LocalTRS>& a, const std::vector<LocalTRS>& b, double s) {
+  std::vector<LocalTRS> out(a.size());
+  for (std::size_t i = 0; i < a.size(); ++i)
+    out[i] = {a[i].translation + s * (b[i].translation - a[i].translation), a[i].rotation.slerp(s, b[i].rotation),
+              a[i].scale + s * (b[i].scale - a[i].scale)};
+  return out;
+}
+
+struct Sample {
+  float t;
+  std::vector<LocalTRS> locals;
+};
+
+// Samples a clip: the grid and keys of sample_times, then each interval halved
+// (up to kMaxRefinements times) while playback at its midpoint strays from the
+// true pose by more than kRefineTolerance of the model size. The stray of a
+// joint is its origin's offset plus the change of its linear part (Frobenius
+// norm, bounding how far it moves a point) times the model size.
+void sample_clip(const Model& model, int clip_index, double fps, double size, std::vector<float>& times,
+                 std::vector<std::vector<LocalTRS>>& locals) {
+  const std::string place = "clips[" + std::to_string(clip_index) + "]";
+  const std::vector<int> order = parents_first_order(model.skeleton);
+  Skeleton posed;
+  Transforms T;
+  auto sample_at = [&](float t) {
+    Sample sample{t, {}};
+    pose_at(model, clip_index, t, posed, T);
+    joint_locals(model.skeleton, T, sample.locals);
+    for (const LocalTRS& L : sample.locals)
+      if (!L.translation.allFinite() || !L.rotation.coeffs().allFinite() || !L.scale.allFinite())
+        throw Error(model.path, place, "the pose at t = " + std::to_string(t) + " s is not finite");
+    return sample;
+  };
+  std::vector<Eigen::Affine3d> played, truth;
+  auto stray = [&](const std::vector<LocalTRS>& interpolated, const std::vector<LocalTRS>& exact) {
+    compose(model.skeleton, order, interpolated, played);
+    compose(model.skeleton, order, exact, truth);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < played.size(); ++i)
+      worst = std::max(worst, (played[i].translation() - truth[i].translation()).norm() +
+                                  (played[i].linear() - truth[i].linear()).norm() * size);
+    return worst / size;
+  };
+  std::vector<Sample> out;
+  std::function<void(const Sample&, const Sample&, int)> refine = [&](const Sample& a, const Sample& b, int depth) {
+    if (depth == kMaxRefinements || out.size() >= kMaxExportSamples) return;
+    const float mid = static_cast<float>(0.5 * (double(a.t) + double(b.t)));
+    if (!(mid > a.t && mid < b.t)) return;
+    const Sample m = sample_at(mid);
+    const double s = (double(mid) - a.t) / (double(b.t) - a.t);
+    if (stray(interpolate(a.locals, b.locals, s), m.locals) <= kRefineTolerance) return;
+    refine(a, m, depth + 1);
+    out.push_back(m);
+    refine(m, b, depth + 1);
+  };
+  for (const float t : sample_times(model.clips[clip_index], fps)) {
+    Sample next = sample_at(t);
+    if (!out.empty()) {
+      const Sample previous = out.back();
+      refine(previous, next, 0);
+    }
+    out.push_back(std::move(next));
+  }
+  times.clear();
+  locals.clear();
+  for (Sample& sample : out) {
+    times.push_back(sample.t);
+    locals.push_back(std::move(sample.locals));
+  }
+}
+
+double model_size(const Eigen::MatrixXd& V) {
+  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  return diagonal > 0.0 ? diagonal : 1.0;
+}
+
+json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+json quaternion_json(const Eigen::Quaterniond& q) { return json::array({q.x(), q.y(), q.z(), q.w()}); }
+
+// Writes one clip as an animation; returns the number of sample times.
+std::size_t add_animation(const Model& model, int clip_index, double fps, const std::vector<LocalTRS>& rest,
+                          Buffer& buffer, json& animations) {
+  const Clip& clip = model.clips[clip_index];
+  const std::string place = "clips[" + std::to_string(clip_index) + "]";
+  const double size = model_size(model.V);
+  std::vector<float> times;
+  std::vector<std::vector<LocalTRS>> locals;  // [sample][bone]
+  sample_clip(model, clip_index, fps, size, times, locals);
+  const std::size_t n = model.skeleton.size(), samples = times.size();
+
+  json samplers = json::array(), channels = json::array();
+  const auto [tmin, tmax] = bounds(times, 1);
+  const int input = add_accessor(buffer, times, kFloat, "SCALAR", samples, 0, tmin, tmax);
+  auto add_channel = [&](std::size_t bone, const char* path, const std::vector<float>& values, const char* type) {
+    const int output = add_accessor(buffer, values, kFloat, type, samples, 0);
+    samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
+    channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bone}, {"path", path}}}});
+  };
+  auto add_rotation_channel = [&](std::size_t bone) {
+    std::vector<float> rotations;
+    Eigen::Quaterniond previous = locals[0][bone].rotation;
+    for (std::size_t k = 0; k < samples; ++k) {
+      Eigen::Quaterniond q = locals[k][bone].rotation;
+      if (q.coeffs().dot(previous.coeffs()) < 0.0) q.coeffs() = -q.coeffs();
+      previous = q;
+      for (int c = 0; c < 4; ++c) rotations.push_back(static_cast<float>(q.coeffs()(c)));  // x y z w
+    }
+    add_channel(bone, "rotation", rotations, "VEC4");
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    bool moves_t = false, moves_r = false, moves_s = false;
+    for (std::size_t k = 0; k < samples; ++k) {
+      const LocalTRS& L = locals[k][i];
+      moves_t |= (L.translation - rest[i].translation).norm() > kSameTranslation * size;
+      moves_r |= quaternion_distance(L.rotation, rest[i].rotation) > kSameRotation;
+      moves_s |= (L.scale - rest[i].scale).norm() > kSameScale;
+    }
+    std::vector<float> translations, scales;
+    for (std::size_t k = 0; k < samples; ++k)
+      for (int c = 0; c < 3; ++c) {
+        translations.push_back(static_cast<float>(locals[k][i].translation(c)));
+        scales.push_back(static_cast<float>(locals[k][i].scale(c)));
+      }
+    if (moves_t) add_channel(i, "translation", translations, "VEC3");
+    if (moves_s) add_channel(i, "scale", scales, "VEC3");
+    if (moves_r) add_rotation_channel(i);
+  }
+  // glTF needs at least one channel per animation: a clip that holds the rest
+  // pose still keeps its name and time range through bone 0's rotation.
+  if (channels.empty()) add_rotation_channel(0);
+  json animation = {{"samplers", samplers}, {"channels", channels}};
+  if (!clip.name.empty()) animation["name"] = clip.name;
+  animations.push_back(animation);
+  return samples;
+}
+
+}  // namespace
+
+void GltfExportJob::Validate() const {
+  if (!model) throw Error("<export>", "", "no model to export");
+  const Model& m = *model;
+  const std::string& file = m.path;
+  const std::size_t n = m.skeleton.size();
+  if (n == 0) throw Error(file, "bones", "the model has no bones");
+  if (n > kMaxExportBones)
+    throw Error(file, "bones", std::to_string(n) + " bones, more than glTF export's " + std::to_string(kMaxExportBones));
+  try {
+    parents_first_order(m.skeleton);
+  } catch (const Error& e) {
+    throw Error(file, e.place(), e.problem());
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Affine3d& rest_T = m.skeleton[i].rest_T;
+    if (!rest_T.matrix().allFinite() || !(std::abs(rest_T.linear().determinant()) > 1e-12))
+      throw Error(file, "bones[" + std::to_string(i) + "].rest_T", "is not finite or not invertible");
+  }
+  if (m.V.rows() == 0 || m.V.cols() != 3) throw Error(file, "mesh", "no vertices to export (V must be #V×3)");
+  if (!m.V.allFinite()) throw Error(file, "mesh", "a vertex position is not finite");
+  const Eigen::Index vertices = m.V.rows();
+  if (m.F.rows() == 0 || m.F.cols() != 3) throw Error(file, "mesh", "no triangles to export (F must be #F×3)");
+  if (m.F.minCoeff() < 0 || m.F.maxCoeff() >= vertices)
+    throw Error(file, "mesh", "a triangle names a vertex outside [0, " + std::to_string(vertices) + ")");
+  if (m.N.size() != 0 && (m.N.rows() != vertices || m.N.cols() != 3))
+    throw Error(file, "mesh", "normals are not #V×3");
+  if (m.skin.influences < 1 || m.skin.influences > kMaxInfluences)
+    throw Error(file, "skin", std::to_string(m.skin.influences) + " influences per vertex, outside [1, " +
+                                  std::to_string(kMaxInfluences) + "]");
+  if (m.skin.vertex_count() != static_cast<std::size_t>(vertices) ||
+      m.skin.bones.size() != m.skin.weights.size())
+    throw Error(file, "skin", "influences for " + std::to_string(m.skin.vertex_count()) + " vertices, the mesh has " +
+                                  std::to_string(vertices));
+  for (const std::uint16_t bone : m.skin.bones)
+    if (bone > n) throw Error(file, "skin", "an influence names bone " + std::to_string(bone) + ", past the last");
+  if (!std::isfinite(fps) || fps < 1.0 || fps > 1000.0)
+    throw Error(file, "fps", std::to_string(fps) + " samples per second, outside [1, 1000]");
+  std::vector<char> chosen(m.clips.size(), 0);
+  for (const int c : clips) {
+    const std::string place = "clips[" + std::to_string(c) + "]";
+    if (c < 0 || c >= static_cast<int>(m.clips.size()))
+      throw Error(file, place, "no such clip (the model has " + std::to_string(m.clips.size()) + ")");
+    if (chosen[c]++) throw Error(file, place, "listed twice");
+    const Clip& clip = m.clips[c];
+    for (const Track& track : clip.tracks)
+      if (track.bone < 0 || track.bone >= static_cast<int>(n))
+        throw Error(file, place, "a track drives bone " + std::to_string(track.bone) + ", which does not exist");
+    if (clip.transforms && clip.transforms->bone_node.size() != n)
+      throw Error(file, place, "its transform animation drives " + std::to_string(clip.transforms->bone_node.size()) +
+                                   " bones, the model has " + std::to_string(n));
+    // The estimate is NaN-safe: garbage times fail the comparison.
+    const double estimate = grid_steps(clip, fps) + 1.0 + 2.0 * static_cast<double>(clip_key_times(clip).size());
+    if (!(estimate <= static_cast<double>(kMaxExportSamples)))
+      throw Error(file, place, "needs more than " + std::to_string(kMaxExportSamples) +
+                                   " sample times at this fps (duration " + std::to_string(clip.duration()) + " s)");
+  }
+}
+
+void GltfExportJob::Run() {
+  Validate();
+  const Model& m = *model;
+  const std::size_t n = m.skeleton.size();
+  const std::size_t vertices = static_cast<std::size_t>(m.V.rows());
+  const int slots = m.skin.influences;
+  Buffer buffer;
+
+  // Mesh.
+  std::vector<float> positions(3 * vertices), normals(3 * vertices);
+  Eigen::MatrixXd N = m.N;
+  if (N.size() == 0) per_vertex_normals(m.V, m.F, N);
+  for (std::size_t j = 0; j < vertices; ++j)
+    for (int c = 0; c < 3; ++c) {
+      positions[3 * j + c] = static_cast<float>(m.V(j, c));
+      // A zero normal (a vertex on no face) becomes +z, as per_vertex_normals gives it.
+      const double length = N.row(j).norm();
+      normals[3 * j + c] = static_cast<float>(length > 0.0 ? N(j, c) / length : (c == 2 ? 1.0 : 0.0));
+    }
+  std::vector<std::uint32_t> indices(3 * m.F.rows());
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c) indices[3 * f + c] = static_cast<std::uint32_t>(m.F(f, c));
+  const auto [pmin, pmax] = bounds(positions, 3);
+  json attributes = {{"POSITION", add_accessor(buffer, positions, kFloat, "VEC3", vertices, kArrayBuffer, pmin, pmax)},
+                     {"NORMAL", add_accessor(buffer, normals, kFloat, "VEC3", vertices, kArrayBuffer)}};
+  const int index_accessor = add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer);
+
+  // Influences, four per set; the identity slot (bone == n) is the root joint n.
+  bool needs_root_joint = false;
+  for (std::size_t k = 0; k < m.skin.bones.size(); ++k)
+    needs_root_joint |= m.skin.bones[k] == n && m.skin.weights[k] > 0.0f;
+  for (int set = 0; 4 * set < slots; ++set) {
+    std::vector<std::uint16_t> joints(4 * vertices, 0);
+    std::vector<float> weights(4 * vertices, 0.0f);
+    for (std::size_t j = 0; j < vertices; ++j)
+      for (int c = 0; c < 4 && 4 * set + c < slots; ++c) {
+        joints[4 * j + c] = m.skin.bones[j * slots + 4 * set + c];
+        weights[4 * j + c] = m.skin.weights[j * slots + 4 * set + c];
+      }
+    const std::string suffix = "_" + std::to_string(set);
+    attributes["JOINTS" + suffix] = add_accessor(buffer, joints, kUnsignedShort, "VEC4", vertices, kArrayBuffer);
+    attributes["WEIGHTS" + suffix] = add_accessor(buffer, weights, kFloat, "VEC4", vertices, kArrayBuffer);
+  }
+
+  // Skin: IBM_i = rest_T_i⁻¹, column-major.
+  const std::size_t joint_count = n + (needs_root_joint ? 1 : 0);
+  std::vector<float> inverse_binds;
+  json joints = json::array();
+  for (std::size_t i = 0; i < joint_count; ++i) {
+    const Eigen::Matrix4d ibm = i < n ? m.skeleton[i].rest_T.inverse().matrix() : Eigen::Matrix4d::Identity();
+    for (int c = 0; c < 4; ++c)
+      for (int r = 0; r < 4; ++r) inverse_binds.push_back(static_cast<float>(ibm(r, c)));
+    joints.push_back(i);
+  }
+  const int ibm_accessor = add_accessor(buffer, inverse_binds, kFloat, "MAT4", joint_count, 0);
+
+  // Nodes: bones at their pose without a clip, the root, the mesh.
+  Skeleton posed;
+  Transforms T;
+  pose_at(m, -1, 0.0, posed, T);
+  std::vector<LocalTRS> rest;
+  joint_locals(m.skeleton, T, rest);
+  json nodes = json::array();
+  std::vector<json> children(n + 1, json::array());
+  for (std::size_t i = 0; i < n; ++i) {
+    const int parent = m.skeleton[i].parent;
+    children[parent < 0 ? n : static_cast<std::size_t>(parent)].push_back(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    json node = {{"name", m.skeleton[i].name.empty() ? "bone" + std::to_string(i) : m.skeleton[i].name},
+                 {"translation", vector_json(rest[i].translation)},
+                 {"rotation", quaternion_json(rest[i].rotation)}};
+    if ((rest[i].scale - Eigen::Vector3d::Ones()).norm() > kSameScale) node["scale"] = vector_json(rest[i].scale);
+    if (!children[i].empty()) node["children"] = children[i];
+    nodes.push_back(node);
+  }
+  nodes.push_back({{"name", "kinema_root"}, {"children", children[n]}});
+  nodes.push_back({{"name", "mesh"}, {"mesh", 0}, {"skin", 0}});
+
+  json animations = json::array();
+  std::size_t sample_count = 0;
+  for (const int c : clips) sample_count += add_animation(m, c, fps, rest, buffer, animations);
+
+  while (buffer.bin.size() % 4) buffer.bin.push_back('\0');
+  json document = {
+      {"asset", {{"version", "2.0"}, {"generator", "Kinema"}}},
+      {"scene", 0},
+      {"scenes", json::array({{{"nodes", json::array({n, n + 1})}}})},
+      {"nodes", nodes},
+      {"meshes", json::array({{{"name", "mesh"},
+                               {"primitives", json::array({{{"attributes", attributes},
+                                                            {"indices", index_accessor},
+                                                            {"mode", 4}}})}}})},
+      {"skins", json::array({{{"joints", joints}, {"inverseBindMatrices", ibm_accessor}, {"skeleton", n}}})},
+      {"accessors", buffer.accessors},
+      {"bufferViews", buffer.views},
+  };
+  if (!animations.empty()) document["animations"] = animations;
+  json buffer_json = {{"byteLength", buffer.bin.size()}};
+  if (!binary) buffer_json["uri"] = "data:application/octet-stream;base64," + base64(buffer.bin);
+  document["buffers"] = json::array({buffer_json});
+
+  bytes = binary ? glb(document.dump(), buffer.bin) : document.dump(1) + "\n";
+  samples = sample_count;
+}
+
+void export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path) {
+  std::string extension = std::filesystem::path(path).extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  GltfExportJob job;
+  job.model = &model;
+  job.clips = clips;
+  job.fps = fps;
+  job.binary = extension == ".glb";
+  job.Run();
+  write_file_atomically(path, job.bytes);
+}
+
+}  // namespace kinema

@@ -1,0 +1,82 @@
+#pragma once
+// Writes a model as glTF 2.0 for other tools: the rest mesh (positions,
+// normals, triangles), a skin with one joint node per bone, and the chosen
+// clips as animations, in a .gltf with its buffer embedded (base64) or a .glb.
+//
+// Joints. For bone i, the joint's global transform is G_i(t) = T_i(t) · rest_T_i
+// and its inverse bind matrix is IBM_i = rest_T_i⁻¹, so G_i · IBM_i = T_i and
+// glTF's skinning Σ w·G·IBM·p is exactly SPEC §1's LBS. The joint node's local
+// transform is L_i = G_parent⁻¹ · G_i; for a course rig that is
+// rest_T_parent⁻¹ · rest_T_i · R(xzx_i(t)): a constant translation and a
+// rotation, so a keyframed bone gets one rotation channel. A glTF-sourced clip
+// (T from a transform animation) is written the same way, with translation and
+// scale channels where they move. Node k = bone k; then one root node with the
+// identity transform, parent of every root bone (the skin's skeleton); then
+// the mesh node. Vertices with no weight at all (the compact skin's identity
+// slot) are weighted to that root node, added as the last joint with the
+// identity as its inverse bind matrix, so they stay at rest as in Kinema; the
+// root is a joint only when some vertex needs it.
+//
+// Sampling. Viewers interpolate glTF rotations by slerp, not Catmull-Rom on
+// Euler angles, so each clip is sampled at every key time and on a uniform
+// grid of at least `fps` samples per second spanning the clip, and written as
+// LINEAR channels of quaternions kept sign-continuous (each sample on the
+// same side as the previous one, so slerp never takes the long way round).
+// Each interval is then halved, up to 10 times, while playback at its midpoint
+// strays from the true pose by more than 2e-5 of the model size (the bounding
+// box diagonal of the rest mesh; a joint's stray bounds how far it moves any
+// point within that distance). A step track (or a glTF STEP channel) also gets
+// a sample just before each key (the previous float time), so its jumps stay
+// jumps. Poses are exact at samples up to float storage (about 1e-7 of the
+// model size). Measured on re-import with load_gltf on a grid four times
+// finer than 60 fps (tests/engine/export_gltf_test.cpp), the largest vertex or
+// tip deviation is 7e-6 of the model size on the course robot arm (a bone
+// spinning a full turn), 3e-6 on the default figure, and 1e-7 on the Fox's
+// glTF clips, which are LINEAR already.
+//
+// Validate() rejects, with a kinema::Error naming the model's file and the rule:
+//   - a null model, no bones, or more than kMaxExportBones bones
+//   - a parent out of range or a parent cycle
+//   - no vertices, V not #V×3, or a position that is not finite
+//   - F not #F×3, or an index outside [0, #V)
+//   - N neither empty (computed from V, F) nor #V×3
+//   - a skin without #V vertices, influences outside [1, kMaxInfluences], or a
+//     bone index above #bones
+//   - fps not finite or outside [1, 1000]
+//   - a clip index outside [0, #clips) or listed twice
+//   - a track whose bone is outside [0, #bones), or a transform clip whose
+//     animation drives another number of bones
+//   - a clip needing more than kMaxExportSamples sample times (duration × fps)
+// Run() validates first and leaves the outputs untouched when invalid; it
+// also throws when a sampled pose is not finite (garbage keys).
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "kinema/runtime/model.h"
+
+namespace kinema {
+
+constexpr std::size_t kMaxExportBones = 65534;       // joints are unsigned shorts, plus the root
+constexpr std::size_t kMaxExportSamples = 1000000;  // per clip
+
+struct GltfExportJob {
+  // Inputs
+  const Model* model = nullptr;
+  std::vector<int> clips;  // indices into model->clips, each written as one animation
+  double fps = 60.0;       // samples per second between keys
+  bool binary = false;     // .glb instead of .gltf
+
+  // Outputs
+  std::string bytes;     // the whole file
+  std::size_t samples = 0;  // sample times written, over all animations
+
+  void Validate() const;
+  void Run();
+};
+
+// Runs the job (.glb when the path ends in .glb, any case, else .gltf) and
+// writes the result with write_file_atomically.
+void export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path);
+
+}  // namespace kinema
