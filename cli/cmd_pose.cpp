@@ -3,6 +3,8 @@
 
 #include "command.h"
 #include "common.h"
+#include "kinema/gpu/context.h"
+#include "kinema/gpu/gpu_skinner.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/linear_blend_skinning.h"
@@ -25,7 +27,16 @@ int run_pose(const std::vector<std::string>& args) {
   const Pose pose = pose_from_arguments(model, arguments);
   Eigen::MatrixXd U, NU;
   if (arguments.has("--gpu")) {
-    throw UsageError("--gpu: GPU skinning is not built yet");
+    gpu::Context context;  // throws kinema::Error when no Vulkan device is usable: no CPU fallback
+    std::cerr << "kinema: skinning on " << context.device_name() << "\n";
+    gpu::GpuSkinner skinner(context);
+    skinner.upload(model.skin, model.V, model.N, model.skeleton.size());
+    skinner.set_method(method);
+    skinner.skin(pose.T);
+    std::vector<float> positions, normals;
+    skinner.read_back(positions, normals);
+    U = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(positions.data(), model.V.rows(), 3)
+            .cast<double>();
   } else if (method == SkinningMethod::Lbs && model.W.size() > 0) {
     // Course rigs: the dense weights exactly as SPEC §1 writes LBS.
     linear_blend_skinning(model.V, pose.skeleton, pose.T, model.W, U);
