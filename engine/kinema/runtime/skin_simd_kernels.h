@@ -143,10 +143,28 @@ void lbs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
   }
 }
 
+// The weights of 8 consecutive vertices, one register per slot, in vertex
+// order. (A gather instruction here took half of the DQS run time.)
+template <int kInfluences>
+inline void slot_weights(const float* weights, __m256 out[kInfluences]) {
+  if constexpr (kInfluences == 8) {
+    for (int i = 0; i < 8; ++i) out[i] = _mm256_loadu_ps(weights + 8 * i);
+    transpose8(out);
+  } else if constexpr (kInfluences == 4) {
+    for (int i = 0; i < 4; ++i) out[i] = _mm256_loadu2_m128(weights + 4 * (i + 4), weights + 4 * i);
+    transpose4x2(out);
+  } else {
+    const float* w = weights;
+    constexpr int I = kInfluences;
+    for (int k = 0; k < I; ++k)
+      out[k] = _mm256_setr_ps(w[k], w[I + k], w[2 * I + k], w[3 * I + k], w[4 * I + k], w[5 * I + k],
+                              w[6 * I + k], w[7 * I + k]);
+  }
+}
+
 template <int kInfluences>
 void dqs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
   const __m256 sign_bit = _mm256_set1_ps(-0.0f);
-  const __m256i slot_offsets = _mm256_mullo_epi32(_mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7), _mm256_set1_epi32(kInfluences));
   for (std::size_t j = begin; j < end; j += 8) {
     // Slot by slot: the 8 vertices' bone quaternions, transposed, so the
     // antipodality test is 4 FMAs for 8 vertices rather than a horizontal
@@ -154,11 +172,13 @@ void dqs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
     const std::uint16_t* bones = a.bones + j * kInfluences;
     const float* weights = a.weights + j * kInfluences;
     __m256 q[8], first[4];  // SoA components: ux uy uz w dx dy dz dw
+    __m256 slot_weight[kInfluences];
+    slot_weights<kInfluences>(weights, slot_weight);
     for (int k = 0; k < kInfluences; ++k) {
       __m256 bone[8];
       for (int i = 0; i < 8; ++i) bone[i] = _mm256_load_ps(a.bone_data + kDqsBoneFloats * bones[i * kInfluences + k]);
       transpose8(bone);
-      __m256 w = _mm256_i32gather_ps(weights + k, slot_offsets, 4);
+      __m256 w = slot_weight[k];
       if (k == 0) {
         for (int c = 0; c < 4; ++c) first[c] = bone[c];
         for (int c = 0; c < 8; ++c) q[c] = _mm256_mul_ps(w, bone[c]);
