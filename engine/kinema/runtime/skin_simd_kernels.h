@@ -92,24 +92,26 @@ void lbs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
     __m256 top[8];     // per vertex: rows 0 and 1 of the blended matrix
     __m256 bottom[4];  // row 2 of vertices i and i + 4
     __m128 row2[8];
+    // Unrolled, so the eight accumulators stay in registers, not on the stack.
+#pragma GCC unroll 8
     for (int i = 0; i < 8; ++i) {
       const std::uint16_t* bones = a.bones + (j + i) * kInfluences;
       const float* weights = a.weights + (j + i) * kInfluences;
 #ifdef KINEMA_SKIN_ZMM_BLEND
       // One 16-float record per bone: one FMA per influence instead of two.
-      __m512 blend = _mm512_mul_ps(_mm512_set1_ps(weights[0]), _mm512_load_ps(a.bone_data + kLbsBoneFloats * bones[0]));
+      __m512 blend = _mm512_mul_ps(_mm512_set1_ps(weights[0]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[0]));
       for (int k = 1; k < kInfluences; ++k)
-        blend = _mm512_fmadd_ps(_mm512_set1_ps(weights[k]), _mm512_load_ps(a.bone_data + kLbsBoneFloats * bones[k]), blend);
+        blend = _mm512_fmadd_ps(_mm512_set1_ps(weights[k]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[k]), blend);
       top[i] = _mm512_castps512_ps256(blend);
       row2[i] = _mm512_castps512_ps128(_mm512_shuffle_f32x4(blend, blend, 2));
       continue;
 #endif
-      const float* m = a.bone_data + kLbsBoneFloats * bones[0];
+      const float* m = a.bone_data + std::size_t{kLbsBoneFloats} * bones[0];
       __m256 w = _mm256_broadcast_ss(weights);
       __m256 acc = _mm256_mul_ps(w, _mm256_load_ps(m));
       __m128 acc2 = _mm_mul_ps(_mm256_castps256_ps128(w), _mm_load_ps(m + 8));
       for (int k = 1; k < kInfluences; ++k) {
-        m = a.bone_data + kLbsBoneFloats * bones[k];
+        m = a.bone_data + std::size_t{kLbsBoneFloats} * bones[k];
         w = _mm256_broadcast_ss(weights + k);
         acc = _mm256_fmadd_ps(w, _mm256_load_ps(m), acc);
         acc2 = _mm_fmadd_ps(_mm256_castps256_ps128(w), _mm_load_ps(m + 8), acc2);
@@ -176,7 +178,7 @@ void dqs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
     slot_weights<kInfluences>(weights, slot_weight);
     for (int k = 0; k < kInfluences; ++k) {
       __m256 bone[8];
-      for (int i = 0; i < 8; ++i) bone[i] = _mm256_load_ps(a.bone_data + kDqsBoneFloats * bones[i * kInfluences + k]);
+      for (int i = 0; i < 8; ++i) bone[i] = _mm256_load_ps(a.bone_data + std::size_t{kDqsBoneFloats} * bones[i * kInfluences + k]);
       transpose8(bone);
       __m256 w = slot_weight[k];
       if (k == 0) {
