@@ -39,8 +39,11 @@ void IkJob::Validate() const {
                                   std::to_string(effectors.size()) +
                                   " effectors (3 per effector expected)");
   if (!targets.allFinite()) throw ik_error("targets", "a target coordinate is not finite");
-  if (std::find(kIkSolverNames.begin(), kIkSolverNames.end(), solver) == kIkSolverNames.end())
-    throw ik_error("solver", "unknown solver \"" + solver + "\" (lm, pgd, pgd-analytic)");
+  if (std::find(kIkSolverNames.begin(), kIkSolverNames.end(), solver) == kIkSolverNames.end()) {
+    std::string known;
+    for (const std::string& name : kIkSolverNames) known += (known.empty() ? "" : ", ") + name;
+    throw ik_error("solver", "unknown solver \"" + solver + "\" (known: " + known + ")");
+  }
   if (max_iterations < 1 || max_iterations > 1000000)
     throw ik_error("max_iterations",
                    std::to_string(max_iterations) + " outside [1, 1000000]");
