@@ -9,6 +9,7 @@
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/copy_skeleton_at.h"
+#include "kinema/runtime/error.h"
 #include "kinema/runtime/ik_job.h"
 #include "kinema/runtime/transformed_tips.h"
 
