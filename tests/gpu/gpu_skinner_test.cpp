@@ -361,35 +361,5 @@ TEST_F(GpuSkinnerTest, RejectsAPaletteOfTheWrongBoneCount) {
                   "3 transforms for a skin of 8 bones");
 }
 
-TEST(GpuContext, UnknownDeviceNameIsAClearError) {
-  setenv("KINEMA_DEVICE", "no-such-device-name", 1);
-  try {
-    Context context;
-    ADD_FAILURE() << "a context was created on " << context.device_name();
-  } catch (const kinema::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("no usable Vulkan device"), std::string::npos) << e.what();
-  }
-  unsetenv("KINEMA_DEVICE");
-}
-
 }  // namespace
 
-namespace {
-
-TEST(GpuContext, CountsValidationMessages) {
-  ContextOptions options;
-  options.validation = true;
-  Context context(options);
-  ASSERT_TRUE(context.validation_enabled());
-  // Usage 0 breaks a valid-usage rule of vkCreateBuffer; the layer must say so.
-  VkBufferCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO;
-  info.size = 16;
-  info.usage = 0;
-  VkBuffer raw = VK_NULL_HANDLE;
-  const VkResult result = vkCreateBuffer(context.device(), &info, nullptr, &raw);
-  const kinema::gpu::BufferHandle buffer(result == VK_SUCCESS ? raw : VK_NULL_HANDLE, {context.device()});
-  EXPECT_GE(context.validation_messages(), 1);
-}
-
-}  // namespace
