@@ -345,4 +345,10 @@ Command replace_tracks(const std::vector<Track>& tracks, double clip_length, con
           }};
 }
 
+Command combine(const std::string& label, const std::string& merge_key, const std::vector<Command>& commands) {
+  return {label, merge_key, [commands](DocumentState& s) {
+            for (const Command& command : commands) command.apply(s);
+          }};
+}
+
 }  // namespace kinema::editor

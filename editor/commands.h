@@ -84,4 +84,8 @@ Command set_clip_length(double seconds);
 // Replaces every track by the given ones (a baked glTF clip) and sets the length.
 Command replace_tracks(const std::vector<Track>& tracks, double clip_length, const std::string& label);
 
+// Several commands as one undo step, applied in order (a target drag moves the
+// target and poses the bones IK solved for).
+Command combine(const std::string& label, const std::string& merge_key, const std::vector<Command>& commands);
+
 }  // namespace kinema::editor

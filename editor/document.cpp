@@ -74,16 +74,20 @@ const Track* find_track(const DocumentState& state, int bone) {
   return nullptr;
 }
 
-void shown_pose(const Document& doc, Skeleton& skeleton, Transforms& T) {
+bool animate_skeleton(const Document& doc, Skeleton& skeleton, Transforms& T) {
   skeleton = doc.state.skeleton;
   if (doc.playback_clip >= 0 && doc.playback_clip < static_cast<int>(doc.rig->clips.size()) &&
       doc.rig->clips[doc.playback_clip].transforms) {
     sample_transform_animation(*doc.rig->clips[doc.playback_clip].transforms, doc.time, T);
-    return;
+    return false;
   }
   for (const Track& track : doc.state.tracks)
     if (!track.keys.empty() && !doc.state.posed[track.bone]) skeleton[track.bone].xzx = sample_track(track, doc.time);
-  forward_kinematics(skeleton, T);
+  return true;
+}
+
+void shown_pose(const Document& doc, Skeleton& skeleton, Transforms& T) {
+  if (animate_skeleton(doc, skeleton, T)) forward_kinematics(skeleton, T);
 }
 
 Clip keys_as_clip(const DocumentState& state) {

@@ -91,6 +91,11 @@ Document make_document(std::shared_ptr<const Model> rig);
 // The track of a bone, or null.
 const Track* find_track(const DocumentState& state, int bone);
 
+// The animation step alone: the shown angles at the playhead. Returns false
+// when a glTF clip drives the transforms instead (then T is filled and the
+// angles are the state's); true means forward kinematics is still to run.
+bool animate_skeleton(const Document& doc, Skeleton& skeleton, Transforms& T);
+
 // The pose shown at the document's playhead (see the header comment).
 //
 // Outputs:

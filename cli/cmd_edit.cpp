@@ -1,0 +1,79 @@
+// kinema edit [FILE]: the interactive editor (editor/editor_app.h).
+#include <cstdio>
+#include <filesystem>
+
+#include "arguments.h"
+#include "command.h"
+#include "kinema/runtime/error.h"
+#ifdef KINEMA_HAVE_EDITOR
+#include "editor/editor_app.h"
+#endif
+
+namespace kinema::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+#ifdef KINEMA_HAVE_EDITOR
+// The default scene: assets/default/figure.json beside the working folder,
+// else in the source tree the binary was built from.
+std::string default_scene() {
+  const fs::path relative = fs::path("assets") / "default" / "figure.json";
+  if (fs::exists(relative)) return relative.string();
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  for (fs::path dir = exe.parent_path(); !ec && !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
+    if (fs::exists(dir / relative)) return (dir / relative).string();
+  throw Error(relative.string(), "", "the default scene is missing; name a file to edit");
+}
+#endif
+
+#ifdef KINEMA_HAVE_EDITOR
+int run_edit(const std::vector<std::string>& args) {
+  const Arguments a = parse_arguments(
+      args, {"--dump-state", "--script", "--quit-after-frames", "--dump-every", "--size", "--screenshot"}, {"--no-vsync"});
+  if (a.positional.size() > 1) throw UsageError("edit takes at most one FILE");
+  editor::EditorOptions o;
+  o.file = a.positional.empty() ? default_scene() : a.positional[0];
+  o.dump_state = a.value("--dump-state").value_or("");
+  o.script = a.value("--script").value_or("");
+  o.screenshot = a.value("--screenshot").value_or("");
+  o.quit_after_frames = a.integer("--quit-after-frames", -1);
+  o.dump_every = a.integer("--dump-every", 0);
+  o.low_latency = a.has("--no-vsync");
+  if (a.has("--quit-after-frames") && o.quit_after_frames < 1) throw UsageError("--quit-after-frames needs N >= 1");
+  if (o.dump_every < 0) throw UsageError("--dump-every needs N >= 0");
+  if (const auto size = a.value("--size")) {
+    int w = 0, h = 0;
+    char x = 0;
+    if (std::sscanf(size->c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 64 || h < 64 || w > 8192 || h > 8192)
+      throw UsageError("--size must be WxH, e.g. 1280x800 (64..8192)");
+    o.width = w;
+    o.height = h;
+  }
+  return editor::run_editor(o);
+}
+#else
+int run_edit(const std::vector<std::string>&) {
+  throw Error("edit", "", "this kinema was built without the editor (KINEMA_BUILD_EDITOR=OFF)");
+}
+#endif
+
+}  // namespace
+
+KINEMA_COMMAND("edit", "the interactive editor (window, Vulkan, Dear ImGui)",
+               "usage: kinema edit [FILE] [--size WxH] [--script CMDS.txt] [--dump-state OUT.json]\n"
+               "                   [--dump-every N] [--quit-after-frames N] [--screenshot OUT.png] [--no-vsync]\n\n"
+               "Opens FILE (a .kinema document, a course rig .json, or a .gltf/.glb) in the\n"
+               "editor; with no FILE, the default scene assets/default/figure.json.\n"
+               "  --script CMDS.txt       run scripted actions, one per line (see docs/editor.md)\n"
+               "  --dump-state OUT.json   write the session's state on exit (and every N frames\n"
+               "                          with --dump-every N)\n"
+               "  --quit-after-frames N   quit after N frames without asking about unsaved changes\n"
+               "  --screenshot OUT.png    save the last frame shown\n"
+               "  --size WxH              window size (default 1280x800)\n"
+               "  --no-vsync              present without waiting for vertical sync where offered\n"
+               "Exit status 3 when Vulkan validation reported any message.\n",
+               run_edit);
+
+}  // namespace kinema::cli

@@ -1,0 +1,54 @@
+#pragma once
+// The editor's Dear ImGui panels: functions of the session that draw the
+// document and turn gestures into commands. None keeps document data between
+// frames; UiState holds only what a gesture in progress needs (where a drag
+// began, the text of a path prompt) and where widgets were drawn (which the
+// state dump reports so that tests can aim real mouse events at them).
+#include <imgui.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "editor/session.h"
+#include "kinema/gpu/scene_renderer.h"
+
+namespace kinema::editor {
+
+struct Rect {
+  float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+};
+
+struct UiState {
+  // Gestures in progress.
+  bool orbiting = false, panning = false, scrubbing = false;
+  bool dragging_keys = false;
+  float key_drag_origin_x = 0;
+  double key_drag_applied = 0;  // the shift the history holds for this drag
+  std::vector<KeyRef> key_drag_origin;  // the selection when the drag began
+  // Prompts.
+  bool open_prompt = false, save_prompt = false, quit_prompt = false;
+  char path_buffer[1024] = {0};
+  bool quit_confirmed = false;  // the user chose to quit (saved or discarded)
+  // Files dropped on the window, opened at the next frame.
+  std::vector<std::string> dropped;
+  // Layout, for the state dump: named widget rectangles in window pixels.
+  std::map<std::string, Rect> rects;
+  // Timeline mapping: time t is at x = ruler_x0 + (t / length)·(ruler_x1 − ruler_x0).
+  float ruler_x0 = 0, ruler_x1 = 1;
+  std::map<int, float> row_y;  // bone -> centre y of its dope sheet row
+  std::string device_name;
+  std::size_t vertices = 0;
+};
+
+// Every panel for one frame, with keyboard shortcuts, on a width × height window.
+void draw_panels(Session& session, UiState& ui, float width, float height);
+
+// The 3D view's overlays (IK targets, unreachable-target lines, the selected
+// bone's limit arcs) and display settings for the scene renderer.
+void scene_overlays(const Session& session, gpu::SceneView& view);
+
+// Shown when the user asks to quit with unsaved changes; sets ui.quit_confirmed.
+void draw_quit_prompt(Session& session, UiState& ui);
+
+}  // namespace kinema::editor

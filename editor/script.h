@@ -1,0 +1,67 @@
+#pragma once
+// Scripted editor sessions (`kinema edit --script CMDS.txt`): one action per
+// line, run in order at the start of frames, so a script exercises the same
+// frame loop as a user. Blank lines and lines starting with # are skipped.
+//
+//   wait-frames N                 let N frames pass
+//   scrub T | step N | play | pause | jump-start | jump-end
+//   select BONE                   (-1 clears)
+//   set-angles BONE a1 a2 a3      set-limits BONE lo1 lo2 lo3 hi1 hi2 hi3
+//   lock BONE AXIS | free BONE AXIS | reset-bone BONE | reset-pose
+//   key-selected | key-all | key-ik
+//   select-key BONE T [add] | clear-keys | delete-keys | move-keys DT
+//   interpolation BONE catmull-rom|linear|step | clip-length S
+//   copy-pose | paste-pose
+//   add-target BONE | remove-target I | pin-target I on|off
+//   drag-target I x y z [FRAMES]  drags target I to (x, y, z) over FRAMES
+//                                 frames (default 10), IK solving each frame
+//   solver NAME [ITERATIONS]
+//   undo | redo | save PATH | open PATH
+//   camera YAW PITCH DISTANCE | frame-all | frame-selected
+//   display mesh|wireframe|bones|weights|dqs on|off
+//   playback-clip K | bake
+//   screenshot PATH               the next presented frame, as PNG
+//   quit                          ends the session without asking
+// parse_script() checks every line first: a kinema::Error names the file and line.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "editor/session.h"
+
+namespace kinema::editor {
+
+struct ScriptStep {
+  int line = 0;
+  std::string verb;
+  std::vector<std::string> args;
+};
+
+std::vector<ScriptStep> parse_script(const std::string& text, const std::string& file);
+
+struct ScriptHost {
+  std::function<void(const std::string&)> screenshot;
+  std::function<void()> quit;
+};
+
+class ScriptRunner {
+ public:
+  ScriptRunner() = default;
+  ScriptRunner(std::vector<ScriptStep> steps, std::string file) : steps_(std::move(steps)), file_(std::move(file)) {}
+
+  // Runs the steps due this frame. Errors from the session become messages;
+  // an error in the script itself (a bad bone) stops it with a message.
+  void frame(Session& session, const ScriptHost& host);
+  bool done() const { return next_ >= steps_.size() && wait_ == 0 && drag_frames_left_ == 0; }
+
+ private:
+  void run(const ScriptStep& step, Session& session, const ScriptHost& host);
+  std::vector<ScriptStep> steps_;
+  std::string file_;
+  std::size_t next_ = 0;
+  int wait_ = 0;
+  int drag_frames_left_ = 0, drag_frames_total_ = 0;
+  Eigen::Vector3d drag_from_ = Eigen::Vector3d::Zero(), drag_to_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace kinema::editor

@@ -1,0 +1,330 @@
+#include "editor/session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "editor/bake_clip.h"
+#include "editor/camera.h"
+#include "editor/document_file.h"
+#include "editor/picking.h"
+#include "kinema/runtime/error.h"
+#include "kinema/runtime/forward_kinematics.h"
+#include "kinema/runtime/ik_job.h"
+
+namespace kinema::editor {
+
+Session::Session(Document document) : doc(std::move(document)) { evaluate(); }
+
+bool Session::execute(const Command& command) {
+  try {
+    history.execute(doc.state, command);
+    return true;
+  } catch (const Error& e) {
+    report(e.what());
+    history.end_gesture();
+    return false;
+  }
+}
+
+namespace {
+
+// Drops selections that no longer exist after an undo, redo or open.
+void sanitise_selection(Document& doc) {
+  if (doc.selected_bone >= static_cast<int>(doc.state.skeleton.size())) doc.selected_bone = -1;
+  auto gone = [&](const KeyRef& key) {
+    const Track* track = find_track(doc.state, key.bone);
+    return !track || std::none_of(track->keys.begin(), track->keys.end(),
+                                  [&](const Keyframe& k) { return k.first == key.time; });
+  };
+  doc.selected_keys.erase(std::remove_if(doc.selected_keys.begin(), doc.selected_keys.end(), gone),
+                          doc.selected_keys.end());
+}
+
+}  // namespace
+
+void Session::undo() {
+  end_drag();
+  if (!history.undo(doc.state)) report("Nothing to undo.");
+  sanitise_selection(doc);
+}
+
+void Session::redo() {
+  end_drag();
+  if (!history.redo(doc.state)) report("Nothing to redo.");
+  sanitise_selection(doc);
+}
+
+void Session::animate(double dt) {
+  if (doc.playing && dt > 0) {
+    bool still_playing = true;
+    doc.time = advance_playhead(doc, dt, still_playing);
+    doc.playing = still_playing;
+  }
+  needs_fk = animate_skeleton(doc, shown, T);
+}
+
+void Session::solve_ik() {
+  if (dragged_target < 0 || dragged_target >= static_cast<int>(doc.state.targets.size()) || !needs_fk) return;
+  std::vector<int> effectors;
+  std::vector<Eigen::Vector3d> goals;
+  for (std::size_t i = 0; i < doc.state.targets.size(); ++i) {
+    const IkTarget& target = doc.state.targets[i];
+    if (static_cast<int>(i) == dragged_target) {
+      effectors.push_back(target.bone);
+      goals.push_back(drag_position);
+    } else if (target.pinned) {
+      effectors.push_back(target.bone);
+      goals.push_back(target.position);
+    }
+  }
+  IkJob job;
+  job.skeleton = &shown;
+  job.effectors.resize(static_cast<int>(effectors.size()));
+  job.targets.resize(3 * static_cast<int>(effectors.size()));
+  for (std::size_t i = 0; i < effectors.size(); ++i) {
+    job.effectors[static_cast<int>(i)] = effectors[i];
+    job.targets.segment<3>(3 * static_cast<int>(i)) = goals[i];
+  }
+  job.solver = doc.ik_solver;
+  job.max_iterations = doc.ik_iterations;
+  std::vector<Command> steps = {move_ik_target(dragged_target, drag_position)};
+  try {
+    job.Run();
+    ik_objective = job.objective;
+    ik_iterations = job.iterations;
+    ik_converged = job.converged;
+    std::vector<int> bones;
+    std::vector<Eigen::Vector3d> angles;
+    for (std::size_t b = 0; b < shown.size(); ++b) {
+      const Eigen::Vector3d a = job.angles.segment<3>(3 * static_cast<int>(b));
+      if (a != shown[b].xzx) {
+        bones.push_back(static_cast<int>(b));
+        angles.push_back(a);
+      }
+    }
+    if (!bones.empty()) steps.push_back(set_bones_angles(bones, angles, "IK pose"));
+  } catch (const Error& e) {
+    report(e.what());
+    end_drag();
+    return;
+  }
+  if (execute(combine("Drag IK target " + std::to_string(dragged_target), "drag:" + std::to_string(dragged_target), steps)))
+    needs_fk = animate_skeleton(doc, shown, T);
+}
+
+void Session::forward() {
+  if (!needs_fk) return;
+  try {
+    forward_kinematics(shown, T);
+  } catch (const Error& e) {
+    report(e.what());
+  }
+}
+
+Eigen::Vector3d Session::tip(int bone) const {
+  Eigen::Vector3d a, b;
+  bone_segment(shown[bone], T[bone], a, b);
+  return b;
+}
+
+Eigen::Vector3d Session::tail(int bone) const {
+  Eigen::Vector3d a, b;
+  bone_segment(shown[bone], T[bone], a, b);
+  return a;
+}
+
+void Session::scrub(double t) {
+  if (!std::isfinite(t)) return;
+  doc.time = std::clamp(t, 0.0, timeline_length(doc));
+}
+
+void Session::toggle_play() {
+  if (!doc.playing && !doc.loop && doc.time >= timeline_length(doc)) doc.time = 0;
+  doc.playing = !doc.playing;
+}
+
+void Session::step_frames(int frames) {
+  doc.playing = false;
+  const double frame = std::round(doc.time * kFrameRate) + frames;
+  scrub(frame / kFrameRate);
+}
+
+void Session::key_bones(const std::vector<int>& bones) {
+  if (doc.playback_clip >= 0) {
+    report("A glTF clip is playing: bake it into keys first (Timeline > Bake).");
+    return;
+  }
+  if (bones.empty()) return;
+  std::vector<Eigen::Vector3d> angles;
+  for (int b : bones) angles.push_back(shown.at(b).xzx);
+  if (execute(insert_keys(bones, angles, doc.time,
+                          bones.size() == 1 ? "Key bone " + std::to_string(bones[0]) : "Key " + std::to_string(bones.size()) + " bones"))) {
+    doc.selected_keys.clear();
+    for (int b : bones) doc.selected_keys.push_back({b, doc.time});
+  }
+}
+
+void Session::key_selected() {
+  if (doc.selected_bone >= 0)
+    key_bones({doc.selected_bone});
+  else
+    key_all();
+}
+
+void Session::key_all() {
+  std::vector<int> bones(doc.state.skeleton.size());
+  for (std::size_t i = 0; i < bones.size(); ++i) bones[i] = static_cast<int>(i);
+  key_bones(bones);
+}
+
+void Session::delete_selected_keys() {
+  if (doc.selected_keys.empty()) return;
+  if (execute(delete_keys(doc.selected_keys))) doc.selected_keys.clear();
+}
+
+void Session::select_key(const KeyRef& key, bool add) {
+  auto at = std::find(doc.selected_keys.begin(), doc.selected_keys.end(), key);
+  if (!add) {
+    doc.selected_keys = {key};
+    return;
+  }
+  if (at == doc.selected_keys.end())
+    doc.selected_keys.push_back(key);
+  else
+    doc.selected_keys.erase(at);
+}
+
+void Session::copy_pose() {
+  clipboard_bones.clear();
+  clipboard_angles.clear();
+  std::set<int> bones;
+  for (const KeyRef& k : doc.selected_keys) bones.insert(k.bone);
+  if (bones.empty() && doc.selected_bone >= 0) bones.insert(doc.selected_bone);
+  if (bones.empty())
+    for (std::size_t i = 0; i < shown.size(); ++i) bones.insert(static_cast<int>(i));
+  for (int b : bones) {
+    clipboard_bones.push_back(b);
+    clipboard_angles.push_back(shown[b].xzx);
+  }
+}
+
+void Session::paste_pose() {
+  if (clipboard_bones.empty()) {
+    report("Nothing copied yet: Ctrl+C copies the pose of the selection.");
+    return;
+  }
+  execute(set_bones_angles(clipboard_bones, clipboard_angles, "Paste pose"));
+}
+
+void Session::add_target_at_tip(int bone) {
+  if (bone < 0 || bone >= static_cast<int>(shown.size())) {
+    report("Select a bone to put an IK target at its tip.");
+    return;
+  }
+  execute(add_ik_target(bone, tip(bone)));
+}
+
+void Session::begin_drag(int target) {
+  if (target < 0 || target >= static_cast<int>(doc.state.targets.size())) return;
+  history.end_gesture();
+  dragged_target = target;
+  drag_position = doc.state.targets[target].position;
+}
+
+void Session::drag_to(const Eigen::Vector3d& position) {
+  if (dragged_target >= 0 && position.allFinite()) drag_position = position;
+}
+
+void Session::end_drag() {
+  dragged_target = -1;
+  history.end_gesture();
+}
+
+std::vector<int> Session::ik_chain_bones() const {
+  std::set<int> bones;
+  for (const IkTarget& t : doc.state.targets)
+    for (int b = t.bone; b >= 0 && b < static_cast<int>(doc.state.skeleton.size()) && !bones.count(b);
+         b = doc.state.skeleton[b].parent)
+      bones.insert(b);
+  return {bones.begin(), bones.end()};
+}
+
+void Session::key_ik_pose() {
+  const std::vector<int> bones = ik_chain_bones();
+  if (bones.empty()) {
+    report("No IK targets: add one at a bone's tip first.");
+    return;
+  }
+  key_bones(bones);
+}
+
+void Session::frame_selected() {
+  if (doc.selected_bone < 0 || doc.selected_bone >= static_cast<int>(shown.size())) {
+    frame_all();
+    return;
+  }
+  const Eigen::Vector3d a = tail(doc.selected_bone), b = tip(doc.selected_bone);
+  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(0.25 * std::max((b - a).norm(), 1e-6));
+  frame_box(a.cwiseMin(b) - margin, a.cwiseMax(b) + margin, doc.camera);
+}
+
+void Session::frame_all() {
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+  if (doc.rig->V.rows() > 0) {
+    lo = doc.rig->V.colwise().minCoeff().transpose();
+    hi = doc.rig->V.colwise().maxCoeff().transpose();
+  }
+  for (std::size_t i = 0; i < shown.size(); ++i) {
+    lo = lo.cwiseMin(tail(static_cast<int>(i))).cwiseMin(tip(static_cast<int>(i)));
+    hi = hi.cwiseMax(tail(static_cast<int>(i))).cwiseMax(tip(static_cast<int>(i)));
+  }
+  if ((hi - lo).minCoeff() < -1e299) return;
+  frame_box(lo, hi, doc.camera);
+}
+
+void Session::bake_playback_clip(double rate) {
+  if (doc.playback_clip < 0) {
+    report("Choose a glTF clip to bake first.");
+    return;
+  }
+  try {
+    const std::vector<Track> tracks = bake_clip(*doc.rig, doc.playback_clip, rate);
+    const Clip& clip = doc.rig->clips[doc.playback_clip];
+    const double length = std::max(clip.duration(), 1.0 / kFrameRate);
+    const double time = doc.time - clip.start();
+    if (execute(replace_tracks(tracks, length, "Bake clip \"" + clip.name + "\""))) {
+      doc.playback_clip = -1;
+      scrub(time);
+    }
+  } catch (const Error& e) {
+    report(e.what());
+  }
+}
+
+bool Session::save(const std::string& path) {
+  try {
+    save_document(doc, path);
+    history.mark_saved();
+    return true;
+  } catch (const Error& e) {
+    report(e.what());
+    return false;
+  }
+}
+
+bool Session::open(const std::string& path) {
+  try {
+    Document opened = open_document(path);
+    end_drag();
+    doc = std::move(opened);
+    history.clear();
+    evaluate();
+    return true;
+  } catch (const Error& e) {
+    report(e.what());
+    return false;
+  }
+}
+
+}  // namespace kinema::editor

@@ -1,0 +1,107 @@
+#pragma once
+// One editing session: the document, its undo history, and the actions that
+// panels, keyboard shortcuts and scripts share. Every edit goes through
+// execute(), which turns a kinema::Error into a message for the user instead
+// of a crash. No window here: tests drive a session directly.
+//
+// The frame steps, in order (the app times each one):
+//   animate(dt)   advance the playhead when playing, sample the keys
+//   solve_ik()    while a target is dragged: IkJob from the shown pose
+//   forward()     forward kinematics of the shown pose
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "editor/commands.h"
+#include "editor/document.h"
+
+namespace kinema::editor {
+
+constexpr double kFrameRate = 30.0;  // timeline frames per second (stepping, snapping)
+
+struct FrameTimings {
+  double animation_ms = 0, ik_ms = 0, fk_ms = 0, upload_ms = 0;  // CPU, this frame
+  double gpu_skinning_ms = -1;                                   // GPU timestamps, last completed
+  double frame_ms = 0, fps = 0;
+};
+
+class Session {
+ public:
+  Document doc;
+  History history;
+  std::vector<std::string> messages;  // errors and notices not yet dismissed
+
+  // Derived each frame by animate() / solve_ik() / forward().
+  Skeleton shown;
+  Transforms T;
+  bool needs_fk = true;
+
+  // IK drag in progress.
+  int dragged_target = -1;
+  Eigen::Vector3d drag_position = Eigen::Vector3d::Zero();
+  double ik_objective = 0;  // E at the last solve
+  int ik_iterations = 0;
+  bool ik_converged = false;
+
+  std::vector<int> clipboard_bones;
+  std::vector<Eigen::Vector3d> clipboard_angles;
+  FrameTimings timings;
+
+  explicit Session(Document document);
+
+  // Applies an edit; an Error becomes a message and false.
+  bool execute(const Command& command);
+  void report(const std::string& message) { messages.push_back(message); }
+  void undo();
+  void redo();
+
+  // Frame steps.
+  void animate(double dt);
+  void solve_ik();
+  void forward();
+  // All three at once, for tests and scripts that need the pose now.
+  void evaluate() { animate(0); solve_ik(); forward(); }
+
+  // Derived queries (valid after forward()).
+  Eigen::Vector3d tip(int bone) const;
+  Eigen::Vector3d tail(int bone) const;
+
+  // Playback.
+  void scrub(double t);  // clamps into the timeline
+  void toggle_play();
+  void step_frames(int frames);
+  void jump_to_start() { scrub(0); }
+  void jump_to_end() { scrub(timeline_length(doc)); }
+
+  // Keys.
+  void key_bones(const std::vector<int>& bones);
+  void key_selected();  // the selected bone, or every bone when none is
+  void key_all();
+  void delete_selected_keys();
+  void select_key(const KeyRef& key, bool add);
+  // The bones of the selected keys' tracks, at each one's shown angles.
+  void copy_pose();
+  void paste_pose();
+
+  // IK.
+  void add_target_at_tip(int bone);
+  void begin_drag(int target);
+  void drag_to(const Eigen::Vector3d& position);
+  void end_drag();
+  // Keys the bones that the targets' chains move, at the playhead.
+  void key_ik_pose();
+  std::vector<int> ik_chain_bones() const;
+
+  // Camera.
+  void frame_selected();
+  void frame_all();
+
+  // glTF clips.
+  void bake_playback_clip(double rate);
+
+  // Files. Return false (with a message) on failure; nothing is lost.
+  bool save(const std::string& path);
+  bool open(const std::string& path);
+};
+
+}  // namespace kinema::editor

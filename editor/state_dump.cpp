@@ -1,0 +1,74 @@
+#include "editor/state_dump.h"
+
+#include <nlohmann/json.hpp>
+
+#include "editor/camera.h"
+#include "editor/document_file.h"
+
+namespace kinema::editor {
+
+using nlohmann::json;
+
+namespace {
+
+json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& extras) {
+  const Document& d = s.doc;
+  json root;
+  root["document"] = json::parse(document_to_json(d, d.path.empty() ? d.rig->path + ".kinema" : d.path));
+  root["path"] = d.path;
+  root["time"] = d.time;
+  root["playing"] = d.playing;
+  root["selected_bone"] = d.selected_bone;
+  json keys = json::array();
+  for (const KeyRef& k : d.selected_keys) keys.push_back({{"bone", k.bone}, {"time", k.time}});
+  root["selected_keys"] = keys;
+  root["undo_depth"] = s.history.undo_depth();
+  root["redo_depth"] = s.history.redo_depth();
+  root["dirty"] = s.history.dirty();
+  json angles = json::array(), tips = json::array(), tip_pixels = json::array();
+  for (std::size_t i = 0; i < s.shown.size(); ++i) {
+    angles.push_back(vec(s.shown[i].xzx));
+    const Eigen::Vector3d tip = s.tip(static_cast<int>(i));
+    tips.push_back(vec(tip));
+    Eigen::Vector2d px(-1, -1);
+    project_to_pixel(d.camera, extras.width, extras.height, tip, px);
+    tip_pixels.push_back({px.x(), px.y()});
+  }
+  root["angles"] = angles;
+  root["tips"] = tips;
+  json targets = json::array();
+  for (const IkTarget& t : d.state.targets) {
+    Eigen::Vector2d px(-1, -1);
+    project_to_pixel(d.camera, extras.width, extras.height, t.position, px);
+    const Eigen::Vector3d tip = s.tip(t.bone);
+    targets.push_back({{"bone", t.bone}, {"position", vec(t.position)}, {"tip", vec(tip)},
+                       {"gap", (tip - t.position).norm()}, {"pinned", t.pinned}, {"pixel", {px.x(), px.y()}}});
+  }
+  root["targets"] = targets;
+  root["ik"] = {{"objective", s.ik_objective}, {"iterations", s.ik_iterations}, {"converged", s.ik_converged},
+                {"dragging", s.dragged_target}};
+  const FrameTimings& t = s.timings;
+  root["timings"] = {{"animation_ms", t.animation_ms}, {"ik_ms", t.ik_ms}, {"fk_ms", t.fk_ms},
+                     {"upload_ms", t.upload_ms}, {"gpu_skinning_ms", t.gpu_skinning_ms},
+                     {"frame_ms", t.frame_ms}, {"fps", t.fps}};
+  root["frames"] = extras.frames;
+  root["device"] = ui.device_name;
+  root["vertices"] = ui.vertices;
+  root["bones"] = s.shown.size();
+  root["validation_messages"] = extras.validation_messages;
+  root["messages"] = s.messages;
+  root["window"] = {{"width", extras.width}, {"height", extras.height}};
+  json rects = json::object();
+  for (const auto& [name, r] : ui.rects) rects[name] = {r.x0, r.y0, r.x1, r.y1};
+  json rows = json::object();
+  for (const auto& [bone, y] : ui.row_y) rows[std::to_string(bone)] = y;
+  root["ui"] = {{"rects", rects}, {"ruler_x0", ui.ruler_x0}, {"ruler_x1", ui.ruler_x1},
+                {"timeline_length", timeline_length(d)}, {"rows", rows}, {"tip_pixels", tip_pixels}};
+  return root.dump(1) + "\n";
+}
+
+}  // namespace kinema::editor
