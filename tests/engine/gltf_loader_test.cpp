@@ -251,6 +251,10 @@ TEST(GltfLoader, ReadsABinaryGlb) {
   EXPECT_EQ(model.skeleton.size(), 2u);
 }
 
+TEST(GltfLoader, LeafBonesAreTheDefaultIkEffectors) {
+  EXPECT_EQ(load_written(two_joint_rig(), "effectors").ik_effectors, std::vector<int>{1});
+}
+
 TEST(GltfLoader, FileWithoutAnimationHasNoClips) {
   EXPECT_TRUE(load_written(two_joint_rig(), "no_clips").clips.empty());
 }

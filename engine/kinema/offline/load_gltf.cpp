@@ -531,6 +531,12 @@ Model load_gltf(const std::string& path) {
   model.renormalised_vertices = build_compact_skin(static_cast<int>(model.skeleton.size()), mesh.vertex_bones,
                                                    mesh.vertex_weights, kMaxInfluences, model.skin);
   for (std::size_t a = 0; a < gltf.animations.size(); ++a) model.clips.push_back(read_clip(path, gltf, a, hierarchy, bones));
+  // The ends of the chains are what a user reaches for first.
+  std::vector<char> has_child(model.skeleton.size(), 0);
+  for (const Bone& bone : model.skeleton)
+    if (bone.parent >= 0) has_child[bone.parent] = 1;
+  for (std::size_t b = 0; b < model.skeleton.size(); ++b)
+    if (!has_child[b]) model.ik_effectors.push_back(static_cast<int>(b));
   return model;
 }
 

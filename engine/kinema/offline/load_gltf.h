@@ -4,11 +4,41 @@
 // become the mesh (by node index, then primitive, then vertex, unwelded),
 // every animation becomes a clip played back exactly.
 //
+//   bones     one per (skin, joint), skin by skin in joint order: two skins
+//             sharing a joint node get a bone each, since each has its own
+//             inverse bind matrix. Name: the node's name, else "node<i>".
+//             Parent: the bone of the nearest ancestor node that is a joint of
+//             the same skin, else -1. weight_index -1 (influences are in skin).
+//   rest_T    the bind pose, made rigid: origin at the joint's bind position
+//             (inverse(IBM)), +x towards the first child joint (node order)
+//             that lies apart from it, the other axes the bind orientation
+//             made orthonormal; length the distance to that child. A leaf
+//             keeps its parent's direction and length; a lone root joint
+//             takes its bind +x and a tenth of the mesh's bounding-box diagonal.
+//             So zero angles pose the mesh exactly at its bind positions.
+//   mesh      raw POSITION values of every primitive of every mesh node with a
+//             skin (the node's own transform ignored, as glTF says); mesh nodes
+//             without a skin are left out. Strips and fans become triangles;
+//             points and lines are refused. N: the file's NORMAL, else computed.
+//   skin      all JOINTS_n/WEIGHTS_n sets, up to kMaxInfluences per vertex,
+//             renormalised (renormalised_vertices counts sums off 1 by > 1e-3)
+//   clips     one per animation, named after it or "animation<i>", spanning
+//             the earliest to the latest key of its channels; morph-target
+//             "weights" channels are ignored (Kinema has no morph targets)
+//   ik_effectors  the leaf bones
+//
 // Inputs:
 //   path  the .gltf or .glb file
 // Outputs:
 //   returns  the model (W empty; influences in skin)
-// Throws kinema::Error for every malformed input, naming the file and place.
+// Throws kinema::Error(path, place, problem) for every malformed input, place
+// naming the glTF object ("accessors[7]", "skins[0].joints[3]"): an accessor or
+// buffer view out of its bounds, a wrong type or component type, a non-finite
+// number, a joint index past its skin, a negative weight, node indices out of
+// range, a node with two parents or on a parent cycle, a singular or
+// non-affine inverse bind matrix, key times not strictly increasing, a value
+// count not matching the times, external files outside the file's folder,
+// and whatever tinygltf refuses (its message included).
 #include <string>
 
 #include "kinema/runtime/model.h"
