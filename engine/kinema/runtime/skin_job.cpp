@@ -5,11 +5,15 @@
 // read as they are (the GPU shares that layout). Each Run() turns the palette
 // into 64-byte aligned per-bone records, a few kilobytes: for LBS the three
 // rows padded to 16 floats, so one bone is one cache line; for DQS the unit
-// dual quaternion, computed in double precision. The SIMD kernels blend each
-// vertex's bones with broadcast weights into a register (AoS, 8 or 12 floats),
-// transpose blocks of 8 (AVX2) or 16 (AVX-512) vertices into one register per
-// matrix or quaternion component, and transform, normalise and re-interleave
-// the positions and normals in that SoA form.
+// dual quaternion, computed in double precision. The SIMD kernels work on
+// blocks of 8 vertices. LBS blends each vertex's bone records with broadcast
+// weights (one 512-bit FMA per influence on AVX-512, a 256- and a 128-bit one
+// on AVX2), then transposes the block into one register per matrix entry.
+// DQS loads each slot's 8 dual quaternions and transposes them first, so the
+// antipodality test is a SoA dot product. Both then transform, normalise and
+// re-interleave positions and normals 8 at a time; the scalar kernel does the
+// last few vertices of each range. Streaming (non-temporal) stores were tried
+// and were slower here, so outputs go through the cache.
 #include "kinema/runtime/skin_job.h"
 
 #include <algorithm>
