@@ -152,9 +152,11 @@ void SkinJob::Run() const {
   Validate();
   const std::size_t vertices = skin->vertex_count();
   const bool lbs = method == SkinningMethod::Lbs;
-  AlignedFloats bone_data(palette_bones * (lbs ? kLbsBoneFloats : kDqsBoneFloats));
-  if (lbs) prepare_lbs(palette, palette_bones, bone_data.data());
-  else prepare_dqs(palette, palette_bones, bone_data.data());
+  // 16-bit indices reach at most 65536 entries; a longer palette's tail is never read.
+  const std::size_t entries = std::min<std::size_t>(palette_bones, 65536);
+  AlignedFloats bone_data(entries * (lbs ? kLbsBoneFloats : kDqsBoneFloats));
+  if (lbs) prepare_lbs(palette, entries, bone_data.data());
+  else prepare_dqs(palette, entries, bone_data.data());
 
   SkinKernelArgs args;
   args.bones = skin->bones.data();
