@@ -23,6 +23,10 @@ using nlohmann::json;
 // for the palette's trailing identity.
 constexpr std::size_t kMaxBones = 65535;
 
+// A rig description is kilobytes; the parsed tree takes several times the
+// text, so the text is capped well below read_file's general limit.
+constexpr std::size_t kMaxJsonBytes = std::size_t(256) << 20;
+
 // Tolerance for rest_T's rotation: the course files store rotations rounded
 // to ~16 digits, so anything further from orthonormal is not a rotation.
 constexpr double kRigidTolerance = 1e-6;
@@ -238,7 +242,7 @@ std::vector<int> read_effectors(const Reader& in, const json& value, std::size_t
 
 Model load_course_rig(const std::string& path) {
   const Reader in(path);
-  const json root = parse_json(path, read_file(path));
+  const json root = parse_json(path, read_file(path, kMaxJsonBytes));
   in.expect_object(root, "top level");
 
   Model model;
