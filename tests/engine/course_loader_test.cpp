@@ -352,6 +352,35 @@ TEST(CourseLoader, RejectsLimitsWithMinAboveMax) {
             std::string::npos);
 }
 
+TEST(CourseLoader, RejectsInitialAnglesOutsideTheLimits) {
+  Rig rig;
+  rig.bones = bones_with_second(std::string(R"({"parent_id":0,"weight_id":1,"length":1,"xzx":[0,45,0],)") +
+                                R"("xzx_min":[0,-40,0],"xzx_max":[0,40,0],"rest_T":)" + kShifted + "}");
+  EXPECT_NE(error_of(write_rig("initial_angles", rig)).find("bones[1].xzx: angles lie outside [xzx_min, xzx_max]"),
+            std::string::npos);
+}
+
+TEST(CourseLoader, RejectsAnIkConstraintListedTwice) {
+  Rig rig;
+  rig.extra = R"("ik_constraints":[1,1],)";
+  EXPECT_NE(error_of(write_rig("ik_twice", rig)).find("ik_constraints[1]: bone 1 is listed twice"),
+            std::string::npos);
+}
+
+TEST(CourseLoader, RejectsARigWithoutBones) {
+  Rig rig;
+  rig.bones = "[]";
+  EXPECT_NE(error_of(write_rig("no_bones", rig)).find("rig.json: bones: a rig needs at least one bone"),
+            std::string::npos);
+}
+
+TEST(CourseLoader, RejectsABoneWithoutRestT) {
+  Rig rig;
+  rig.bones = bones_with_second(R"({"parent_id":0,"weight_id":1,"length":1})");
+  EXPECT_NE(error_of(write_rig("no_rest", rig)).find("rig.json: bones[1]: missing field \"rest_T\""),
+            std::string::npos);
+}
+
 TEST(CourseLoader, RejectsAFieldOfTheWrongType) {
   Rig rig;
   rig.bones = bones_with_second(std::string(R"({"parent_id":"0","weight_id":1,"length":1,"rest_T":)") + kShifted + "}");
