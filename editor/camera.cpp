@@ -40,8 +40,9 @@ Eigen::Matrix4d view_matrix(const Camera& camera) {
   return view;
 }
 
-Eigen::Matrix4d projection_matrix(const Camera& camera, double width, double height) {
-  const double aspect = width / std::max(height, 1.0);
+Eigen::Matrix4d projection_matrix(const Camera& camera, const ViewRect& rect) {
+  const double width = std::max(rect.x1 - rect.x0, 1.0), height = std::max(rect.y1 - rect.y0, 1.0);
+  const double aspect = width / height;
   const double f = 1.0 / std::tan(0.5 * camera.fov * kDegrees);
   const double n = camera.distance * 1e-3, far = camera.distance * 1e3;
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
@@ -50,26 +51,35 @@ Eigen::Matrix4d projection_matrix(const Camera& camera, double width, double hei
   p(2, 2) = far / (n - far);
   p(2, 3) = far * n / (n - far);
   p(3, 2) = -1.0;
-  return p;
+  // Map the region's [-1, 1]² onto its place in the window's clip space:
+  // x' = sx·x + tx·w (row 3 of p gives w).
+  const double W = std::max(rect.window_width, 1.0), H = std::max(rect.window_height, 1.0);
+  const double sx = width / W, tx = (rect.x0 + rect.x1) / W - 1.0;
+  const double sy = height / H, ty = (rect.y0 + rect.y1) / H - 1.0;
+  Eigen::Matrix4d out = p;
+  out.row(0) = sx * p.row(0) + tx * p.row(3);
+  out.row(1) = sy * p.row(1) + ty * p.row(3);
+  return out;
 }
 
-void pixel_ray(const Camera& camera, double width, double height, double px, double py,
-               Eigen::Vector3d& origin, Eigen::Vector3d& direction) {
+void pixel_ray(const Camera& camera, const ViewRect& rect, double px, double py, Eigen::Vector3d& origin,
+               Eigen::Vector3d& direction) {
   Eigen::Vector3d forward, right, up;
   basis(camera, forward, right, up);
+  const double width = std::max(rect.x1 - rect.x0, 1.0), height = std::max(rect.y1 - rect.y0, 1.0);
   const double t = std::tan(0.5 * camera.fov * kDegrees);
-  const double aspect = width / std::max(height, 1.0);
-  const double x = (2.0 * px / width - 1.0) * t * aspect;
-  const double y = (1.0 - 2.0 * py / height) * t;
+  const double aspect = width / height;
+  const double x = (2.0 * (px - rect.x0) / width - 1.0) * t * aspect;
+  const double y = (1.0 - 2.0 * (py - rect.y0) / height) * t;
   origin = camera_eye(camera);
   direction = (forward + x * right + y * up).normalized();
 }
 
-bool project_to_pixel(const Camera& camera, double width, double height, const Eigen::Vector3d& p,
-                      Eigen::Vector2d& pixel) {
-  const Eigen::Vector4d clip = projection_matrix(camera, width, height) * view_matrix(camera) * p.homogeneous();
+bool project_to_pixel(const Camera& camera, const ViewRect& rect, const Eigen::Vector3d& p, Eigen::Vector2d& pixel) {
+  const Eigen::Vector4d clip = projection_matrix(camera, rect) * view_matrix(camera) * p.homogeneous();
   if (clip.w() <= 0) return false;
-  pixel = Eigen::Vector2d((clip.x() / clip.w() + 1.0) * 0.5 * width, (clip.y() / clip.w() + 1.0) * 0.5 * height);
+  pixel = Eigen::Vector2d((clip.x() / clip.w() + 1.0) * 0.5 * rect.window_width,
+                          (clip.y() / clip.w() + 1.0) * 0.5 * rect.window_height);
   return true;
 }
 
@@ -93,10 +103,10 @@ void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& cam
   camera.distance = 1.2 * radius / std::sin(0.5 * camera.fov * kDegrees);
 }
 
-Eigen::Vector3d drag_on_view_plane(const Camera& camera, double width, double height, double px, double py,
+Eigen::Vector3d drag_on_view_plane(const Camera& camera, const ViewRect& rect, double px, double py,
                                    const Eigen::Vector3d& anchor) {
   Eigen::Vector3d origin, direction, forward, right, up;
-  pixel_ray(camera, width, height, px, py, origin, direction);
+  pixel_ray(camera, rect, px, py, origin, direction);
   basis(camera, forward, right, up);
   const double along = direction.dot(forward);
   if (std::abs(along) < 1e-12) return anchor;

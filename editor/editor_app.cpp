@@ -204,6 +204,7 @@ class EditorApp {
   int validation_messages() const { return context_.validation_messages(); }
   std::shared_ptr<const std::atomic<int>> validation_counter() const { return context_.validation_counter(); }
   long frames() const { return frames_; }
+  const ViewRect& rect() const { return rect_; }
   float width() const { return static_cast<float>(swapchain_.extent().width); }
   float height() const { return static_cast<float>(swapchain_.extent().height); }
 
@@ -233,7 +234,7 @@ class EditorApp {
       frame(dt);
       ++frames_;
       if (options_.dump_every > 0 && frames_ % options_.dump_every == 0 && !options_.dump_state.empty())
-        write_dump(options_.dump_state, session_, ui_, {frames_, context_.validation_messages(), width(), height()});
+        write_dump(options_.dump_state, session_, ui_, {frames_, context_.validation_messages(), width(), height(), rect_});
       if (options_.quit_after_frames >= 0 && frames_ >= options_.quit_after_frames) quit_ = true;
       if (ui_.quit_confirmed) quit_ = true;
     }
@@ -281,6 +282,7 @@ class EditorApp {
     script_.frame(session_, {[this](const std::string& path) { screenshot_path_ = path; }, [this] { quit_ = true; }});
     const float w = width(), h = height();
     draw_panels(session_, ui_, w, h);
+    rect_ = view_rect(w, h);
     ImGui::Render();
     if (session_.doc.rig != mesh_rig_) upload_mesh();  // a document was opened
     glfwSetWindowTitle(window_.window, window_title(session_).c_str());
@@ -313,7 +315,7 @@ class EditorApp {
     }
     gpu::SceneView view;
     const Eigen::Matrix4f v = view_matrix(session_.doc.camera).cast<float>();
-    const Eigen::Matrix4f p = projection_matrix(session_.doc.camera, w, h).cast<float>();
+    const Eigen::Matrix4f p = projection_matrix(session_.doc.camera, rect_).cast<float>();
     for (int c = 0; c < 4; ++c)
       for (int r = 0; r < 4; ++r) {
         view.camera.view[c][r] = v(r, c);
@@ -426,6 +428,7 @@ class EditorApp {
   std::shared_ptr<const Model> mesh_rig_;
   bool has_mesh_ = false;
   Eigen::Vector3f box_min_ = Eigen::Vector3f::Constant(-1), box_max_ = Eigen::Vector3f::Constant(1);
+  ViewRect rect_;
   bool resized_ = false, quit_ = false;
   long frames_ = 0;
 };
@@ -442,7 +445,7 @@ int run_editor(const EditorOptions& options) {
     EditorApp app(session, ui, options);
     counter = app.validation_counter();
     app.run();
-    extras = {app.frames(), 0, app.width(), app.height()};
+    extras = {app.frames(), 0, app.width(), app.height(), app.rect()};
   }
   // Counted after every Vulkan object is gone, so teardown messages count too.
   extras.validation_messages = *counter;

@@ -150,6 +150,7 @@ void messages(Session& s) {
 // ---------------------------------------------------------------- viewport
 
 void viewport(Session& s, UiState& ui, float width, float height) {
+  const ViewRect rect = view_rect(width, height);
   ImGuiIO& io = ImGui::GetIO();
   Camera& camera = s.doc.camera;
   const ImVec2 mouse = io.MousePos;
@@ -166,7 +167,7 @@ void viewport(Session& s, UiState& ui, float width, float height) {
       double best = 12.0;
       for (std::size_t i = 0; i < s.doc.state.targets.size(); ++i) {
         Eigen::Vector2d px;
-        if (!project_to_pixel(camera, width, height, s.doc.state.targets[i].position, px)) continue;
+        if (!project_to_pixel(camera, rect, s.doc.state.targets[i].position, px)) continue;
         const double d = (px - Eigen::Vector2d(mouse.x, mouse.y)).norm();
         if (d < best) {
           best = d;
@@ -178,7 +179,7 @@ void viewport(Session& s, UiState& ui, float width, float height) {
         s.doc.selected_bone = s.doc.state.targets[hit].bone;
       } else {
         Eigen::Vector3d origin, direction;
-        pixel_ray(camera, width, height, mouse.x, mouse.y, origin, direction);
+        pixel_ray(camera, rect, mouse.x, mouse.y, origin, direction);
         s.doc.selected_bone = pick_bone(s.shown, s.T, origin, direction);
       }
     }
@@ -186,11 +187,11 @@ void viewport(Session& s, UiState& ui, float width, float height) {
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Right) && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) ui.orbiting = false;
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Middle) && !ImGui::IsMouseDown(ImGuiMouseButton_Right)) ui.panning = false;
   if (ui.orbiting) orbit(camera, io.MouseDelta.x, io.MouseDelta.y);
-  if (ui.panning) pan(camera, io.MouseDelta.x, io.MouseDelta.y, height);
+  if (ui.panning) pan(camera, io.MouseDelta.x, io.MouseDelta.y, rect.y1 - rect.y0);
   if (s.dragged_target >= 0) {
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       const Eigen::Vector3d anchor = s.doc.state.targets[s.dragged_target].position;
-      s.drag_to(drag_on_view_plane(camera, width, height, mouse.x, mouse.y, anchor));
+      s.drag_to(drag_on_view_plane(camera, rect, mouse.x, mouse.y, anchor));
     } else {
       s.end_drag();
     }
@@ -580,6 +581,11 @@ glm::vec3 to_glm(const Eigen::Vector3d& v) { return glm::vec3(float(v.x()), floa
 
 }  // namespace
 
+ViewRect view_rect(float width, float height) {
+  const double top = ImGui::GetFrameHeight();
+  return {width, height, kInspectorWidth, top, width, std::max(top + 1.0, double(height - kTimelineHeight - kStatusHeight))};
+}
+
 void draw_panels(Session& s, UiState& ui, float width, float height) {
   ui.rects.clear();
   for (const std::string& path : ui.dropped) s.open(path);
@@ -621,6 +627,7 @@ void draw_quit_prompt(Session& s, UiState& ui) {
     ui.quit_confirmed = true;
     ImGui::CloseCurrentPopup();
   }
+  note(ui, "quit.discard");
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();

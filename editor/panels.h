@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "editor/camera.h"
 #include "editor/session.h"
 #include "kinema/gpu/scene_renderer.h"
 
@@ -40,6 +41,9 @@ struct UiState {
   std::string device_name;
   std::size_t vertices = 0;
 };
+
+// The part of a width × height window that the panels leave to the 3D view.
+ViewRect view_rect(float width, float height);
 
 // Every panel for one frame, with keyboard shortcuts, on a width × height window.
 void draw_panels(Session& session, UiState& ui, float width, float height);

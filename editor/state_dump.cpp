@@ -17,6 +17,7 @@ json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); 
 
 std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& extras) {
   const Document& d = s.doc;
+  const ViewRect rect = extras.rect;
   json root;
   root["document"] = json::parse(document_to_json(d, d.path.empty() ? d.rig->path + ".kinema" : d.path));
   root["path"] = d.path;
@@ -35,7 +36,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
     const Eigen::Vector3d tip = s.tip(static_cast<int>(i));
     tips.push_back(vec(tip));
     Eigen::Vector2d px(-1, -1);
-    project_to_pixel(d.camera, extras.width, extras.height, tip, px);
+    project_to_pixel(d.camera, rect, tip, px);
     tip_pixels.push_back({px.x(), px.y()});
   }
   root["angles"] = angles;
@@ -43,7 +44,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   json targets = json::array();
   for (const IkTarget& t : d.state.targets) {
     Eigen::Vector2d px(-1, -1);
-    project_to_pixel(d.camera, extras.width, extras.height, t.position, px);
+    project_to_pixel(d.camera, rect, t.position, px);
     const Eigen::Vector3d tip = s.tip(t.bone);
     targets.push_back({{"bone", t.bone}, {"position", vec(t.position)}, {"tip", vec(tip)},
                        {"gap", (tip - t.position).norm()}, {"pinned", t.pinned}, {"pixel", {px.x(), px.y()}}});
@@ -62,6 +63,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   root["validation_messages"] = extras.validation_messages;
   root["messages"] = s.messages;
   root["window"] = {{"width", extras.width}, {"height", extras.height}};
+  root["view_rect"] = {rect.x0, rect.y0, rect.x1, rect.y1};
   json rects = json::object();
   for (const auto& [name, r] : ui.rects) rects[name] = {r.x0, r.y0, r.x1, r.y1};
   json rows = json::object();

@@ -24,6 +24,7 @@ struct DumpExtras {
   long frames = 0;
   int validation_messages = 0;
   float width = 0, height = 0;
+  ViewRect rect;  // the 3D view's region, for pixel positions
 };
 
 std::string state_dump(const Session& session, const UiState& ui, const DumpExtras& extras);

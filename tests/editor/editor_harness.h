@@ -1,0 +1,237 @@
+#pragma once
+// Drives the real `kinema edit` with real X input events: the editor runs as a
+// child process on an X display (DISPLAY if set, else an Xvfb this harness
+// starts and stops), xdotool moves, clicks, drags and types on its GLFW
+// window, found by its title, and the editor's state dump (rewritten every
+// frame) says what happened. Validation layers are on (KINEMA_VALIDATION=1).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "test_assets.h"
+
+namespace kinema_test {
+
+inline std::string shell_output(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buffer[512];
+    while (std::fgets(buffer, sizeof buffer, pipe)) out += buffer;
+    pclose(pipe);
+  }
+  return out;
+}
+
+// An X display for the whole test program: DISPLAY, or an Xvfb started here.
+class XDisplay {
+ public:
+  static XDisplay& get() {
+    static XDisplay display;
+    return display;
+  }
+  const std::string& name() const { return name_; }
+  bool ok() const { return !name_.empty(); }
+
+  ~XDisplay() {
+    if (xvfb_ > 0) {
+      kill(xvfb_, SIGTERM);
+      waitpid(xvfb_, nullptr, 0);
+    }
+  }
+
+ private:
+  XDisplay() {
+    if (const char* d = std::getenv("DISPLAY"); d && *d) {
+      name_ = d;
+      return;
+    }
+    for (int n = 90 + getpid() % 100; n < 300; ++n) {
+      const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
+      if (std::filesystem::exists(socket) || std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock")) continue;
+      const std::string display = ":" + std::to_string(n);
+      xvfb_ = fork();
+      if (xvfb_ == 0) {
+        std::freopen("/dev/null", "w", stderr);
+        execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1400x900x24", "-nolisten", "tcp", nullptr);
+        _exit(127);
+      }
+      for (int i = 0; i < 100 && !std::filesystem::exists(socket); ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      if (std::filesystem::exists(socket)) {
+        name_ = display;
+        setenv("DISPLAY", display.c_str(), 1);
+      }
+      return;
+    }
+  }
+  std::string name_;
+  pid_t xvfb_ = -1;
+};
+
+class Editor {
+ public:
+  // Starts `kinema edit FILE` with the given extra arguments.
+  Editor(const std::string& file, const std::string& scratch, const std::vector<std::string>& extra = {})
+      : dump_(scratch + "/state.json") {
+    std::filesystem::remove(dump_);
+    std::vector<std::string> args = {std::string(KINEMA_BINARY_DIR) + "/cli/kinema", "edit", file, "--size", "1280x800",
+                                     "--dump-state", dump_, "--dump-every", "1"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    log_ = scratch + "/editor.log";
+    pid_ = fork();
+    if (pid_ == 0) {
+      std::freopen(log_.c_str(), "w", stderr);
+      setenv("KINEMA_VALIDATION", "1", 1);
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    // Ready when the window exists and a few frames have been dumped.
+    for (int i = 0; i < 400; ++i) {
+      if (window_.empty()) {
+        std::istringstream ids(shell_output("xdotool search --pid " + std::to_string(pid_) + " --name Kinema 2>/dev/null"));
+        ids >> window_;
+      }
+      if (!window_.empty() && frames() >= 3) break;
+      if (exited()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+
+  ~Editor() {
+    if (pid_ > 0 && !exited()) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+  }
+
+  bool started() const { return !window_.empty() && frames() >= 3; }
+  std::string log() const { return shell_output("cat '" + log_ + "'"); }
+
+  nlohmann::json state() const {
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      std::ifstream in(dump_);
+      std::stringstream text;
+      text << in.rdbuf();
+      try {
+        return nlohmann::json::parse(text.str());
+      } catch (const std::exception&) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
+    }
+    return {};
+  }
+
+  long frames() const {
+    const nlohmann::json s = state();
+    return s.is_object() ? s.value("frames", 0L) : 0L;
+  }
+
+  // Lets n more frames pass (input reaches the editor at its next frame).
+  void wait_frames(long n) const {
+    const long target = frames() + n;
+    for (int i = 0; i < 600 && frames() < target && !const_cast<Editor*>(this)->exited(); ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+
+  void xdotool(const std::string& arguments) const {
+    const std::string command = "xdotool " + arguments;
+    if (std::system(command.c_str()) != 0) ADD_FAILURE() << "xdotool failed: " << command;
+  }
+
+  // Mouse, in window pixels.
+  void move(double x, double y) const {
+    xdotool("mousemove --window " + window_ + " " + std::to_string(static_cast<int>(std::lround(x))) + " " +
+            std::to_string(static_cast<int>(std::lround(y))));
+    wait_frames(1);
+  }
+  void click(double x, double y) const {
+    move(x, y);
+    xdotool("mousedown 1");
+    wait_frames(2);
+    xdotool("mouseup 1");
+    wait_frames(2);
+  }
+  // Press at `from`, move in steps to `to`, release: a drag as a hand does it.
+  void drag(double x0, double y0, double x1, double y1, int steps = 6) const {
+    move(x0, y0);
+    xdotool("mousedown 1");
+    wait_frames(2);
+    for (int i = 1; i <= steps; ++i) move(x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * i / steps);
+    wait_frames(2);
+    xdotool("mouseup 1");
+    wait_frames(2);
+  }
+  // Holds the keys for two frames: Dear ImGui 1.86 reads key state once a
+  // frame, so a tap shorter than a frame would go unseen.
+  void key(const std::string& keys) const {
+    xdotool("keydown " + keys);
+    wait_frames(2);
+    xdotool("keyup " + keys);
+    wait_frames(2);
+  }
+  void type(const std::string& text) const {
+    xdotool("type --delay 30 '" + text + "'");
+    wait_frames(3);
+  }
+
+  // Centre of a named widget from the dump.
+  bool centre(const std::string& name, double& x, double& y) const {
+    const nlohmann::json s = state();
+    if (!s["ui"]["rects"].contains(name)) return false;
+    const auto& r = s["ui"]["rects"][name];
+    x = 0.5 * (r[0].get<double>() + r[2].get<double>());
+    y = 0.5 * (r[1].get<double>() + r[3].get<double>());
+    return true;
+  }
+
+  // Quits through the real shortcut, discarding changes if asked; returns the exit status.
+  int quit() {
+    key("ctrl+q");
+    double x, y;
+    if (!exited() && centre("quit.discard", x, y)) click(x, y);
+    for (int i = 0; i < 300 && !exited(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return status_;
+  }
+
+  bool exited() {
+    if (pid_ <= 0) return true;
+    int status = 0;
+    if (waitpid(pid_, &status, WNOHANG) == pid_) {
+      status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      pid_ = -1;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  std::string dump_, log_, window_;
+  pid_t pid_ = -1;
+  int status_ = -1;
+};
+
+}  // namespace kinema_test
+
+// Starts the editor on FILE or ends the test (no display: skip outside CI).
+#define START_EDITOR(var, file, scratch, ...)                                                   \
+  if (!kinema_test::XDisplay::get().ok()) {                                                     \
+    if (kinema_test::in_ci()) FAIL() << "no X display and Xvfb could not start";                \
+    GTEST_SKIP() << "no X display (DISPLAY unset and Xvfb missing)";                            \
+  }                                                                                             \
+  kinema_test::Editor var(file, scratch, ##__VA_ARGS__);                                        \
+  ASSERT_TRUE(var.started()) << "the editor did not start:\n" << var.log()
