@@ -65,18 +65,19 @@ void parse_dmat(const std::string& path, const std::string& bytes, Eigen::Matrix
   W.resize(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
   for (Eigen::Index c = 0; c < W.cols(); ++c) {
     for (Eigen::Index r = 0; r < W.rows(); ++r) {
-      const std::string place = "row " + std::to_string(r) + ", column " + std::to_string(c);
+      // Built only on error: this loop runs once per weight.
+      auto place = [r, c] { return "row " + std::to_string(r) + ", column " + std::to_string(c); };
       std::string_view token;
       if (!tokens.next(token))
-        throw Error(path, place,
+        throw Error(path, place(),
                     "the file ends after " + std::to_string(c * W.rows() + r) + " of " +
                         std::to_string(rows * cols) + " values");
       double value = 0.0;
       const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
       if (ec != std::errc() || rest != token.data() + token.size())
-        throw Error(path, place, "\"" + std::string(token) + "\" is not a number");
-      if (!std::isfinite(value)) throw Error(path, place, "weight is not a finite number");
-      if (value < 0.0) throw Error(path, place, "negative weight " + std::string(token));
+        throw Error(path, place(), "\"" + std::string(token) + "\" is not a number");
+      if (!std::isfinite(value)) throw Error(path, place(), "weight is not a finite number");
+      if (value < 0.0) throw Error(path, place(), "negative weight " + std::string(token));
       W(r, c) = value;
     }
   }

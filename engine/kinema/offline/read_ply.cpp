@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <string_view>
 #include <vector>
 
 #include "kinema/offline/file_io.h"
@@ -172,6 +173,14 @@ Header parse_header(const std::string& path, const std::string& bytes) {
   }
 }
 
+// Where in the data a value is read: "vertex 12", "face 3". Made into text
+// only for an error, since it changes with every row.
+struct Place {
+  const std::string* element;
+  std::uint64_t row;
+  std::string text() const { return *element + " " + std::to_string(row); }
+};
+
 // Reads values one by one from the data section, in either encoding, never
 // past its end; a read past the end throws with the place being read.
 class DataReader {
@@ -187,13 +196,13 @@ class DataReader {
   std::size_t bytes_left() const { return bytes_.size() - offset_; }
 
   // A list's length, or a vertex index: any integer type.
-  std::int64_t integer(Type type, const std::string& place) {
+  std::int64_t integer(Type type, const Place& place) {
     if (format_ == Format::Ascii) {
       const std::string_view token = next_token(place);
       std::int64_t value = 0;
       const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
       if (ec != std::errc() || rest != token.data() + token.size())
-        throw Error(path_, place, "\"" + std::string(token) + "\" is not an integer");
+        throw Error(path_, place.text(), "\"" + std::string(token) + "\" is not an integer");
       return value;
     }
     switch (type) {
@@ -206,16 +215,16 @@ class DataReader {
       case Type::Float32:
       case Type::Float64: break;
     }
-    throw Error(path_, place, "a floating-point value where an integer is needed");
+    throw Error(path_, place.text(), "a floating-point value where an integer is needed");
   }
 
-  double real(Type type, const std::string& place) {
+  double real(Type type, const Place& place) {
     if (format_ == Format::Ascii) {
       const std::string_view token = next_token(place);
       double value = 0.0;
       const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
       if (ec != std::errc() || rest != token.data() + token.size())
-        throw Error(path_, place, "\"" + std::string(token) + "\" is not a number");
+        throw Error(path_, place.text(), "\"" + std::string(token) + "\" is not a number");
       return value;
     }
     switch (type) {
@@ -232,18 +241,18 @@ class DataReader {
   }
 
   // Reads a list's length and checks that the bytes left can hold that many values.
-  std::int64_t list_length(const Property& property, const std::string& place) {
+  std::int64_t list_length(const Property& property, const Place& place) {
     const std::int64_t n = integer(property.count_type, place);
-    if (n < 0) throw Error(path_, place, "negative list length " + std::to_string(n));
+    if (n < 0) throw Error(path_, place.text(), "negative list length " + std::to_string(n));
     const std::size_t room = format_ == Format::Ascii ? (bytes_left() + 1) / 2
                                                       : bytes_left() / type_size(property.value_type);
     if (static_cast<std::uint64_t>(n) > room)
-      throw Error(path_, place,
+      throw Error(path_, place.text(),
                   "list of " + std::to_string(n) + " values runs past the end of the file (truncated?)");
     return n;
   }
 
-  void skip(const Property& property, const std::string& place) {
+  void skip(const Property& property, const Place& place) {
     if (!property.is_list) {
       real(property.value_type, place);
       return;
@@ -254,8 +263,8 @@ class DataReader {
 
  private:
   template <class T>
-  T load(const std::string& place) {
-    if (bytes_left() < sizeof(T)) throw Error(path_, place, "the data ends here (file truncated?)");
+  T load(const Place& place) {
+    if (bytes_left() < sizeof(T)) throw Error(path_, place.text(), "the data ends here (file truncated?)");
     unsigned char raw[sizeof(T)];
     std::memcpy(raw, bytes_.data() + offset_, sizeof(T));
     offset_ += sizeof(T);
@@ -266,10 +275,10 @@ class DataReader {
     return value;
   }
 
-  std::string_view next_token(const std::string& place) {
+  std::string_view next_token(const Place& place) {
     auto is_space = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n'; };
     while (offset_ < bytes_.size() && is_space(bytes_[offset_])) ++offset_;
-    if (offset_ == bytes_.size()) throw Error(path_, place, "the data ends here (file truncated?)");
+    if (offset_ == bytes_.size()) throw Error(path_, place.text(), "the data ends here (file truncated?)");
     const std::size_t start = offset_;
     while (offset_ < bytes_.size() && !is_space(bytes_[offset_])) ++offset_;
     return std::string_view(bytes_).substr(start, offset_ - start);
@@ -359,24 +368,23 @@ void parse_ply(const std::string& path, const std::string& bytes, Eigen::MatrixX
   DataReader reader(path, bytes, header.data_offset, header.format);
   for (const Element& element : header.elements) {
     for (std::uint64_t row = 0; row < element.count; ++row) {
-      const std::string place = (&element == vertex ? "vertex " : &element == face ? "face " : element.name + " ") +
-                                std::to_string(row);
+      const Place place{&element.name, row};
       for (std::size_t p = 0; p < element.properties.size(); ++p) {
         const Property& property = element.properties[p];
         const int index = static_cast<int>(p);
         if (&element == vertex && (index == xyz[0] || index == xyz[1] || index == xyz[2])) {
           const double value = reader.real(property.value_type, place);
-          if (!std::isfinite(value)) throw Error(path, place, property.name + " is not a finite number");
+          if (!std::isfinite(value)) throw Error(path, place.text(), property.name + " is not a finite number");
           V(static_cast<Eigen::Index>(row), index == xyz[0] ? 0 : index == xyz[1] ? 1 : 2) = value;
         } else if (&element == face && index == indices) {
           const std::int64_t n = reader.list_length(property, place);
           if (n < 3)
-            throw Error(path, place, "has " + std::to_string(n) + " vertices; a face needs at least 3");
+            throw Error(path, place.text(), "has " + std::to_string(n) + " vertices; a face needs at least 3");
           polygon.resize(static_cast<std::size_t>(n));
           for (std::int64_t& v : polygon) {
             v = reader.integer(property.value_type, place);
             if (v < 0 || v >= vertex_count)
-              throw Error(path, place,
+              throw Error(path, place.text(),
                           "vertex index " + std::to_string(v) + " out of range [0, " +
                               std::to_string(vertex_count) + ")");
           }
