@@ -130,6 +130,51 @@ TEST(SkinJob, PositionsOnlyMatchesTheReference) {
   }
 }
 
+TEST(SkinReference, LbsNormalsFollowTheInverseTransposeOfTheBlend) {
+  // Independent route: blend the 4×4 matrices, invert, transpose, normalise.
+  RandomRig rig(9, 3, 200, 11u);
+  Eigen::MatrixXd U, NU;
+  skin_reference(SkinningMethod::Lbs, rig.skin, rig.V, rig.N, rig.T, U, NU);
+  for (Eigen::Index j = 0; j < 200; ++j) {
+    Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t bone = rig.skin.bones[j * 3 + k];
+      M += rig.skin.weights[j * 3 + k] *
+           (bone < rig.T.size() ? rig.T[bone].matrix() : Eigen::Matrix4d::Identity());
+    }
+    const Eigen::Vector3d n = (M.topLeftCorner<3, 3>().inverse().transpose() * rig.N.row(j).transpose()).normalized();
+    EXPECT_LT((NU.row(j).transpose() - n).norm(), 1e-9);
+  }
+}
+
+TEST(SkinJob, SingularLbsBlendGivesAZeroNormalNotNan) {
+  // ½(I + Rx(180°)) = diag(1, 0, 0): no inverse; the cofactor matrix is 0.
+  CompactSkin skin;
+  skin.influences = 2;
+  skin.bones.assign({0, 1});
+  skin.weights.assign({0.5f, 0.5f});
+  Eigen::Affine3d half_turn = Eigen::Affine3d::Identity();
+  half_turn.linear().diagonal() << 1, -1, -1;  // exactly, unlike AngleAxisd(π)
+  const Transforms T = {Eigen::Affine3d::Identity(), half_turn};
+  std::vector<float> palette, rest = {0, 1, 0}, rest_normal = {0, 1, 0}, position(3), normal(3, 7.0f);
+  bone_palette(T, palette);
+  SkinJob job;
+  job.skin = &skin;
+  job.rest_positions = rest.data();
+  job.rest_normals = rest_normal.data();
+  job.palette = palette.data();
+  job.palette_bones = 3;
+  job.positions = position.data();
+  job.normals = normal.data();
+  job.Run();
+  Eigen::MatrixXd U, NU;
+  skin_reference(SkinningMethod::Lbs, skin, Eigen::RowVector3d(0, 1, 0), Eigen::RowVector3d(0, 1, 0), T, U, NU);
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(normal[c], 0.0f);
+    EXPECT_EQ(NU(0, c), 0.0);
+  }
+}
+
 TEST(SkinJob, VerticesWithoutWeightsStayAtRest) {
   // build_compact_skin gives a weightless vertex one slot on the palette's
   // identity entry; under any pose it must not move.

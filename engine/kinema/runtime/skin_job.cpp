@@ -211,7 +211,14 @@ void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen:
       for (int k = 0; k < influences; ++k)
         M += skin.weights[j * influences + k] * bone(skin.bones[j * influences + k]).matrix().topRows<3>();
       U.row(j) = (M.leftCols<3>() * V.row(j).transpose() + M.col(3)).transpose();
-      L = M.leftCols<3>().inverse().transpose();
+      // The inverse transpose up to the positive factor |det|: the cofactor
+      // matrix times sign(det). Unlike inverse() it stays finite where the
+      // blend is singular (an LBS joint twisted by 180°): such normals are 0.
+      const Eigen::Matrix3d A = M.leftCols<3>();
+      L.col(0) = A.col(1).cross(A.col(2));
+      L.col(1) = A.col(2).cross(A.col(0));
+      L.col(2) = A.col(0).cross(A.col(1));
+      if (A.determinant() < 0.0) L = -L;
     } else {
       DualQuaternion blend;
       blend.real = Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0);
