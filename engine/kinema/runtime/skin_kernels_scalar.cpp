@@ -51,7 +51,7 @@ void skin_lbs_scalar(const SkinKernelArgs& a) {
     cross(c0, c1, k2);
     const float* n = a.rest_normals + 3 * j;
     const float det = c0[0] * k0[0] + c0[1] * k0[1] + c0[2] * k0[2];
-    const float sign = det < 0.0f ? -1.0f : 1.0f;  // a mirrored blend keeps the normal's side
+    const float sign = std::copysign(1.0f, det);  // a mirrored blend keeps the normal's side
     float out[3];
     for (int c = 0; c < 3; ++c) out[c] = sign * (k0[c] * n[0] + k1[c] * n[1] + k2[c] * n[2]);
     normalise(out);
@@ -67,8 +67,10 @@ void skin_dqs_scalar(const SkinKernelArgs& a) {
     for (int k = 0; k < influences; ++k) {
       const float* bone = a.bone_data + kDqsBoneFloats * a.bones[j * influences + k];
       // Antipodality: q and -q are the same rotation; blend on the first's side.
+      // copysign has no branch to mispredict, and flips on the sign bit as the
+      // SIMD paths do.
       const float dot = bone[0] * first[0] + bone[1] * first[1] + bone[2] * first[2] + bone[3] * first[3];
-      const float w = dot < 0.0f ? -a.weights[j * influences + k] : a.weights[j * influences + k];
+      const float w = std::copysign(1.0f, dot) * a.weights[j * influences + k];
       for (int e = 0; e < 8; ++e) q[e] += w * bone[e];
     }
     const float norm2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];
