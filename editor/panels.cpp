@@ -176,6 +176,7 @@ void viewport(Session& s, UiState& ui, float width, float height) {
       }
       if (hit >= 0) {
         s.begin_drag(hit);
+        ui.mouse_drag = true;
         s.doc.selected_bone = s.doc.state.targets[hit].bone;
       } else {
         Eigen::Vector3d origin, direction;
@@ -188,12 +189,13 @@ void viewport(Session& s, UiState& ui, float width, float height) {
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Middle) && !ImGui::IsMouseDown(ImGuiMouseButton_Right)) ui.panning = false;
   if (ui.orbiting) orbit(camera, io.MouseDelta.x, io.MouseDelta.y);
   if (ui.panning) pan(camera, io.MouseDelta.x, io.MouseDelta.y, rect.y1 - rect.y0);
-  if (s.dragged_target >= 0) {
+  if (s.dragged_target >= 0 && ui.mouse_drag) {  // scripted drags end themselves
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       const Eigen::Vector3d anchor = s.doc.state.targets[s.dragged_target].position;
       s.drag_to(drag_on_view_plane(camera, rect, mouse.x, mouse.y, anchor));
     } else {
       s.end_drag();
+      ui.mouse_drag = false;
     }
   }
 }
@@ -233,7 +235,11 @@ void pose_panel(Session& s, UiState& ui) {
     const double hi = std::isfinite(bone.xzx_max[a]) ? bone.xzx_max[a] : 180.0;
     double v = angles[a];
     ImGui::SetNextItemWidth(150);
-    if (lo < hi && ImGui::SliderScalar("##slider", ImGuiDataType_Double, &v, &lo, &hi, "%.2f")) changed = true;
+    if (lo < hi) {
+      if (ImGui::SliderScalar("##slider", ImGuiDataType_Double, &v, &lo, &hi, "%.2f")) changed = true;
+    } else {
+      ImGui::Button("locked", ImVec2(150, 0));
+    }
     note(ui, "pose.slider." + std::to_string(a));
     released |= ImGui::IsItemDeactivatedAfterEdit();
     ImGui::SameLine();

@@ -24,6 +24,7 @@ struct UiState {
   // Gestures in progress.
   bool orbiting = false, panning = false, scrubbing = false;
   bool dragging_keys = false;
+  bool mouse_drag = false;  // the dragged IK target follows the mouse
   float key_drag_origin_x = 0;
   double key_drag_applied = 0;  // the shift the history holds for this drag
   std::vector<KeyRef> key_drag_origin;  // the selection when the drag began
