@@ -307,6 +307,9 @@ class EditorApp {
       captured_for_.clear();
     }
     if (has_mesh_) t.gpu_skinning_ms = skinner_.last_dispatch_ms();
+    constexpr std::size_t kLogCap = 100000;
+    if (session_.frame_log.size() < kLogCap) session_.frame_log.push_back(t);
+    if (session_.dragged_target >= 0 && session_.drag_log.size() < kLogCap) session_.drag_log.push_back(t);
 
     start = Clock::now();
     if (has_mesh_) {

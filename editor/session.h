@@ -46,6 +46,9 @@ class Session {
   std::vector<int> clipboard_bones;
   std::vector<Eigen::Vector3d> clipboard_angles;
   FrameTimings timings;
+  // Every frame's timings (the app appends them; capped), and the frames in
+  // which a target was dragged, for the state dump's medians.
+  std::vector<FrameTimings> frame_log, drag_log;
 
   explicit Session(Document document);
 

@@ -1,5 +1,6 @@
 #include "editor/state_dump.h"
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 
 #include "editor/camera.h"
@@ -12,6 +13,30 @@ using nlohmann::json;
 namespace {
 
 json vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// Medians over logged frames: CPU steps, their sum, GPU skinning, frame time.
+json summary(const std::vector<FrameTimings>& log) {
+  std::vector<double> a, ik, fk, up, cpu, gpu, frame;
+  for (const FrameTimings& t : log) {
+    a.push_back(t.animation_ms);
+    ik.push_back(t.ik_ms);
+    fk.push_back(t.fk_ms);
+    up.push_back(t.upload_ms);
+    cpu.push_back(t.animation_ms + t.ik_ms + t.fk_ms + t.upload_ms);
+    if (t.gpu_skinning_ms >= 0) gpu.push_back(t.gpu_skinning_ms);
+    frame.push_back(t.frame_ms);
+  }
+  const double max_cpu = cpu.empty() ? 0 : *std::max_element(cpu.begin(), cpu.end());
+  return {{"frames", log.size()}, {"animation_ms", median(a)}, {"ik_ms", median(ik)}, {"fk_ms", median(fk)},
+          {"upload_ms", median(up)}, {"cpu_ms", median(cpu)}, {"cpu_ms_max", max_cpu},
+          {"gpu_skinning_ms", median(gpu)}, {"frame_ms", median(frame)}};
+}
 
 }  // namespace
 
@@ -56,6 +81,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   root["timings"] = {{"animation_ms", t.animation_ms}, {"ik_ms", t.ik_ms}, {"fk_ms", t.fk_ms},
                      {"upload_ms", t.upload_ms}, {"gpu_skinning_ms", t.gpu_skinning_ms},
                      {"frame_ms", t.frame_ms}, {"fps", t.fps}};
+  root["timing_medians"] = {{"all", summary(s.frame_log)}, {"dragging", summary(s.drag_log)}};
   root["frames"] = extras.frames;
   root["device"] = ui.device_name;
   root["vertices"] = ui.vertices;
