@@ -220,6 +220,15 @@ TEST_F(FigureScene, BonesAloneAreDrawn) {
   EXPECT_GT(count(foreground(renderer->render(posed, T, options))), 50u);
 }
 
+TEST_F(FigureScene, BonesShowThroughTheMesh) {
+  const Image mesh = renderer->render(posed, T, options);
+  options.show_bones = true;
+  const Image both = renderer->render(posed, T, options);
+  // The figure's bones run inside its mesh: only drawn over it can they change the image.
+  EXPECT_GT(differing_pixels(mesh, both), 50u);
+  EXPECT_EQ(count(foreground(mesh)), count(foreground(both))) << "the bones lie within the silhouette";
+}
+
 TEST_F(FigureScene, SelectedBoneIsHighlighted) {
   options.show_mesh = false;
   options.show_bones = true;

@@ -323,6 +323,7 @@ void SceneRenderer::prepare(std::uint32_t frame_index, const SceneView& view) {
   for (const Marker& marker : view.markers) add_marker(marker, solids);
   Lines lines;
   if (view.show_grid) add_grid(view.box_min, view.box_max, lines);
+  frame.grid_vertices = std::uint32_t(lines.positions.size());
   for (const LineSegment& line : view.lines) lines.segment(line.a, line.b, line.colour);
 
   frame.solid_vertices = std::uint32_t(solids.positions.size());
@@ -376,6 +377,21 @@ void SceneRenderer::record(VkCommandBuffer cmd, std::uint32_t frame_index, VkExt
       vkCmdDrawIndexed(cmd, mesh_index_count_, 1, 0, 0, 0);
     }
   }
+  const VkDeviceSize m = frame.line_vertices;
+  const VkBuffer line_buffers[2] = {frame.lines.get(), frame.lines.get()};
+  const VkDeviceSize line_offsets[2] = {zero, m * 12};
+  if (frame.grid_vertices) {
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_.get());
+    vkCmdBindVertexBuffers(cmd, 0, 2, line_buffers, line_offsets);
+    vkCmdDraw(cmd, frame.grid_vertices, 1, 0, 0);
+  }
+  if (frame.solid_vertices == 0 && frame.line_vertices == frame.grid_vertices) return;
+  // The skeleton and overlays show through the mesh.
+  VkClearAttachment clear{};
+  clear.aspectMask = VK_IMAGE_ASPECT_DEPTH_BIT;
+  clear.clearValue.depthStencil = {1.0f, 0};
+  const VkClearRect rect{scissor, 0, 1};
+  vkCmdClearAttachments(cmd, 1, &clear, 1, &rect);
   if (frame.solid_vertices) {
     const VkDeviceSize n = frame.solid_vertices;
     const VkBuffer buffers[3] = {frame.solids.get(), frame.solids.get(), frame.solids.get()};
@@ -384,13 +400,10 @@ void SceneRenderer::record(VkCommandBuffer cmd, std::uint32_t frame_index, VkExt
     vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
     vkCmdDraw(cmd, frame.solid_vertices, 1, 0, 0);
   }
-  if (frame.line_vertices) {
-    const VkDeviceSize m = frame.line_vertices;
-    const VkBuffer buffers[2] = {frame.lines.get(), frame.lines.get()};
-    const VkDeviceSize offsets[2] = {zero, m * 12};
+  if (frame.line_vertices > frame.grid_vertices) {
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_.get());
-    vkCmdBindVertexBuffers(cmd, 0, 2, buffers, offsets);
-    vkCmdDraw(cmd, frame.line_vertices, 1, 0, 0);
+    vkCmdBindVertexBuffers(cmd, 0, 2, line_buffers, line_offsets);
+    vkCmdDraw(cmd, frame.line_vertices - frame.grid_vertices, 1, frame.grid_vertices, 0);
   }
 }
 

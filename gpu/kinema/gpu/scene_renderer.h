@@ -14,6 +14,9 @@
 //   record(cmd, frame, extent)     inside the caller's render pass (subpass
 //                                  `subpass`): sets viewport and scissor, draws
 // The render pass must have one colour attachment and a depth attachment.
+// Drawing order: mesh and grid, then the depth attachment is cleared and the
+// bones, markers and overlay lines are drawn over them (an X-ray skeleton, as
+// rig editors show it), still depth-tested among themselves.
 #include <vulkan/vulkan.h>
 
 #include <Eigen/Core>
@@ -92,8 +95,8 @@ class SceneRenderer {
     bool show_mesh = false, weight_colours = false, wireframe = false;
     Buffer solids;  // triangles of bones and markers: all positions, then normals, then colours
     std::uint32_t solid_vertices = 0;
-    Buffer lines;   // grid and overlay segments: all positions, then colours
-    std::uint32_t line_vertices = 0;
+    Buffer lines;   // grid then overlay segments: all positions, then colours
+    std::uint32_t grid_vertices = 0, line_vertices = 0;
   };
   std::vector<Frame> frames_;
 };
