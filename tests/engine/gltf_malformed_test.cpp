@@ -191,6 +191,13 @@ TEST(GltfMalformed, RejectsAFileWithNoSkinnedMesh) {
   EXPECT_NE(error_of(f, "no_skin").find("no skinned mesh"), std::string::npos);
 }
 
+TEST(GltfMalformed, RejectsARequiredGeometryExtension) {
+  GltfFile f = two_joint_rig();
+  f.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
+  f.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  EXPECT_NE(error_of(f, "draco").find("KHR_draco_mesh_compression"), std::string::npos);
+}
+
 TEST(GltfMalformed, RejectsATruncatedGlb) {
   const std::string glb = two_joint_rig().glb();
   const std::string error = load_error(write("truncated", glb.substr(0, glb.size() - 10), "rig.glb"));

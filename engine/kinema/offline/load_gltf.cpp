@@ -505,10 +505,24 @@ Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t
   return clip;
 }
 
+// Required extensions that change only appearance are harmless to a rig;
+// any other (Draco or meshopt compression, quantization, ...) would change
+// what the accessors mean, so the file is refused rather than misread.
+void check_required_extensions(const std::string& file, const tinygltf::Model& gltf) {
+  static const std::set<std::string> appearance = {"KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp",
+                                                   "EXT_texture_avif", "KHR_lights_punctual"};
+  for (std::size_t i = 0; i < gltf.extensionsRequired.size(); ++i) {
+    const std::string& name = gltf.extensionsRequired[i];
+    if (name.compare(0, 14, "KHR_materials_") != 0 && !appearance.count(name))
+      throw Error(file, at("extensionsRequired", i), "requires extension " + name + ", which Kinema does not support");
+  }
+}
+
 }  // namespace
 
 Model load_gltf(const std::string& path) {
   const tinygltf::Model gltf = parse_gltf_document(path);
+  check_required_extensions(path, gltf);
   const Hierarchy hierarchy = read_hierarchy(path, gltf);
   Bones bones = read_bones(path, gltf, hierarchy);
   Mesh mesh = read_mesh(path, gltf, bones);

@@ -38,7 +38,8 @@
 // range, a node with two parents or on a parent cycle, a singular or
 // non-affine inverse bind matrix, key times not strictly increasing, a value
 // count not matching the times, external files outside the file's folder,
-// and whatever tinygltf refuses (its message included).
+// a required extension other than appearance-only ones (materials, textures,
+// lights), and whatever tinygltf refuses (its message included).
 #include <string>
 
 #include "kinema/runtime/model.h"
