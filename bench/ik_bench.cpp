@@ -5,9 +5,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <filesystem>
 #include <random>
+#include <time.h>
 
 #include "../tests/engine/ik_test_rigs.h"
 #include "kinema/offline/load_course_rig.h"
@@ -84,9 +84,17 @@ struct Problem {
   double size = 1.0;
 };
 
+// This thread's CPU time: the machine is shared, and wall time there counts
+// other processes' turns.
+double thread_seconds() {
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // Solves the problems in turn, one per benchmark iteration, and reports the
 // share reached (tips within 1e-5 of the model size), the mean iterations and
-// the median time of one solve.
+// the median CPU time of one solve.
 void solve_problems(benchmark::State& state, const std::vector<Problem>& problems,
                     const std::string& solver, int max_iterations) {
   std::vector<double> seconds;
@@ -101,9 +109,9 @@ void solve_problems(benchmark::State& state, const std::vector<Problem>& problem
     job.targets = p.targets;
     job.solver = solver;
     job.max_iterations = max_iterations;
-    const auto start = std::chrono::steady_clock::now();
+    const double start = thread_seconds();
     job.Run();
-    seconds.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    seconds.push_back(thread_seconds() - start);
     state.PauseTiming();
     const Eigen::VectorXd tips = kinema::transformed_tips(
         kinema::copy_skeleton_at(p.skeleton, job.angles), p.effectors);
@@ -115,7 +123,7 @@ void solve_problems(benchmark::State& state, const std::vector<Problem>& problem
   std::nth_element(seconds.begin(), seconds.begin() + seconds.size() / 2, seconds.end());
   state.counters["reached"] = static_cast<double>(reached) / solves;
   state.counters["iters"] = iterations / solves;
-  state.counters["median_us"] = 1e6 * seconds[seconds.size() / 2];
+  state.counters["median_cpu_us"] = 1e6 * seconds[seconds.size() / 2];
 }
 
 std::vector<Problem> synthetic_problems(int bones, int effectors, int count) {
