@@ -158,7 +158,7 @@ Command revert_to_keys() {
 
 Command set_limits(int bone, const Eigen::Vector3d& xzx_min, const Eigen::Vector3d& xzx_max) {
   const std::string label = "Set limits of bone " + std::to_string(bone);
-  return {label, "limits:" + std::to_string(bone), [=](DocumentState& s) {
+  return {label, "", [=](DocumentState& s) {
             check_bone(s, bone, label);
             if (xzx_min.hasNaN() || xzx_max.hasNaN()) reject(label, "limits must be numbers");
             for (int a = 0; a < 3; ++a)
@@ -311,7 +311,7 @@ Command set_interpolation(int bone, Interpolation interpolation) {
 
 Command set_clip_length(double seconds) {
   const std::string label = "Set clip length";
-  return {label, "clip-length", [=](DocumentState& s) {
+  return {label, "", [=](DocumentState& s) {
             if (!std::isfinite(seconds) || seconds <= 0) reject(label, "the clip length must be a positive number of seconds");
             for (const Track& track : s.tracks)
               if (!track.keys.empty() && track.keys.back().first > seconds)

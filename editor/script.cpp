@@ -101,6 +101,7 @@ void ScriptRunner::frame(Session& s, const ScriptHost& host) {
     const ScriptStep& step = steps_[next_++];
     try {
       run(step, s, host);
+      if (step.verb != "drag-target") s.history.end_gesture();  // each line is its own undo step
     } catch (const Error& e) {
       s.report(e.what());
       next_ = steps_.size();
