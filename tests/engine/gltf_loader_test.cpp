@@ -271,6 +271,19 @@ TEST(GltfLoader, LoneRootJointTakesATenthOfTheMeshDiagonal) {
   EXPECT_LT((model.skeleton[0].rest_T.matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
 }
 
+TEST(GltfLoader, ChildJointAtTheSamePlaceCountsAsNoChild) {
+  // SimpleSkin's two joints share the bind position (0, 1, 0): the root is
+  // then a lone root (bind +x, a tenth of the mesh diagonal), the leaf follows it.
+  REQUIRE_SHARED_ASSET(path, "gltf/SimpleSkin/SimpleSkin.gltf");
+  const kinema::Model model = kinema::load_gltf(path);
+  const double tenth = 0.1 * (model.V.colwise().maxCoeff() - model.V.colwise().minCoeff()).norm();
+  ASSERT_EQ(model.skeleton.size(), 2u);
+  for (const kinema::Bone& bone : model.skeleton) {
+    EXPECT_NEAR(bone.length, tenth, 1e-12);
+    EXPECT_LT((bone.rest_T.linear().col(0) - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  }
+}
+
 TEST(GltfLoader, SkinsSharingJointNodesGetABoneEach) {
   GltfFile f = two_joint_rig();
   f.doc["skins"].push_back(f.doc["skins"][0]);
