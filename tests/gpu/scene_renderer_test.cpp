@@ -3,6 +3,8 @@
 // mesh, animation, toggles, overlays, PNG output and bad input.
 #include <gtest/gtest.h>
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -22,6 +24,12 @@ using namespace kinema;
 using namespace kinema::gpu;
 
 constexpr std::uint32_t kWidth = 160, kHeight = 120;
+
+// The Vulkan loader unloads lavapipe when the last instance goes away, before
+// LeakSanitizer scans memory at exit: the driver's caches, still referenced
+// from its own globals, would then be reported as leaks of an unknown module.
+// Pinning the driver in memory keeps those references visible.
+const bool kPinnedLavapipe = dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE) != nullptr;
 
 class SceneRendererTest : public ::testing::Test {
  protected:
