@@ -120,6 +120,7 @@ class Editor {
   }
 
   bool started() const { return !window_.empty() && frames() >= 3; }
+  const std::string& window() const { return window_; }
   std::string log() const { return shell_output("cat '" + log_ + "'"); }
 
   nlohmann::json state() const {

@@ -102,3 +102,18 @@ TEST(EditorWindow, ALimitTypedIntoThePanelClampsThePose) {
   EXPECT_EQ(s["angles"][2][1], 10.0) << "the 40 degree bend is clamped to the new maximum";
   expect_clean_exit(editor);
 }
+
+TEST(EditorWindow, ResizingTheWindowRecreatesTheSwapchainAtTheNewSize) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  START_EDITOR(editor, rig, kinema_test::scratch_dir("editor_resize"));
+  editor.xdotool("windowsize " + editor.window() + " 900 640");
+  editor.wait_frames(4);
+  nlohmann::json s = editor.state();
+  EXPECT_EQ(s["window"]["width"], 900.0);
+  EXPECT_EQ(s["window"]["height"], 640.0);
+  editor.xdotool("windowsize " + editor.window() + " 1280 800");
+  editor.wait_frames(4);
+  s = editor.state();
+  EXPECT_EQ(s["window"]["width"], 1280.0);
+  expect_clean_exit(editor);
+}
