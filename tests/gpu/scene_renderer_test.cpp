@@ -284,6 +284,31 @@ TEST_F(FigureScene, WireframeDrawsEdgesInsteadOfTheSurface) {
   EXPECT_EQ(bright_pixels(wire), 0u);
 }
 
+TEST(SceneRendererFallback, WireframeWithoutFillModeNonSolidDrawsTheEdgesAsLines) {
+  REQUIRE_DEFAULT_FIGURE();
+  ContextOptions context_options;
+  context_options.validation = true;
+  context_options.basic_features = true;
+  std::shared_ptr<const std::atomic<int>> counter;
+  {
+    Context context(context_options);
+    counter = context.validation_counter();
+    const Model model = load_model(default_figure());
+    ModelRenderer renderer(context, model, kWidth, kHeight);
+    Skeleton posed;
+    Transforms T;
+    pose_at(model, -1, 0.0, posed, T);
+    RenderOptions options = mesh_only(renderer.skinned_box(posed, T, SkinningMethod::Lbs));
+    const Image solid = renderer.render(posed, T, options);
+    options.wireframe = true;
+    const Image wire = renderer.render(posed, T, options);
+    EXPECT_GT(count(foreground(wire)), 500u);
+    EXPECT_EQ(bright_pixels(wire), 0u);
+    EXPECT_GT(differing_pixels(solid, wire), 500u);
+  }
+  EXPECT_EQ(*counter, 0);
+}
+
 TEST_F(SceneRendererTest, OverlayLinesAndMarkersAreDrawnWhereTheyProject) {
   OffscreenTarget target(*context, kWidth, kHeight);
   SceneRenderer scene(*context, target.render_pass(), 0);

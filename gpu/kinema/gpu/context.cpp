@@ -220,7 +220,7 @@ Context::Context(const ContextOptions& options) {
 
   VkPhysicalDeviceFeatures available{};
   vkGetPhysicalDeviceFeatures(physical_device_, &available);
-  enabled_features_.fillModeNonSolid = available.fillModeNonSolid;
+  if (!options.basic_features) enabled_features_.fillModeNonSolid = available.fillModeNonSolid;
 
   const float priority = 1.0f;
   VkDeviceQueueCreateInfo queue_info{};

@@ -14,6 +14,9 @@
 //                        whenever the layer is installed
 //   force_staging        use device-local buffers with staging copies even on
 //                        unified-memory devices (tests the discrete-GPU path)
+//   basic_features       enable no optional device feature, as on the most
+//                        limited devices (tests the fallbacks, e.g. wireframe
+//                        without fillModeNonSolid)
 // Device choice: discrete, then integrated, then virtual, then CPU; the
 // environment variable KINEMA_DEVICE=<substring of the name> overrides it.
 // Outputs: the handles below; validation messages (warnings and errors) go to
@@ -37,6 +40,7 @@ struct ContextOptions {
   std::function<VkSurfaceKHR(VkInstance)> create_surface;
   bool validation = false;
   bool force_staging = false;
+  bool basic_features = false;
 };
 
 class Context {
