@@ -33,6 +33,8 @@ std::map<int, double> influences(const kinema::CompactSkin& skin, int j) {
   return out;
 }
 
+json& primitive_attributes(GltfFile& f) { return f.doc["meshes"][0]["primitives"][0]["attributes"]; }
+
 kinema::Model load_written(const GltfFile& f, const std::string& name) {
   const std::string path = kinema_test::scratch_dir("gltf_loader_" + name) + "/rig.gltf";
   f.write_gltf(path);
@@ -219,6 +221,29 @@ TEST(GltfLoader, TriangleStripsAlternateTheirWinding) {
   ASSERT_EQ(model.F.rows(), 2);
   EXPECT_EQ(model.F.row(0), Eigen::RowVector3i(0, 1, 2));
   EXPECT_EQ(model.F.row(1), Eigen::RowVector3i(1, 3, 2));  // glTF: {v1, v3, v2}
+}
+
+TEST(GltfLoader, HonoursTheByteStrideOfInterleavedData) {
+  GltfFile f = two_joint_rig();
+  // Three positions, each followed by a padding float that must be skipped.
+  const int view = f.add_view(bytes_of(std::vector<float>{0, 0, 0, 99, 2, 0, 0, 99, 0, 3, 0, 99}), 16);
+  f.doc["accessors"].push_back({{"bufferView", view}, {"componentType", kFloat}, {"type", "VEC3"}, {"count", 3}});
+  primitive_attributes(f)["POSITION"] = f.doc["accessors"].size() - 1;
+  const kinema::Model model = load_written(f, "stride");
+  EXPECT_EQ(model.V.row(1), Eigen::RowVector3d(2, 0, 0));
+  EXPECT_EQ(model.V.row(2), Eigen::RowVector3d(0, 3, 0));
+}
+
+TEST(GltfLoader, AppliesSparseAccessorValuesOverTheirBase) {
+  GltfFile f = two_joint_rig();
+  json& position = f.doc["accessors"][primitive_attributes(f)["POSITION"].get<int>()];
+  position["sparse"] = {{"count", 1},
+                        {"indices", {{"bufferView", f.add_view(std::string(1, '\1'))}, {"componentType", kUnsignedByte}}},
+                        {"values", {{"bufferView", f.add_view(bytes_of(std::vector<float>{5, 6, 7}))}}}};
+  const kinema::Model model = load_written(f, "sparse");
+  EXPECT_EQ(model.V.row(0), Eigen::RowVector3d(0, 0, 0));
+  EXPECT_EQ(model.V.row(1), Eigen::RowVector3d(5, 6, 7));
+  EXPECT_EQ(model.V.row(2), Eigen::RowVector3d(0, 1, 0));
 }
 
 TEST(GltfLoader, TakesNormalsFromTheFileWhenPresent) {
