@@ -8,7 +8,8 @@
 // R = Rx(θ3) · Rz(θ2) · Rx(θ1) and M = T_p · rest_T_j, the axes are
 //   θ3: M · x,   θ2: M · Rx(θ3) · z,   θ1: M · Rx(θ3) · Rz(θ2) · x,
 // and the column of an effector tip x is (axis × (x − p_j)) · π/180 (per degree)
-// when the effector is j or one of its descendants, zero otherwise.
+// when the effector is j or one of its descendants, zero otherwise. Cost:
+// O(#bones + #b·depth) besides zeroing J.
 //
 // Inputs:
 //   skeleton  #bones list of bones at the pose where J is wanted

@@ -1,6 +1,6 @@
 #pragma once
 // Projected gradient descent of the seed (SPEC §3): each iteration takes
-// dz = ∇f(z), α = line_search(f, proj_z, z, dz, 10000) (the course's max_step),
+// dz = ∇f(z), α = line_search(f, proj_z, z, dz, 10000) (the max_step course implementations use),
 // z ← proj(z − α·dz).
 //
 // Inputs:
