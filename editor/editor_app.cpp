@@ -181,7 +181,7 @@ gpu::Fence make_fence(VkDevice device) {
 // The editor proper: everything that lives as long as the window.
 class EditorApp {
  public:
-  EditorApp(Session& session, UiState& ui, const EditorOptions& options)
+  EditorApp(Session& session, UiState& ui, const EditorOptions& options, ScriptRunner script)
       : session_(session), ui_(ui), options_(options),
         window_(options.width, options.height, window_title(session)),
         context_(context_options(window_.window)),
@@ -197,8 +197,7 @@ class EditorApp {
     });
     ui_.device_name = context_.device_name();
     upload_mesh();
-    if (!options.script.empty())
-      script_ = ScriptRunner(parse_script(read_file(options.script, 16 << 20), options.script), options.script);
+    script_ = std::move(script);
   }
 
   int validation_messages() const { return context_.validation_messages(); }
@@ -440,12 +439,15 @@ class EditorApp {
 
 int run_editor(const EditorOptions& options) {
   Session session(open_document(options.file));
+  ScriptRunner script;  // checked whole before any window opens
+  if (!options.script.empty())
+    script = ScriptRunner(parse_script(read_file(options.script, 16 << 20), options.script), options.script);
   UiState ui;
   GlfwLibrary glfw;
   std::shared_ptr<const std::atomic<int>> counter;
   DumpExtras extras;
   {
-    EditorApp app(session, ui, options);
+    EditorApp app(session, ui, options, std::move(script));
     counter = app.validation_counter();
     app.run();
     extras = {app.frames(), 0, app.width(), app.height(), app.rect()};
