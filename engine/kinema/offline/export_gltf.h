@@ -48,7 +48,8 @@
 //     animation drives another number of bones
 //   - a clip needing more than kMaxExportSamples sample times (duration × fps)
 // Run() validates first and leaves the outputs untouched when invalid; it
-// also throws when a sampled pose is not finite (garbage keys).
+// also throws when a sampled pose is not finite (garbage keys, or a joint
+// scaled to zero, under which its children's local transforms are undefined).
 #include <cstddef>
 #include <string>
 #include <vector>
