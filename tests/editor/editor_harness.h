@@ -90,25 +90,11 @@ class Editor {
                                      "--dump-state", dump_, "--dump-every", "1"};
     args.insert(args.end(), extra.begin(), extra.end());
     log_ = scratch + "/editor.log";
-    pid_ = fork();
-    if (pid_ == 0) {
-      std::freopen(log_.c_str(), "w", stderr);
-      setenv("KINEMA_VALIDATION", "1", 1);
-      std::vector<char*> argv;
-      for (std::string& a : args) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(argv[0], argv.data());
-      _exit(127);
-    }
-    // Ready when the window exists and a few frames have been dumped.
-    for (int i = 0; i < 400; ++i) {
-      if (window_.empty()) {
-        std::istringstream ids(shell_output("xdotool search --pid " + std::to_string(pid_) + " --name Kinema 2>/dev/null"));
-        ids >> window_;
-      }
-      if (!window_.empty() && frames() >= 3) break;
-      if (exited()) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    launch(args);
+    // A loaded X server now and then refuses a connection; one retry, and say so.
+    if (!started() && exited() && log().find("Failed to open display") != std::string::npos) {
+      std::fprintf(stderr, "editor_harness: the X server refused the editor once; retrying\n");
+      launch(args);
     }
   }
 
@@ -221,6 +207,30 @@ class Editor {
   }
 
  private:
+  void launch(std::vector<std::string> args) {
+    window_.clear();
+    pid_ = fork();
+    if (pid_ == 0) {
+      std::freopen(log_.c_str(), "w", stderr);
+      setenv("KINEMA_VALIDATION", "1", 1);
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
+      _exit(127);
+    }
+    // Ready when the window exists and a few frames have been dumped.
+    for (int i = 0; i < 400; ++i) {
+      if (window_.empty()) {
+        std::istringstream ids(shell_output("xdotool search --pid " + std::to_string(pid_) + " --name Kinema 2>/dev/null"));
+        ids >> window_;
+      }
+      if (!window_.empty() && frames() >= 3) break;
+      if (exited()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+
   std::string dump_, log_, window_;
   pid_t pid_ = -1;
   int status_ = -1;
