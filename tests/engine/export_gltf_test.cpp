@@ -106,7 +106,7 @@ Eigen::MatrixXd skinned(const Model& model, const Skeleton& posed, const Transfo
 
 struct Deviation {
   double at_keys = 0.0;     // at every key time of the clip
-  double anywhere = 0.0;    // on a grid four times finer than the export's samples
+  double anywhere = 0.0;    // also between the export's grid samples
 };
 
 // Largest tip and vertex distance between the original's clip and the
@@ -135,8 +135,11 @@ Deviation playback_deviation(const Model& original, int clip, const Model& reloa
   if (c.transforms)
     for (const TransformChannel& channel : c.transforms->channels)
       for (const double t : channel.times) d.at_keys = std::max(d.at_keys, deviation_at(t));
-  const double step = 1.0 / (4.0 * fps);
-  for (double t = c.start() - 0.1; t <= c.end() + 0.1; t += step) d.anywhere = std::max(d.anywhere, deviation_at(t));
+  // Two times in each of the export's 1/fps grid intervals, off the dyadic
+  // points its refinement may add; one time on each side checks the clamping.
+  for (double t = c.start(); t < c.end(); t += 1.0 / fps)
+    for (const double offset : {0.3, 0.7}) d.anywhere = std::max(d.anywhere, deviation_at(t + offset / fps));
+  for (const double t : {c.start() - 0.1, c.end() + 0.1}) d.anywhere = std::max(d.anywhere, deviation_at(t));
   d.anywhere = std::max(d.anywhere, d.at_keys);
   return d;
 }

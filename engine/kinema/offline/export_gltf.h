@@ -28,8 +28,8 @@
 // point within that distance). A step track (or a glTF STEP channel) also gets
 // a sample just before each key (the previous float time), so its jumps stay
 // jumps. Poses are exact at samples up to float storage (about 1e-7 of the
-// model size). Measured on re-import with load_gltf on a grid four times
-// finer than 60 fps (tests/engine/export_gltf_test.cpp), the largest vertex or
+// model size). Measured on re-import with load_gltf at every key and at two
+// times inside each 1/60 s interval (tests/engine/export_gltf_test.cpp), the largest vertex or
 // tip deviation is 7e-6 of the model size on the course robot arm (a bone
 // spinning a full turn), 3e-6 on the default figure, and 1e-7 on the Fox's
 // glTF clips, which are LINEAR already.
