@@ -29,6 +29,7 @@ if(TARGET kinema_gpu)
   kinema_add_tests(gpu LIBRARIES kinema_engine kinema_gpu PROPERTIES LABELS gpu)
 endif()
 if(TARGET kinema_editor_lib)
-  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PROPERTIES LABELS editor)
+  # Editor tests share one X display and its input focus, so they run one at a time.
+  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PROPERTIES LABELS editor RESOURCE_LOCK x_display)
 endif()
 kinema_add_tests(cli LIBRARIES kinema_engine PROPERTIES LABELS cli)
