@@ -5,7 +5,7 @@
 //   gltf/fk/fox_rest        the baseline: forward_kinematics of the same
 //                           24-bone skeleton from xzx angles (the course path)
 //   gltf/load/fox           load_gltf of the whole file (parse, validate, skin)
-// Results: docs/benchmarks-gltf.md.
+// Results: docs/benchmarks.md (glTF).
 #include <benchmark/benchmark.h>
 
 #include <cmath>

@@ -9,7 +9,7 @@
 //                                alone from GPU timestamps
 //   cpu/<lbs|dqs>/vertices:<N>   SkinJob, one thread, best SIMD path
 // The device is whatever Context picks (KINEMA_DEVICE overrides); validation
-// stays off unless KINEMA_VALIDATION=1. Results: docs/benchmarks-gpu.md.
+// stays off unless KINEMA_VALIDATION=1. Results: docs/benchmarks.md (GPU skinning).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

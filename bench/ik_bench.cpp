@@ -1,7 +1,7 @@
 // Inverse kinematics: forward kinematics, the finite-difference (seed) and
 // analytic Jacobians, and the solvers on synthetic chains and trees and on the
 // course rigs. Goals are always reachable: tips at random admissible angles
-// from a fixed-seed generator. Results: docs/benchmarks-ik.md.
+// from a fixed-seed generator. Results: docs/benchmarks.md (inverse kinematics).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>

@@ -8,7 +8,7 @@
 // straightforward one-vertex-at-a-time compact float loop. The dense baseline,
 // skin/lbs/positions/threads:1/dense_seed_10k, is the seed-style loop of
 // linear_blend_skinning.h on a dense #V×64 weight matrix; it is so slow that
-// it runs on the first 10,000 vertices only. Results: docs/benchmarks-skinning.md.
+// it runs on the first 10,000 vertices only. Results: docs/benchmarks.md (CPU skinning).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
