@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "kinema/gpu/render_pass.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema::editor {
@@ -18,18 +19,6 @@ VkFormat first_depth_format(VkPhysicalDevice device) {
     if (properties.optimalTilingFeatures & VK_FORMAT_FEATURE_DEPTH_STENCIL_ATTACHMENT_BIT) return format;
   }
   throw Error("vulkan", "swapchain", "the device has no depth format to render with");
-}
-
-gpu::ImageView make_view(VkDevice device, VkImage image, VkFormat format, VkImageAspectFlags aspect) {
-  VkImageViewCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-  info.image = image;
-  info.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  info.format = format;
-  info.subresourceRange = {aspect, 0, 1, 0, 1};
-  VkImageView view;
-  gpu::check(vkCreateImageView(device, &info, nullptr, &view), "vkCreateImageView");
-  return gpu::ImageView(view, {device});
 }
 
 }  // namespace
@@ -69,26 +58,6 @@ Swapchain::Swapchain(const gpu::Context& context, GLFWwindow* window, bool low_l
       if (present_mode_ == VK_PRESENT_MODE_FIFO_KHR && std::count(modes.begin(), modes.end(), wanted)) present_mode_ = wanted;
   depth_format_ = first_depth_format(physical);
 
-  VkAttachmentDescription attachments[2]{};
-  attachments[0].format = colour_format_;
-  attachments[0].samples = VK_SAMPLE_COUNT_1_BIT;
-  attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  attachments[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  attachments[0].finalLayout = VK_IMAGE_LAYOUT_PRESENT_SRC_KHR;
-  attachments[1] = attachments[0];
-  attachments[1].format = depth_format_;
-  attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-  const VkAttachmentReference colour_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-  const VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-  VkSubpassDescription subpass{};
-  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-  subpass.colorAttachmentCount = 1;
-  subpass.pColorAttachments = &colour_ref;
-  subpass.pDepthStencilAttachment = &depth_ref;
   // The acquire semaphore is waited on at colour output; depth is reused each frame.
   VkSubpassDependency dependency{};
   dependency.srcSubpass = VK_SUBPASS_EXTERNAL;
@@ -97,17 +66,8 @@ Swapchain::Swapchain(const gpu::Context& context, GLFWwindow* window, bool low_l
   dependency.dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT;
   dependency.srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
   dependency.dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
-  VkRenderPassCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
-  info.attachmentCount = 2;
-  info.pAttachments = attachments;
-  info.subpassCount = 1;
-  info.pSubpasses = &subpass;
-  info.dependencyCount = 1;
-  info.pDependencies = &dependency;
-  VkRenderPass pass;
-  gpu::check(vkCreateRenderPass(context.device(), &info, nullptr, &pass), "vkCreateRenderPass");
-  render_pass_ = gpu::RenderPass(pass, {context.device()});
+  render_pass_ = gpu::colour_depth_render_pass(context.device(), colour_format_, depth_format_,
+                                               VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, {dependency});
   recreate();
 }
 
@@ -126,9 +86,7 @@ bool Swapchain::recreate() {
   }
   framebuffers_.clear();
   render_finished_.clear();
-  depth_view_.reset();
-  depth_image_.reset();
-  depth_memory_.reset();
+  depth_ = gpu::Attachment();
   views_.clear();
   if (width == 0 || height == 0 || extent.width == 0 || extent.height == 0) {
     swapchain_.reset();
@@ -172,40 +130,12 @@ bool Swapchain::recreate() {
   vkGetSwapchainImagesKHR(device, raw, &count, nullptr);
   images_.resize(count);
   vkGetSwapchainImagesKHR(device, raw, &count, images_.data());
-  for (VkImage image : images_) views_.push_back(make_view(device, image, colour_format_, VK_IMAGE_ASPECT_COLOR_BIT));
+  for (VkImage image : images_) views_.push_back(gpu::make_image_view(device, image, colour_format_));
 
-  VkImageCreateInfo depth{};
-  depth.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-  depth.imageType = VK_IMAGE_TYPE_2D;
-  depth.format = depth_format_;
-  depth.extent = {extent_.width, extent_.height, 1};
-  depth.mipLevels = 1;
-  depth.arrayLayers = 1;
-  depth.samples = VK_SAMPLE_COUNT_1_BIT;
-  depth.tiling = VK_IMAGE_TILING_OPTIMAL;
-  depth.usage = VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT;
-  depth.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkImage depth_image;
-  gpu::check(vkCreateImage(device, &depth, nullptr, &depth_image), "vkCreateImage");
-  depth_image_ = gpu::ImageHandle(depth_image, {device});
-  VkMemoryRequirements requirements;
-  vkGetImageMemoryRequirements(device, depth_image, &requirements);
-  const int type = context_.find_memory_type(requirements.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (type < 0) throw Error("vulkan", "swapchain", "no memory type for the depth buffer");
-  VkMemoryAllocateInfo allocate{};
-  allocate.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  allocate.allocationSize = requirements.size;
-  allocate.memoryTypeIndex = static_cast<std::uint32_t>(type);
-  VkDeviceMemory memory;
-  gpu::check(vkAllocateMemory(device, &allocate, nullptr, &memory), "vkAllocateMemory");
-  depth_memory_ = gpu::MemoryHandle(memory, {device});
-  gpu::check(vkBindImageMemory(device, depth_image, memory, 0), "vkBindImageMemory");
-  const VkImageAspectFlags depth_aspect =
-      depth_format_ == VK_FORMAT_D24_UNORM_S8_UINT ? VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT : VK_IMAGE_ASPECT_DEPTH_BIT;
-  depth_view_ = make_view(device, depth_image, depth_format_, depth_aspect);
+  depth_ = gpu::make_attachment(context_, extent_, depth_format_, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
 
   for (std::size_t i = 0; i < images_.size(); ++i) {
-    const VkImageView views[2] = {views_[i].get(), depth_view_.get()};
+    const VkImageView views[2] = {views_[i].get(), depth_.view.get()};
     VkFramebufferCreateInfo fb{};
     fb.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
     fb.renderPass = render_pass_.get();

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "kinema/gpu/attachment.h"
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/handle.h"
 
@@ -63,9 +64,7 @@ class Swapchain {
   SwapchainHandle swapchain_;
   std::vector<VkImage> images_;  // owned by the swapchain
   std::vector<gpu::ImageView> views_;
-  gpu::ImageHandle depth_image_;
-  gpu::MemoryHandle depth_memory_;
-  gpu::ImageView depth_view_;
+  gpu::Attachment depth_;
   std::vector<gpu::Framebuffer> framebuffers_;
   std::vector<Semaphore> render_finished_;
 };

@@ -2,6 +2,7 @@
 
 #include <stb_image_write.h>
 
+#include "kinema/gpu/render_pass.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
 
@@ -17,48 +18,6 @@ VkFormat first_supported(VkPhysicalDevice device, std::initializer_list<VkFormat
     if ((properties.optimalTilingFeatures & needed) == needed) return format;
   }
   return VK_FORMAT_UNDEFINED;
-}
-
-void make_image(const Context& context, std::uint32_t width, std::uint32_t height, VkFormat format,
-                VkImageUsageFlags usage, VkImageAspectFlags aspect, ImageHandle& image, MemoryHandle& memory,
-                ImageView& view) {
-  VkDevice device = context.device();
-  VkImageCreateInfo info{};
-  info.sType = VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO;
-  info.imageType = VK_IMAGE_TYPE_2D;
-  info.format = format;
-  info.extent = {width, height, 1};
-  info.mipLevels = 1;
-  info.arrayLayers = 1;
-  info.samples = VK_SAMPLE_COUNT_1_BIT;
-  info.tiling = VK_IMAGE_TILING_OPTIMAL;
-  info.usage = usage;
-  info.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  VkImage raw = VK_NULL_HANDLE;
-  check(vkCreateImage(device, &info, nullptr, &raw), "vkCreateImage");
-  image = ImageHandle(raw, {device});
-  VkMemoryRequirements requirements;
-  vkGetImageMemoryRequirements(device, raw, &requirements);
-  int type = context.find_memory_type(requirements.memoryTypeBits, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT);
-  if (type < 0) type = context.find_memory_type(requirements.memoryTypeBits, 0);
-  if (type < 0) throw Error("vulkan", "offscreen target", "no memory type fits the render target");
-  VkMemoryAllocateInfo allocate{};
-  allocate.sType = VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO;
-  allocate.allocationSize = requirements.size;
-  allocate.memoryTypeIndex = std::uint32_t(type);
-  VkDeviceMemory raw_memory = VK_NULL_HANDLE;
-  check(vkAllocateMemory(device, &allocate, nullptr, &raw_memory), "vkAllocateMemory");
-  memory = MemoryHandle(raw_memory, {device});
-  check(vkBindImageMemory(device, raw, raw_memory, 0), "vkBindImageMemory");
-  VkImageViewCreateInfo view_info{};
-  view_info.sType = VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO;
-  view_info.image = raw;
-  view_info.viewType = VK_IMAGE_VIEW_TYPE_2D;
-  view_info.format = format;
-  view_info.subresourceRange = {aspect, 0, 1, 0, 1};
-  VkImageView raw_view = VK_NULL_HANDLE;
-  check(vkCreateImageView(device, &view_info, nullptr, &raw_view), "vkCreateImageView");
-  view = ImageView(raw_view, {device});
 }
 
 }  // namespace
@@ -79,38 +38,12 @@ OffscreenTarget::OffscreenTarget(const Context& context, std::uint32_t width, st
   if (colour_format_ == VK_FORMAT_UNDEFINED || depth_format_ == VK_FORMAT_UNDEFINED)
     throw Error("vulkan", "offscreen target", "the device supports none of the colour or depth formats Kinema renders to");
 
-  make_image(context, width, height, colour_format_,
-             VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT, VK_IMAGE_ASPECT_COLOR_BIT,
-             colour_image_, colour_memory_, colour_view_);
-  make_image(context, width, height, depth_format_, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-             VK_IMAGE_ASPECT_DEPTH_BIT, depth_image_, depth_memory_, depth_view_);
+  colour_ = make_attachment(context, {width, height}, colour_format_,
+                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+  depth_ = make_attachment(context, {width, height}, depth_format_, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT);
 
-  VkAttachmentDescription attachments[2] = {};
-  attachments[0].format = colour_format_;
-  attachments[0].samples = VK_SAMPLE_COUNT_1_BIT;
-  attachments[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  attachments[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  attachments[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  attachments[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  attachments[0].finalLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-  attachments[1].format = depth_format_;
-  attachments[1].samples = VK_SAMPLE_COUNT_1_BIT;
-  attachments[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  attachments[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  attachments[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  attachments[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  attachments[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-  const VkAttachmentReference colour_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
-  const VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
-  VkSubpassDescription subpass{};
-  subpass.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
-  subpass.colorAttachmentCount = 1;
-  subpass.pColorAttachments = &colour_ref;
-  subpass.pDepthStencilAttachment = &depth_ref;
   // Writes of earlier passes over the same images finish before ours; ours finish before the copy.
-  VkSubpassDependency dependencies[2] = {};
+  std::vector<VkSubpassDependency> dependencies(2);
   dependencies[0].srcSubpass = VK_SUBPASS_EXTERNAL;
   dependencies[0].dstSubpass = 0;
   dependencies[0].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT |
@@ -128,23 +61,14 @@ OffscreenTarget::OffscreenTarget(const Context& context, std::uint32_t width, st
   dependencies[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT;
   dependencies[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
   dependencies[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-  VkRenderPassCreateInfo pass_info{};
-  pass_info.sType = VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO;
-  pass_info.attachmentCount = 2;
-  pass_info.pAttachments = attachments;
-  pass_info.subpassCount = 1;
-  pass_info.pSubpasses = &subpass;
-  pass_info.dependencyCount = 2;
-  pass_info.pDependencies = dependencies;
   VkDevice device = context.device();
-  VkRenderPass pass = VK_NULL_HANDLE;
-  check(vkCreateRenderPass(device, &pass_info, nullptr, &pass), "vkCreateRenderPass");
-  render_pass_ = RenderPass(pass, {device});
+  render_pass_ = colour_depth_render_pass(device, colour_format_, depth_format_,
+                                          VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, dependencies);
 
-  const VkImageView views[2] = {colour_view_.get(), depth_view_.get()};
+  const VkImageView views[2] = {colour_.view.get(), depth_.view.get()};
   VkFramebufferCreateInfo framebuffer_info{};
   framebuffer_info.sType = VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO;
-  framebuffer_info.renderPass = pass;
+  framebuffer_info.renderPass = render_pass_.get();
   framebuffer_info.attachmentCount = 2;
   framebuffer_info.pAttachments = views;
   framebuffer_info.width = width;
@@ -177,7 +101,7 @@ void OffscreenTarget::end(VkCommandBuffer cmd) const {
   VkBufferImageCopy region{};
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   region.imageExtent = {width_, height_, 1};
-  vkCmdCopyImageToBuffer(cmd, colour_image_.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
+  vkCmdCopyImageToBuffer(cmd, colour_.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.get(), 1, &region);
   VkMemoryBarrier barrier{};
   barrier.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
   barrier.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;

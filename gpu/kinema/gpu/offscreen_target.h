@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "kinema/gpu/attachment.h"
 #include "kinema/gpu/buffer.h"
 #include "kinema/gpu/context.h"
 
@@ -44,9 +45,7 @@ class OffscreenTarget {
   const Context& context_;
   std::uint32_t width_, height_;
   VkFormat colour_format_ = VK_FORMAT_UNDEFINED, depth_format_ = VK_FORMAT_UNDEFINED;
-  ImageHandle colour_image_, depth_image_;
-  MemoryHandle colour_memory_, depth_memory_;
-  ImageView colour_view_, depth_view_;
+  Attachment colour_, depth_;
   RenderPass render_pass_;
   Framebuffer framebuffer_;
   Buffer readback_;
