@@ -1,9 +1,9 @@
 // kinema edit [FILE]: the interactive editor (editor/editor_app.h).
-#include <cstdio>
 #include <filesystem>
 
 #include "arguments.h"
 #include "command.h"
+#include "common.h"
 #include "kinema/runtime/error.h"
 #ifdef KINEMA_HAVE_EDITOR
 #include "editor/editor_app.h"
@@ -43,14 +43,7 @@ int run_edit(const std::vector<std::string>& args) {
   o.low_latency = a.has("--no-vsync");
   if (a.has("--quit-after-frames") && o.quit_after_frames < 1) throw UsageError("--quit-after-frames needs N >= 1");
   if (o.dump_every < 0) throw UsageError("--dump-every needs N >= 0");
-  if (const auto size = a.value("--size")) {
-    int w = 0, h = 0;
-    char x = 0;
-    if (std::sscanf(size->c_str(), "%d%c%d", &w, &x, &h) != 3 || x != 'x' || w < 64 || h < 64 || w > 8192 || h > 8192)
-      throw UsageError("--size must be WxH, e.g. 1280x800 (64..8192)");
-    o.width = w;
-    o.height = h;
-  }
+  image_size(a, 64, 8192, o.width, o.height);
   return editor::run_editor(o);
 }
 #else

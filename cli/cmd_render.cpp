@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
-#include <regex>
 
 #include "command.h"
 #include "common.h"
@@ -20,19 +19,6 @@ namespace {
 constexpr int kMaxSide = 8192;
 constexpr int kMaxFrames = 100000;
 
-void parse_size(const Arguments& arguments, std::uint32_t& width, std::uint32_t& height) {
-  const auto size = arguments.value("--size");
-  if (!size) return;
-  std::smatch match;
-  static const std::regex pattern("([0-9]{1,5})x([0-9]{1,5})");
-  if (!std::regex_match(*size, match, pattern)) throw UsageError("--size expects WxH, e.g. 800x600, got \"" + *size + "\"");
-  const int w = std::stoi(match[1]), h = std::stoi(match[2]);
-  if (w < 1 || h < 1 || w > kMaxSide || h > kMaxSide)
-    throw UsageError("--size: each side must be 1 to " + std::to_string(kMaxSide) + " pixels");
-  width = std::uint32_t(w);
-  height = std::uint32_t(h);
-}
-
 int run_render(const std::vector<std::string>& args) {
   std::set<std::string> with_value = kPoseOptions;
   with_value.insert({"--size", "--skinning", "--yaw", "--pitch", "--distance", "--frames", "--out"});
@@ -40,8 +26,8 @@ int run_render(const std::vector<std::string>& args) {
       parse_arguments(args, with_value, {"--weights", "--wireframe", "--no-bones", "--no-grid"});
   const std::string input = single_input(arguments);
   const std::string output = required_output(arguments);
-  std::uint32_t width = 800, height = 600;
-  parse_size(arguments, width, height);
+  int width = 800, height = 600;
+  image_size(arguments, 1, kMaxSide, width, height);
   gpu::RenderOptions options;
   if (const auto name = arguments.value("--skinning"); name && !parse_skinning_method(*name, options.method))
     throw UsageError("--skinning expects lbs or dqs, got \"" + *name + "\"");
@@ -67,7 +53,7 @@ int run_render(const std::vector<std::string>& args) {
   const Model model = load_model(input);
   gpu::Context context;
   std::cerr << "kinema: rendering on " << context.device_name() << "\n";
-  gpu::ModelRenderer renderer(context, model, width, height);
+  gpu::ModelRenderer renderer(context, model, std::uint32_t(width), std::uint32_t(height));
 
   if (!animation) {
     const Pose pose = pose_from_arguments(model, arguments);

@@ -80,6 +80,25 @@ std::string single_input(const Arguments& arguments) {
   return arguments.positional.front();
 }
 
+bool image_size(const Arguments& arguments, int min_side, int max_side, int& width, int& height) {
+  const auto size = arguments.value("--size");
+  if (!size) return false;
+  const std::string range = std::to_string(min_side) + ".." + std::to_string(max_side);
+  const size_t x = size->find('x');
+  const auto side = [&](const std::string& digits) {
+    if (digits.empty() || digits.size() > 5 || digits.find_first_not_of("0123456789") != std::string::npos)
+      throw UsageError("--size expects WxH, e.g. 1280x800, got \"" + *size + "\"");
+    const int value = std::stoi(digits);
+    if (value < min_side || value > max_side)
+      throw UsageError("--size: each side must be " + range + " pixels, got \"" + *size + "\"");
+    return value;
+  };
+  if (x == std::string::npos) throw UsageError("--size expects WxH, e.g. 1280x800, got \"" + *size + "\"");
+  width = side(size->substr(0, x));
+  height = side(size->substr(x + 1));
+  return true;
+}
+
 nlohmann::json json_vector(const Eigen::Vector3d& v) { return nlohmann::json::array({v(0), v(1), v(2)}); }
 
 std::string dump_json(const nlohmann::json& value) { return value.dump(2) + "\n"; }

@@ -37,6 +37,10 @@ std::string required_output(const Arguments& arguments);
 // Exactly one positional FILE argument, or a UsageError.
 std::string single_input(const Arguments& arguments);
 
+// The --size WxH option: false when absent; a UsageError unless it is two
+// decimal integers joined by 'x', each side within [min_side, max_side].
+bool image_size(const Arguments& arguments, int min_side, int max_side, int& width, int& height);
+
 // A JSON array of a vector's elements.
 nlohmann::json json_vector(const Eigen::Vector3d& v);
 

@@ -185,3 +185,17 @@ TEST(Cli, IkRejectsAnUnknownBone) {
   EXPECT_EQ(result.status, 2);
   EXPECT_NE(result.output.find("no bone named or numbered \"hand\""), std::string::npos) << result.output;
 }
+
+TEST(Cli, RenderRejectsAMalformedSize) {
+  for (const char* size : {"800", "800x", "x600", "80a0x600", "800x600x2", "-1x600"}) {
+    const auto result = run_kinema(std::string("render any.json --size ") + size + " --out /tmp/never.png");
+    EXPECT_EQ(result.status, 2) << size;
+    EXPECT_NE(result.output.find("--size expects WxH"), std::string::npos) << size << ": " << result.output;
+  }
+}
+
+TEST(Cli, RenderRejectsASizeOutOfRange) {
+  const auto result = run_kinema("render any.json --size 0x600 --out /tmp/never.png");
+  EXPECT_EQ(result.status, 2);
+  EXPECT_NE(result.output.find("each side must be 1..8192 pixels"), std::string::npos) << result.output;
+}
