@@ -264,11 +264,12 @@ void pose_panel(Session& s, UiState& ui) {
 void limits_panel(Session& s, UiState& ui) {
   const int b = s.doc.selected_bone;
   if (b < 0) return;
-  const Bone& bone = s.doc.state.skeleton[b];
   for (int a = 0; a < 3; ++a) {
     ImGui::PushID(100 + a);
     ImGui::Text("%-7s", kAngleNames[a]);
-    Eigen::Vector3d lo = bone.xzx_min, hi = bone.xzx_max;
+    // Read afresh each row: a command executed in an earlier row replaces the
+    // document's skeleton, so a reference taken before the loop would dangle.
+    Eigen::Vector3d lo = s.doc.state.skeleton[b].xzx_min, hi = s.doc.state.skeleton[b].xzx_max;
     ImGui::SameLine();
     ImGui::SetNextItemWidth(70);
     const bool min_edit = ImGui::InputDouble("##min", &lo[a], 0, 0, "%.1f", ImGuiInputTextFlags_EnterReturnsTrue);
