@@ -236,6 +236,17 @@ class Editor {
   int status_ = -1;
 };
 
+// Pixel position of time t on the timeline ruler, from the state dump's mapping.
+inline double ruler_x(const nlohmann::json& s, double t) {
+  const double x0 = s["ui"]["ruler_x0"], x1 = s["ui"]["ruler_x1"], length = s["ui"]["timeline_length"];
+  return x0 + t / length * (x1 - x0);
+}
+
+inline double ruler_y(const nlohmann::json& s) {
+  const auto& r = s["ui"]["rects"]["timeline.ruler"];
+  return 0.5 * (r[1].get<double>() + r[3].get<double>());
+}
+
 }  // namespace kinema_test
 
 // Starts the editor on FILE or ends the test (no display: skip outside CI).

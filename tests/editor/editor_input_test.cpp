@@ -8,19 +8,10 @@
 #include "kinema/runtime/transformed_tips.h"
 
 using kinema_test::Editor;
+using kinema_test::ruler_x;
+using kinema_test::ruler_y;
 
 namespace {
-
-// Pixel x of time t on the timeline ruler, from the dump's mapping.
-double ruler_x(const nlohmann::json& s, double t) {
-  const double x0 = s["ui"]["ruler_x0"], x1 = s["ui"]["ruler_x1"], length = s["ui"]["timeline_length"];
-  return x0 + t / length * (x1 - x0);
-}
-
-double ruler_y(const nlohmann::json& s) {
-  const auto& r = s["ui"]["rects"]["timeline.ruler"];
-  return 0.5 * (r[1].get<double>() + r[3].get<double>());
-}
 
 void expect_clean_exit(Editor& editor) {
   EXPECT_EQ(editor.quit(), 0) << editor.log();

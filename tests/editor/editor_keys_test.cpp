@@ -7,18 +7,10 @@
 #include "kinema/runtime/keyframes.h"
 
 using kinema_test::Editor;
+using kinema_test::ruler_x;
+using kinema_test::ruler_y;
 
 namespace {
-
-double ruler_x(const nlohmann::json& s, double t) {
-  const double x0 = s["ui"]["ruler_x0"], x1 = s["ui"]["ruler_x1"], length = s["ui"]["timeline_length"];
-  return x0 + t / length * (x1 - x0);
-}
-
-double ruler_y(const nlohmann::json& s) {
-  const auto& r = s["ui"]["rects"]["timeline.ruler"];
-  return 0.5 * (r[1].get<double>() + r[3].get<double>());
-}
 
 void scrub_to(const Editor& editor, double t) {
   const nlohmann::json s = editor.state();
