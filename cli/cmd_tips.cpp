@@ -13,10 +13,11 @@ int run_tips(const std::vector<std::string>& args) {
   const Arguments arguments = parse_arguments(args, kPoseOptions, {});
   const Model model = load_model(single_input(arguments));
   const Pose pose = pose_from_arguments(model, arguments);
-  nlohmann::json tips = nlohmann::json::array();
+  // One [x, y, z] per line: readable, and still one JSON document.
+  std::cout << "[";
   for (size_t i = 0; i < model.skeleton.size(); ++i)
-    tips.push_back(json_vector(pose.T[i] * rest_tip(model.skeleton[i])));
-  std::cout << dump_json(tips);
+    std::cout << (i ? ",\n " : "\n ") << json_vector(pose.T[i] * rest_tip(model.skeleton[i])).dump();
+  std::cout << "\n]\n";
   return 0;
 }
 
