@@ -195,9 +195,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
       if (t < 0 || t > s.clip_length) r.fail(kat + ".t", "lies outside [0, clip_length]");
       track.keys.push_back({t, r.vector(r.member(keys[k], "xzx", kat), kat + ".xzx")});
     }
-    std::sort(track.keys.begin(), track.keys.end(), [](const Keyframe& a, const Keyframe& b) { return a.first < b.first; });
-    for (std::size_t k = 1; k < track.keys.size(); ++k)
-      if (track.keys[k].first == track.keys[k - 1].first) r.fail(at + ".keys", "two keys at the same time");
+    if (sort_keys_by_time(track.keys) >= 0) r.fail(at + ".keys", "two keys at the same time");
     for (const Track& other : s.tracks)
       if (other.bone == track.bone) r.fail(at + ".bone", "a second track for the same bone");
     s.tracks.push_back(std::move(track));

@@ -54,3 +54,19 @@ TEST(ParseInterpolation, RejectsUnknownNamesAndLeavesTheValue) {
   EXPECT_FALSE(parse_interpolation("Linear", value));
   EXPECT_EQ(value, Interpolation::Linear);
 }
+
+TEST(SortKeysByTime, SortsAndReportsNoDuplicate) {
+  std::vector<kinema::Keyframe> keys = {{2.0, Eigen::Vector3d(2, 0, 0)}, {0.5, Eigen::Vector3d(1, 0, 0)}, {3.0, Eigen::Vector3d(3, 0, 0)}};
+  EXPECT_EQ(kinema::sort_keys_by_time(keys), -1);
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_EQ(keys[0].first, 0.5);
+  EXPECT_EQ(keys[1].first, 2.0);
+  EXPECT_EQ(keys[2].first, 3.0);
+  EXPECT_EQ(keys[0].second.x(), 1.0);
+}
+
+TEST(SortKeysByTime, ReportsTheSecondOfTwoKeysAtOneTime) {
+  std::vector<kinema::Keyframe> keys = {{1.0, Eigen::Vector3d(1, 0, 0)}, {0.0, Eigen::Vector3d::Zero()}, {1.0, Eigen::Vector3d(2, 0, 0)}};
+  EXPECT_EQ(kinema::sort_keys_by_time(keys), 2);
+  EXPECT_EQ(keys[2].first, 1.0);
+}

@@ -214,12 +214,9 @@ Track read_track(const Reader& in, const json& value, std::size_t k, std::size_t
     const double t = in.number(in.require(keys[j], "t", key_place), key_place + ".t");
     track.keys.emplace_back(t, in.vector3(in.require(keys[j], "xzx", key_place), key_place + ".xzx"));
   }
-  std::stable_sort(track.keys.begin(), track.keys.end(),
-                   [](const Keyframe& a, const Keyframe& b) { return a.first < b.first; });
-  for (std::size_t j = 1; j < track.keys.size(); ++j)
-    if (track.keys[j].first == track.keys[j - 1].first)
-      in.fail(place, "bone " + std::to_string(bone) + " has two keys at t = " +
-                         json(track.keys[j].first).dump());
+  if (const int duplicate = sort_keys_by_time(track.keys); duplicate >= 0)
+    in.fail(place, "bone " + std::to_string(bone) + " has two keys at t = " +
+                       json(track.keys[duplicate].first).dump());
   return track;
 }
 

@@ -1,5 +1,7 @@
 #include "kinema/runtime/keyframes.h"
 
+#include <algorithm>
+
 #include "kinema/runtime/catmull_rom_interpolation.h"
 
 namespace kinema {
@@ -11,6 +13,13 @@ Eigen::Vector3d sample_track(const Track& track, double t) {
     case Interpolation::CatmullRom: break;
   }
   return catmull_rom_interpolation(track.keys, t);
+}
+
+int sort_keys_by_time(std::vector<Keyframe>& keys) {
+  std::stable_sort(keys.begin(), keys.end(), [](const Keyframe& a, const Keyframe& b) { return a.first < b.first; });
+  for (size_t k = 1; k < keys.size(); ++k)
+    if (keys[k].first == keys[k - 1].first) return static_cast<int>(k);
+  return -1;
 }
 
 const char* interpolation_name(Interpolation interpolation) {

@@ -26,6 +26,10 @@ struct Track {
 // Requires at least one key.
 Eigen::Vector3d sample_track(const Track& track, double t);
 
+// Sorts keys by time, as loaders must (SPEC §2). Returns the index of the
+// first key whose time equals its predecessor's (a load error), or -1.
+int sort_keys_by_time(std::vector<Keyframe>& keys);
+
 // "catmull-rom", "linear", "step": the names used in files and on the command line.
 const char* interpolation_name(Interpolation interpolation);
 // Returns false when the name is none of those.
