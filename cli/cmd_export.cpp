@@ -4,7 +4,6 @@
 #include "command.h"
 #include "common.h"
 #include "kinema/offline/export_gltf.h"
-#include "kinema/offline/load_model.h"
 
 namespace kinema::cli {
 namespace {
@@ -16,10 +15,11 @@ int run_export(const std::vector<std::string>& args) {
   const double fps = arguments.number("--fps", 60.0);
   if (fps < 1.0 || fps > 1000.0) throw UsageError("--fps expects a rate in [1, 1000], got " + std::to_string(fps));
 
-  const Model model = load_model(input);
+  const Input loaded = load_input(input);
+  const Model& model = loaded.model;
   std::vector<int> clips;
   if (arguments.has("--clip")) {
-    clips.push_back(chosen_clip(model, arguments));
+    clips.push_back(chosen_clip(loaded, arguments));
   } else {
     for (size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
   }

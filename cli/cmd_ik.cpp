@@ -7,7 +7,6 @@
 #include "command.h"
 #include "common.h"
 #include "kinema/offline/file_io.h"
-#include "kinema/offline/load_model.h"
 #include "kinema/runtime/copy_skeleton_at.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/ik_job.h"
@@ -53,10 +52,13 @@ int run_ik(const std::vector<std::string>& args) {
   const std::string input = single_input(arguments);
   const std::string output = required_output(arguments);
   if (arguments.all("--target").empty()) throw UsageError("at least one --target BONE=x,y,z is required");
-  const Model model = load_model(input);
+  const Input loaded = load_input(input);
+  const Model& model = loaded.model;
 
   const Skeleton start =
-      arguments.has("--angles") ? read_angles(*arguments.value("--angles"), model.skeleton) : model.skeleton;
+      arguments.has("--angles") ? read_angles(*arguments.value("--angles"), model.skeleton)
+      : loaded.saved            ? loaded.saved->skeleton  // a document starts from its pose, with its limits
+                                : model.skeleton;
   const auto& targets = arguments.all("--target");
   IkJob job;
   job.skeleton = &start;

@@ -5,7 +5,6 @@
 
 #include "command.h"
 #include "common.h"
-#include "kinema/offline/load_model.h"
 
 namespace kinema::cli {
 namespace {
@@ -17,10 +16,17 @@ nlohmann::json limits_json(const Eigen::Vector3d& limits) {
   return out;
 }
 
-nlohmann::json info_json(const Model& model) {
+nlohmann::json info_json(const Input& input) {
+  const Model& model = input.model;
   nlohmann::json info;
   info["file"] = model.path;
   info["format"] = model.format;
+  if (!input.rig.empty()) {
+    info["document"] = {{"rig", input.rig}, {"current_clip", input.current_clip}};
+    info["ik_targets"] = nlohmann::json::array();
+    for (const IkTarget& t : model.ik_targets)
+      info["ik_targets"].push_back({{"bone", t.bone}, {"position", json_vector(t.position)}, {"pinned", t.pinned}});
+  }
   info["bones"] = nlohmann::json::array();
   for (size_t i = 0; i < model.skeleton.size(); ++i) {
     const Bone& bone = model.skeleton[i];
@@ -48,8 +54,10 @@ std::string limit_text(double value) {
   return text;
 }
 
-void print_text(const Model& model, std::ostream& out) {
+void print_text(const Input& input, std::ostream& out) {
+  const Model& model = input.model;
   out << "file: " << model.path << "\nformat: " << model.format << "\n";
+  if (!input.rig.empty()) out << "document of rig: " << input.rig << "\n";
   out << "bones: " << model.skeleton.size() << "\n";
   out << "  index  parent  length        limits (xzx min..max, degrees)  name\n";
   for (size_t i = 0; i < model.skeleton.size(); ++i) {
@@ -67,19 +75,25 @@ void print_text(const Model& model, std::ostream& out) {
   out << "vertices renormalised: " << model.renormalised_vertices << "\n";
   out << "clips: " << model.clips.size() << "\n";
   for (size_t k = 0; k < model.clips.size(); ++k)
-    out << "  " << k << "  " << model.clips[k].name << "  " << model.clips[k].duration() << " s\n";
+    out << "  " << k << "  " << model.clips[k].name << "  " << model.clips[k].duration() << " s"
+        << (static_cast<int>(k) == input.current_clip ? "  (current)" : "") << "\n";
   out << "ik effectors:";
   for (const int b : model.ik_effectors) out << " " << b;
   out << "\n";
+  if (!input.rig.empty()) {
+    out << "ik targets: " << model.ik_targets.size() << "\n";
+    for (const IkTarget& t : model.ik_targets)
+      out << "  bone " << t.bone << " at " << json_vector(t.position).dump() << (t.pinned ? " (pinned)" : "") << "\n";
+  }
 }
 
 int run_info(const std::vector<std::string>& args) {
   const Arguments arguments = parse_arguments(args, {}, {"--json"});
-  const Model model = load_model(single_input(arguments));
+  const Input input = load_input(single_input(arguments));
   if (arguments.has("--json"))
-    std::cout << dump_json(info_json(model));
+    std::cout << dump_json(info_json(input));
   else
-    print_text(model, std::cout);
+    print_text(input, std::cout);
   return 0;
 }
 
@@ -87,7 +101,8 @@ int run_info(const std::vector<std::string>& args) {
 
 KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "usage: kinema info FILE [--json]\n\n"
-               "Prints the format, every bone (index, name, parent, length, joint limits),\n"
+               "FILE is a rig or a .kinema document (then also its rig, current clip and IK\n"
+               "targets, with the document's limits and clips). Prints the format, every bone (index, name, parent, length, joint limits),\n"
                "vertex and face counts, influences per vertex, how many vertices had weights\n"
                "summing off 1 by more than 1e-3 (renormalised), the clips (name, duration)\n"
                "and the IK effectors. --json prints the same as JSON (free limits as null).\n",

@@ -6,7 +6,6 @@
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/gpu_skinner.h"
 #include "kinema/offline/file_io.h"
-#include "kinema/offline/load_model.h"
 #include "kinema/runtime/linear_blend_skinning.h"
 #include "kinema/runtime/skin_job.h"
 
@@ -23,8 +22,9 @@ int run_pose(const std::vector<std::string>& args) {
   if (const auto name = arguments.value("--skinning"); name && !parse_skinning_method(*name, method))
     throw UsageError("--skinning expects lbs or dqs, got \"" + *name + "\"");
 
-  const Model model = load_model(input);
-  const Pose pose = pose_from_arguments(model, arguments);
+  const Input loaded = load_input(input);
+  const Model& model = loaded.model;
+  const Pose pose = pose_from_arguments(loaded, arguments);
   Eigen::MatrixXd U, NU;
   if (arguments.has("--gpu")) {
     gpu::Context context;  // throws kinema::Error when no Vulkan device is usable: no CPU fallback
@@ -55,9 +55,11 @@ KINEMA_COMMAND("pose", "write the skinned mesh at a time or pose as OBJ",
                "                   [--skinning lbs|dqs] [--gpu] --out OUT.obj\n\n"
                "Writes the world-space skinned mesh: 'v x y z' lines (17 significant digits)\n"
                "in the file's vertex order, then 1-based 'f a b c' lines.\n"
+               "FILE is a rig or a .kinema document; a document with neither --time nor\n"
+               "--clip is posed as its editor showed it when it was saved.\n"
                "  --time T        seconds into the clip (default 0; clamped to its keys)\n"
-               "  --clip K        clip index or name (default 0; a glTF file without\n"
-               "                  animation is posed at its bind pose)\n"
+               "  --clip K        clip index or name (default 0, or a document's current\n"
+               "                  clip; a glTF file without animation is posed at its bind pose)\n"
                "  --angles A.json {\"angles\": [[t1,b,t2], ...]} per bone, degrees, in place of a clip\n"
                "  --skinning M    lbs (default) or dqs (dual quaternions, rigid bones)\n"
                "  --gpu           skin in the Vulkan compute shader; the device is named on\n"

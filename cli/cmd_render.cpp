@@ -9,7 +9,6 @@
 #include "common.h"
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/model_renderer.h"
-#include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/pose_at.h"
 
@@ -50,20 +49,21 @@ int run_render(const std::vector<std::string>& args) {
       throw UsageError("--frames spans the whole clip; it cannot be combined with --time or --angles");
   }
 
-  const Model model = load_model(input);
+  const Input loaded = load_input(input);
+  const Model& model = loaded.model;
   gpu::Context context;
   std::cerr << "kinema: rendering on " << context.device_name() << "\n";
   gpu::ModelRenderer renderer(context, model, std::uint32_t(width), std::uint32_t(height));
 
   if (!animation) {
-    const Pose pose = pose_from_arguments(model, arguments);
+    const Pose pose = pose_from_arguments(loaded, arguments);
     options.framed = renderer.skinned_box(pose.skeleton, pose.T, options.method);
     gpu::write_png(output, renderer.render(pose.skeleton, pose.T, options));
     std::cerr << "wrote " << output << " (" << width << "x" << height << ")\n";
     return 0;
   }
 
-  const int clip = chosen_clip(model, arguments);
+  const int clip = chosen_clip(loaded, arguments);
   if (clip < 0) throw Error(input, "--frames", "the file has no animation clip to render frames of");
   const Clip& chosen = model.clips[clip];
   std::vector<Skeleton> posed(frames);

@@ -3,7 +3,6 @@
 
 #include "command.h"
 #include "common.h"
-#include "kinema/offline/load_model.h"
 #include "kinema/runtime/transformed_tips.h"
 
 namespace kinema::cli {
@@ -11,8 +10,9 @@ namespace {
 
 int run_tips(const std::vector<std::string>& args) {
   const Arguments arguments = parse_arguments(args, kPoseOptions, {});
-  const Model model = load_model(single_input(arguments));
-  const Pose pose = pose_from_arguments(model, arguments);
+  const Input input = load_input(single_input(arguments));
+  const Model& model = input.model;
+  const Pose pose = pose_from_arguments(input, arguments);
   // One [x, y, z] per line: readable, and still one JSON document.
   std::cout << "[";
   for (size_t i = 0; i < model.skeleton.size(); ++i)

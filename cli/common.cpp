@@ -3,7 +3,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kinema/document/document_file.h"
+#include "kinema/document/document_model.h"
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
 #include "kinema/runtime/pose_at.h"
@@ -12,9 +15,28 @@ namespace kinema::cli {
 
 const std::set<std::string> kPoseOptions = {"--time", "--clip", "--angles"};
 
-int chosen_clip(const Model& model, const Arguments& arguments) {
+Input load_input(const std::string& path) {
+  Input input;
+  if (!is_document_path(path)) {
+    input.model = load_model(path);
+    return input;
+  }
+  const Document doc = open_document(path);
+  input.model = document_model(doc);
+  input.rig = doc.rig->path;
+  input.current_clip = doc.state.current;
+  Pose saved;
+  shown_pose(doc, saved.skeleton, saved.T);
+  saved.clip = doc.state.current;
+  saved.time = doc.time;
+  input.saved = std::move(saved);
+  return input;
+}
+
+int chosen_clip(const Input& input, const Arguments& arguments) {
+  const Model& model = input.model;
   const auto requested = arguments.value("--clip");
-  if (!requested) return model.clips.empty() ? -1 : 0;
+  if (!requested) return input.current_clip >= 0 ? input.current_clip : model.clips.empty() ? -1 : 0;
   for (size_t k = 0; k < model.clips.size(); ++k)
     if (model.clips[k].name == *requested) return static_cast<int>(k);
   const int index = arguments.integer("--clip", -1);
@@ -51,7 +73,8 @@ Skeleton read_angles(const std::string& path, const Skeleton& skeleton) {
   return posed;
 }
 
-Pose pose_from_arguments(const Model& model, const Arguments& arguments) {
+Pose pose_from_arguments(const Input& input, const Arguments& arguments) {
+  const Model& model = input.model;
   Pose pose;
   if (const auto angles = arguments.value("--angles")) {
     if (arguments.has("--time") || arguments.has("--clip"))
@@ -60,7 +83,8 @@ Pose pose_from_arguments(const Model& model, const Arguments& arguments) {
     forward_kinematics(pose.skeleton, pose.T);
     return pose;
   }
-  pose.clip = chosen_clip(model, arguments);
+  if (input.saved && !arguments.has("--time") && !arguments.has("--clip")) return *input.saved;
+  pose.clip = chosen_clip(input, arguments);
   pose.time = arguments.number("--time", 0.0);
   pose_at(model, pose.clip, pose.time, pose.skeleton, pose.T);
   return pose;

@@ -2,6 +2,7 @@
 // What several subcommands share: choosing a clip, time and angles from the
 // arguments, posing the model, reading A.json, writing numbers and OBJ files.
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "arguments.h"
@@ -12,24 +13,38 @@ namespace kinema::cli {
 // Options that every posing command accepts (pose, tips, render, ...).
 extern const std::set<std::string> kPoseOptions;  // --time --clip --angles
 
-// The clip chosen by --clip K (an index or a name): for glTF the default is
-// clip 0 (none when the file has no animation: the bind pose); for course
-// rigs, likewise the first clip if there is one. Returns -1 for no clip.
-int chosen_clip(const Model& model, const Arguments& arguments);
+// The pose the arguments ask for: --angles A.json, or the clip at --time
+// (default 0), or a document's saved pose. --angles excludes --time and --clip.
+struct Pose {
+  Skeleton skeleton;  // with the pose's angles (and a glTF clip's motion)
+  Transforms T;       // rest -> pose space per bone
+  int clip = -1;
+  double time = 0.0;
+};
+
+// What a command works on: a rig file (course .json, .gltf, .glb) as loaded,
+// or a Kinema document (.kinema) seen as a model (document_model: the rig
+// with the document's bones, clips and IK targets) with the pose its editor
+// showed when it was saved.
+struct Input {
+  Model model;
+  std::string rig;            // a document's rig file; empty for a rig
+  int current_clip = -1;      // a document's clip being edited; -1 for a rig
+  std::optional<Pose> saved;  // a document's shown pose
+};
+Input load_input(const std::string& path);
+
+// The clip chosen by --clip K (an index or a name): by default a document's
+// current clip, else clip 0 (none when the file has no animation: the bind
+// pose). Returns -1 for no clip.
+int chosen_clip(const Input& input, const Arguments& arguments);
 
 // Pose angles from an A.json file: {"angles": [[θ1,θ2,θ3], ...]}, one entry
 // per bone in file order, degrees. Throws kinema::Error naming the file.
 Skeleton read_angles(const std::string& path, const Skeleton& skeleton);
 
-// The pose the arguments ask for: --angles A.json, or the clip at --time
-// (default 0). --angles excludes --time and --clip.
-struct Pose {
-  Skeleton skeleton;  // with the pose's angles
-  Transforms T;       // rest -> pose space per bone
-  int clip = -1;
-  double time = 0.0;
-};
-Pose pose_from_arguments(const Model& model, const Arguments& arguments);
+// A document with neither --time, --clip nor --angles gives its saved pose.
+Pose pose_from_arguments(const Input& input, const Arguments& arguments);
 
 // The output path given by --out, or a UsageError.
 std::string required_output(const Arguments& arguments);

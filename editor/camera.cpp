@@ -97,12 +97,6 @@ void pan(Camera& camera, double dx, double dy, double height) {
 
 void zoom(Camera& camera, double steps) { camera.distance = std::max(1e-6, camera.distance * std::pow(0.9, steps)); }
 
-void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera) {
-  camera.target = 0.5 * (lo + hi);
-  const double radius = std::max(0.5 * (hi - lo).norm(), 1e-6);
-  camera.distance = 1.2 * radius / std::sin(0.5 * camera.fov * kDegrees);
-}
-
 Eigen::Vector3d drag_on_view_plane(const Camera& camera, const ViewRect& rect, double px, double py,
                                    const Eigen::Vector3d& anchor) {
   Eigen::Vector3d origin, direction, forward, right, up;

@@ -6,7 +6,7 @@
 // depth 0 near .. 1 far). Pixels have (0, 0) at the top-left of the viewport.
 #include <Eigen/Geometry>
 
-#include "editor/document.h"
+#include "kinema/document/document.h"
 
 namespace kinema::editor {
 
@@ -38,9 +38,6 @@ bool project_to_pixel(const Camera& camera, const ViewRect& rect, const Eigen::V
 void orbit(Camera& camera, double dx, double dy);
 void pan(Camera& camera, double dx, double dy, double height);
 void zoom(Camera& camera, double steps);  // positive steps move closer
-
-// Points the camera at the centre of the box [lo, hi] from far enough to see all of it.
-void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera);
 
 // The point where the pixel's ray meets the plane through `anchor` facing the
 // camera: how a dragged IK target follows the mouse at its own depth.

@@ -69,7 +69,7 @@ Eigen::Vector3d clamped(const Bone& bone, const Eigen::Vector3d& xzx) {
 }
 
 Track* track_of(DocumentState& s, int bone) {
-  for (Track& track : s.tracks)
+  for (Track& track : s.clip().tracks)
     if (track.bone == bone) return &track;
   return nullptr;
 }
@@ -78,8 +78,9 @@ Track& track_for(DocumentState& s, int bone) {
   if (Track* t = track_of(s, bone)) return *t;
   Track track;
   track.bone = bone;
-  auto at = std::find_if(s.tracks.begin(), s.tracks.end(), [&](const Track& t) { return t.bone > bone; });
-  return *s.tracks.insert(at, track);
+  std::vector<Track>& tracks = s.clip().tracks;
+  auto at = std::find_if(tracks.begin(), tracks.end(), [&](const Track& t) { return t.bone > bone; });
+  return *tracks.insert(at, track);
 }
 
 void pose_bone(DocumentState& s, int bone, const Eigen::Vector3d& xzx) {
@@ -88,8 +89,8 @@ void pose_bone(DocumentState& s, int bone, const Eigen::Vector3d& xzx) {
 }
 
 void check_time(const DocumentState& s, double t, const std::string& command) {
-  if (!std::isfinite(t) || t < 0 || t > s.clip_length)
-    reject(command, "time " + std::to_string(t) + " s lies outside the clip [0, " + std::to_string(s.clip_length) + "]");
+  if (!std::isfinite(t) || t < 0 || t > s.clip().length)
+    reject(command, "time " + std::to_string(t) + " s lies outside the clip [0, " + std::to_string(s.clip().length) + "]");
 }
 
 void check_key(const DocumentState& s, const KeyRef& key, const std::string& command) {
@@ -108,10 +109,10 @@ void clamp_bone_and_keys(DocumentState& s, int bone) {
 }
 
 void remove_empty_tracks(DocumentState& s) {
-  for (const Track& track : s.tracks)
+  std::vector<Track>& tracks = s.clip().tracks;
+  for (const Track& track : tracks)
     if (track.keys.empty()) s.posed[track.bone] = 0;
-  s.tracks.erase(std::remove_if(s.tracks.begin(), s.tracks.end(), [](const Track& t) { return t.keys.empty(); }),
-                 s.tracks.end());
+  tracks.erase(std::remove_if(tracks.begin(), tracks.end(), [](const Track& t) { return t.keys.empty(); }), tracks.end());
 }
 
 void check_target(const DocumentState& s, int index, const std::string& command) {
@@ -278,7 +279,7 @@ Command move_keys(const std::vector<KeyRef>& keys, double dt) {
               check_key(s, key, label);
               check_time(s, key.time + dt, label);
             }
-            std::vector<Track> moved = s.tracks;
+            std::vector<Track> moved = s.clip().tracks;
             for (Track& track : moved) {
               std::vector<Keyframe> kept, shifted;
               for (const Keyframe& k : track.keys) {
@@ -295,7 +296,7 @@ Command move_keys(const std::vector<KeyRef>& keys, double dt) {
                                     std::to_string(kept[k].first) + " s");
               track.keys = std::move(kept);
             }
-            s.tracks = std::move(moved);
+            s.clip().tracks = std::move(moved);
           }};
 }
 
@@ -313,35 +314,103 @@ Command set_clip_length(double seconds) {
   const std::string label = "Set clip length";
   return {label, "", [=](DocumentState& s) {
             if (!std::isfinite(seconds) || seconds <= 0) reject(label, "the clip length must be a positive number of seconds");
-            for (const Track& track : s.tracks)
+            for (const Track& track : s.clip().tracks)
               if (!track.keys.empty() && track.keys.back().first > seconds)
                 reject(label, "bone " + std::to_string(track.bone) + " has a key at " +
                                   std::to_string(track.keys.back().first) + " s, after the new end");
-            s.clip_length = seconds;
+            s.clip().length = seconds;
           }};
 }
 
-Command replace_tracks(const std::vector<Track>& tracks, double clip_length, const std::string& label) {
+Command replace_tracks(const std::vector<Track>& tracks, const std::string& label) {
   return {label, "", [=](DocumentState& s) {
-            if (!std::isfinite(clip_length) || clip_length <= 0) reject(label, "the clip length must be positive");
+            const double length = s.clip().length;
             for (const Track& track : tracks) {
               check_bone(s, track.bone, label);
               for (std::size_t k = 0; k < track.keys.size(); ++k) {
                 const double t = track.keys[k].first;
-                if (!std::isfinite(t) || t < 0 || t > clip_length) reject(label, "a key lies outside the clip");
+                if (!std::isfinite(t) || t < 0 || t > length) reject(label, "a key lies outside the clip");
                 check_finite(track.keys[k].second, label, "key angles");
                 if (k && track.keys[k].first <= track.keys[k - 1].first) reject(label, "keys must be sorted by time");
               }
             }
-            s.tracks = tracks;
-            std::sort(s.tracks.begin(), s.tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
-            for (std::size_t i = 1; i < s.tracks.size(); ++i)
-              if (s.tracks[i].bone == s.tracks[i - 1].bone) reject(label, "two tracks for one bone");
+            std::vector<Track>& mine = s.clip().tracks;
+            mine = tracks;
+            std::sort(mine.begin(), mine.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
+            for (std::size_t i = 1; i < mine.size(); ++i)
+              if (mine[i].bone == mine[i - 1].bone) reject(label, "two tracks for one bone");
             remove_empty_tracks(s);
-            for (Track& track : s.tracks)
+            for (Track& track : mine)
               for (Keyframe& key : track.keys) key.second = clamped(s.skeleton[track.bone], key.second);
-            s.clip_length = clip_length;
             std::fill(s.posed.begin(), s.posed.end(), 0);
+          }};
+}
+
+static void check_clip(const DocumentState& s, int clip, const std::string& command) {
+  if (clip < 0 || clip >= static_cast<int>(s.clips.size()))
+    reject(command, "clip " + std::to_string(clip) + " does not exist (the document has " +
+                        std::to_string(s.clips.size()) + ")");
+}
+
+static void check_new_name(const DocumentState& s, const std::string& name, const std::string& command) {
+  if (name.empty()) reject(command, "a clip needs a name");
+  for (const DocumentClip& clip : s.clips)
+    if (clip.name == name) reject(command, "a clip named \"" + name + "\" exists already");
+}
+
+// Another clip drives the bones: the user's overrides were made on the old one.
+static void switch_to(DocumentState& s, int clip) {
+  s.current = clip;
+  std::fill(s.posed.begin(), s.posed.end(), 0);
+}
+
+Command add_clip(const std::string& name, double length) {
+  const std::string label = "Add clip \"" + name + "\"";
+  return {label, "", [=](DocumentState& s) {
+            check_new_name(s, name, label);
+            if (!std::isfinite(length) || length <= 0) reject(label, "the clip length must be a positive number of seconds");
+            s.clips.push_back({name, length, {}, -1});
+            switch_to(s, static_cast<int>(s.clips.size()) - 1);
+          }};
+}
+
+Command rename_clip(int clip, const std::string& name) {
+  const std::string label = "Rename clip " + std::to_string(clip) + " to \"" + name + "\"";
+  return {label, "", [=](DocumentState& s) {
+            check_clip(s, clip, label);
+            if (s.clips[clip].name == name) return;
+            check_new_name(s, name, label);
+            s.clips[clip].name = name;
+          }};
+}
+
+Command duplicate_clip(int clip, const std::string& name) {
+  const std::string label = "Duplicate clip " + std::to_string(clip) + " as \"" + name + "\"";
+  return {label, "", [=](DocumentState& s) {
+            check_clip(s, clip, label);
+            check_new_name(s, name, label);
+            DocumentClip copy = s.clips[clip];
+            copy.name = name;
+            s.clips.insert(s.clips.begin() + clip + 1, std::move(copy));
+            switch_to(s, clip + 1);
+          }};
+}
+
+Command delete_clip(int clip) {
+  const std::string label = "Delete clip " + std::to_string(clip);
+  return {label, "", [=](DocumentState& s) {
+            check_clip(s, clip, label);
+            if (s.clips.size() == 1) reject(label, "a document keeps at least one clip");
+            s.clips.erase(s.clips.begin() + clip);
+            switch_to(s, std::min(clip, static_cast<int>(s.clips.size()) - 1));
+          }};
+}
+
+Command choose_clip(int clip) {
+  const std::string label = "Edit clip " + std::to_string(clip);
+  return {label, "", [=](DocumentState& s) {
+            check_clip(s, clip, label);
+            switch_to(s, clip);
           }};
 }
 

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "editor/document.h"
+#include "kinema/document/document.h"
 
 namespace kinema::editor {
 
@@ -73,7 +73,8 @@ Command remove_ik_target(int index);
 Command move_ik_target(int index, const Eigen::Vector3d& position);  // merges per target
 Command set_target_pinned(int index, bool pinned);
 
-// Keys. Times lie in [0, clip_length]; two keys of a track never share a time.
+// Keys, in the current clip. Times lie in [0, its length]; two keys of a
+// track never share a time.
 // insert_keys replaces a key already at that time and clears the bones' overrides.
 Command insert_keys(const std::vector<int>& bones, const std::vector<Eigen::Vector3d>& xzx, double time,
                     const std::string& label = "Insert keys");
@@ -81,8 +82,17 @@ Command delete_keys(const std::vector<KeyRef>& keys);
 Command move_keys(const std::vector<KeyRef>& keys, double dt);  // merges while dragging
 Command set_interpolation(int bone, Interpolation interpolation);
 Command set_clip_length(double seconds);
-// Replaces every track by the given ones (a baked glTF clip) and sets the length.
-Command replace_tracks(const std::vector<Track>& tracks, double clip_length, const std::string& label);
+// Replaces every track of the current clip by the given ones (a baked clip).
+Command replace_tracks(const std::vector<Track>& tracks, const std::string& label);
+
+// Clips. Names are unique and not empty; a document keeps at least one clip.
+// Adding, duplicating, deleting and choosing a clip make the resulting clip
+// the current one and drop the pose overrides, which belonged to the old one.
+Command add_clip(const std::string& name, double length);
+Command rename_clip(int clip, const std::string& name);
+Command duplicate_clip(int clip, const std::string& name);  // the copy follows the original
+Command delete_clip(int clip);
+Command choose_clip(int clip);
 
 // Several commands as one undo step, applied in order (a target drag moves the
 // target and poses the bones IK solved for).

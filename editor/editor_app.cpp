@@ -14,7 +14,7 @@
 #include <optional>
 
 #include "editor/camera.h"
-#include "editor/document_file.h"
+#include "kinema/document/document_file.h"
 #include "editor/panels.h"
 #include "editor/script.h"
 #include "editor/session.h"

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <set>
 
 #include "editor/camera.h"
@@ -56,6 +57,7 @@ void shortcuts(Session& s, UiState& ui) {
     }
   }
   if (ctrl && pressed(GLFW_KEY_O)) ui.open_prompt = true;
+  if (ctrl && pressed(GLFW_KEY_E)) ui.export_prompt = true;
   if (ctrl && pressed(GLFW_KEY_C)) s.copy_pose();
   if (ctrl && pressed(GLFW_KEY_V)) s.paste_pose();
   if (ctrl && pressed(GLFW_KEY_Q)) ui.quit_prompt = true;
@@ -84,6 +86,7 @@ void menu_bar(Session& s, UiState& ui) {
     if (ImGui::MenuItem("Open...", "Ctrl+O")) ui.open_prompt = true;
     if (ImGui::MenuItem("Save", "Ctrl+S")) s.doc.path.empty() ? void(ui.save_prompt = true) : void(s.save(s.doc.path));
     if (ImGui::MenuItem("Save as...")) ui.save_prompt = true;
+    if (ImGui::MenuItem("Export glTF...", "Ctrl+E")) ui.export_prompt = true;
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) ui.quit_prompt = true;
     ImGui::EndMenu();
   }
@@ -112,20 +115,40 @@ void menu_bar(Session& s, UiState& ui) {
   ImGui::EndMainMenuBar();
 }
 
-void path_prompt(Session& s, UiState& ui, bool& open_flag, const char* title, bool saving) {
+enum class PathAction { Open, Save, Export };
+
+// The path a prompt starts with: the document's own, or for an export the
+// document's (or the rig's) name with a .glb extension.
+std::string suggested_path(const Session& s, PathAction action) {
+  if (action == PathAction::Open) return "";
+  if (action == PathAction::Save) return s.doc.path;
+  const std::string base = s.doc.path.empty() ? s.doc.rig->path : s.doc.path;
+  return std::filesystem::path(base).replace_extension(".glb").string();
+}
+
+void path_prompt(Session& s, UiState& ui, bool& open_flag, PathAction action) {
+  static const char* titles[] = {"Open", "Save as", "Export glTF"};
+  static const char* questions[] = {"Open a document or a rig (.kinema, .json, .gltf, .glb):",
+                                    "Save the document (.kinema) as:",
+                                    "Export every clip as glTF (.glb binary, or .gltf):"};
+  static const char* names[] = {"open.path", "save.path", "export.path"};
+  const int a = static_cast<int>(action);
   if (open_flag) {
-    ImGui::OpenPopup(title);
-    if (saving && !s.doc.path.empty()) std::snprintf(ui.path_buffer, sizeof ui.path_buffer, "%s", s.doc.path.c_str());
+    ImGui::OpenPopup(titles[a]);
+    const std::string suggested = suggested_path(s, action);
+    if (!suggested.empty()) std::snprintf(ui.path_buffer, sizeof ui.path_buffer, "%s", suggested.c_str());
     open_flag = false;
   }
-  if (!ImGui::BeginPopupModal(title, nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
-  ImGui::Text(saving ? "Save the document (.kinema) as:" : "Open a document or a rig (.kinema, .json, .gltf, .glb):");
+  if (!ImGui::BeginPopupModal(titles[a], nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::Text("%s", questions[a]);
   if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+  ImGui::SetNextItemWidth(520);
   const bool enter = ImGui::InputText("##path", ui.path_buffer, sizeof ui.path_buffer, ImGuiInputTextFlags_EnterReturnsTrue);
-  note(ui, saving ? "save.path" : "open.path");
+  note(ui, names[a]);
   if (enter || ImGui::Button("OK")) {
     const std::string path = ui.path_buffer;
-    if (saving ? s.save(path) : s.open(path)) ImGui::CloseCurrentPopup();
+    const bool done = action == PathAction::Open ? s.open(path) : action == PathAction::Save ? s.save(path) : s.export_gltf(path);
+    if (done) ImGui::CloseCurrentPopup();
   }
   ImGui::SameLine();
   if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();
@@ -225,8 +248,6 @@ void pose_panel(Session& s, UiState& ui) {
     return;
   }
   const Bone& bone = s.doc.state.skeleton[b];
-  const bool driven_by_clip = s.doc.playback_clip >= 0;
-  if (driven_by_clip) ImGui::TextDisabled("A glTF clip drives the pose; bake it to edit.");
   Eigen::Vector3d angles = s.shown[b].xzx;
   bool changed = false, released = false;
   for (int a = 0; a < 3; ++a) {
@@ -252,7 +273,7 @@ void pose_panel(Session& s, UiState& ui) {
     angles[a] = v;
     ImGui::PopID();
   }
-  if (changed && !driven_by_clip) s.execute(set_angles(b, angles));
+  if (changed) s.execute(set_angles(b, angles));
   if (released) s.history.end_gesture();
   if (ImGui::Button("Reset bone")) s.execute(reset_bone(b));
   ImGui::SameLine();
@@ -345,6 +366,57 @@ void inspector(Session& s, UiState& ui, float height) {
 
 double snap(double t) { return std::round(t * kFrameRate) / kFrameRate; }
 
+// The clip being edited, and the clip edits: choose, add, duplicate, rename, delete, bake.
+void clip_controls(Session& s, UiState& ui) {
+  const DocumentState& state = s.doc.state;
+  const DocumentClip& clip = state.clip();
+  ImGui::SetNextItemWidth(120);
+  if (ImGui::BeginCombo("clip", clip.name.c_str())) {
+    for (std::size_t k = 0; k < state.clips.size(); ++k) {
+      const std::string label = state.clips[k].name + "##clip" + std::to_string(k);
+      if (ImGui::Selectable(label.c_str(), static_cast<int>(k) == state.current)) s.choose_clip(static_cast<int>(k));
+    }
+    ImGui::EndCombo();
+  }
+  note(ui, "clip.combo");
+  auto unused_name = [&](const std::string& stem) {
+    for (int n = 1;; ++n) {
+      const std::string name = stem + " " + std::to_string(n);
+      if (std::none_of(state.clips.begin(), state.clips.end(), [&](const DocumentClip& c) { return c.name == name; }))
+        return name;
+    }
+  };
+  ImGui::SameLine();
+  if (ImGui::Button("+##clip") && s.execute(add_clip(unused_name("clip"), clip.length))) s.after_clip_change();
+  note(ui, "clip.add");
+  ImGui::SameLine();
+  if (ImGui::Button("dup##clip") && s.execute(duplicate_clip(state.current, unused_name(clip.name)))) s.after_clip_change();
+  note(ui, "clip.duplicate");
+  ImGui::SameLine();
+  if (ImGui::Button("del##clip") && s.execute(delete_clip(state.current))) s.after_clip_change();
+  note(ui, "clip.delete");
+  ImGui::SameLine();
+  if (ImGui::Button("rename##clip")) {
+    std::snprintf(ui.clip_name, sizeof ui.clip_name, "%s", clip.name.c_str());
+    ImGui::OpenPopup("Rename clip");
+  }
+  if (ImGui::BeginPopup("Rename clip")) {
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+    if (ImGui::InputText("name", ui.clip_name, sizeof ui.clip_name, ImGuiInputTextFlags_EnterReturnsTrue)) {
+      s.execute(rename_clip(state.current, ui.clip_name));
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  if (clip.source >= 0) {
+    ImGui::SameLine();
+    if (ImGui::Button("Bake")) s.bake_current_clip();
+    note(ui, "clip.bake");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Keys on every bone the glTF motion moves, at its key times: playback stays exact");
+  }
+}
+
 void transport(Session& s, UiState& ui) {
   Document& d = s.doc;
   if (ImGui::Button("|<")) s.jump_to_start();
@@ -365,27 +437,14 @@ void transport(Session& s, UiState& ui) {
   ImGui::SameLine();
   ImGui::Text("t = %.3f s (frame %d)", d.time, static_cast<int>(std::lround(d.time * kFrameRate)));
   ImGui::SameLine();
-  double length = d.state.clip_length;
+  double length = d.state.clip().length;
   ImGui::SetNextItemWidth(70);
   if (ImGui::InputDouble("length", &length, 0, 0, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue))
     s.execute(set_clip_length(length));
   note(ui, "timeline.length");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110);
-  const std::string current = d.playback_clip < 0 ? "keys" : d.rig->clips[d.playback_clip].name;
-  if (ImGui::BeginCombo("clip", current.c_str())) {
-    if (ImGui::Selectable("keys", d.playback_clip < 0)) d.playback_clip = -1;
-    for (std::size_t c = 0; c < d.rig->clips.size(); ++c)
-      if (d.rig->clips[c].transforms) {
-        const std::string name = "glTF: " + d.rig->clips[c].name + "##" + std::to_string(c);
-        if (ImGui::Selectable(name.c_str(), d.playback_clip == static_cast<int>(c))) d.playback_clip = static_cast<int>(c);
-      }
-    ImGui::EndCombo();
-  }
-  if (d.playback_clip >= 0) {
-    ImGui::SameLine();
-    if (ImGui::Button("Bake to keys")) s.bake_playback_clip(kFrameRate);
-  }
+  clip_controls(s, ui);
   // Interpolation of the selected bone's track.
   const Track* track = d.selected_bone >= 0 ? find_track(d.state, d.selected_bone) : nullptr;
   if (track) {
@@ -484,7 +543,7 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
       const double dt = snap((mouse.x - ui.key_drag_origin_x) / (x1 - x0) * length);
       if (dt != ui.key_drag_applied) {
         bool valid = true;
-        for (const KeyRef& k : ui.key_drag_origin) valid &= k.time + dt >= 0 && k.time + dt <= d.state.clip_length;
+        for (const KeyRef& k : ui.key_drag_origin) valid &= k.time + dt >= 0 && k.time + dt <= d.state.clip().length;
         if (valid) {
           try {
             s.history.execute(d.state, move_keys(ui.key_drag_origin, dt));
@@ -522,7 +581,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
     ImGui::EndChild();
     return;
   }
-  const double length = std::max(d.state.clip_length, 1e-6);
+  const double length = std::max(d.state.clip().length, 1e-6);
   constexpr int kSamples = 200;
   std::vector<Eigen::Vector3d> values(kSamples + 1);
   double lo = 1e300, hi = -1e300;
@@ -602,8 +661,9 @@ void draw_panels(Session& s, UiState& ui, float width, float height) {
   inspector(s, ui, height);
   timeline(s, ui, width, height);
   status_bar(s, ui, width, height);
-  path_prompt(s, ui, ui.open_prompt, "Open", false);
-  path_prompt(s, ui, ui.save_prompt, "Save as", true);
+  path_prompt(s, ui, ui.open_prompt, PathAction::Open);
+  path_prompt(s, ui, ui.save_prompt, PathAction::Save);
+  path_prompt(s, ui, ui.export_prompt, PathAction::Export);
   draw_quit_prompt(s, ui);
   messages(s);
   viewport(s, ui, width, height);
@@ -671,9 +731,10 @@ void scene_overlays(const Session& s, gpu::SceneView& view) {
   // twist sweeps Rx around the bent direction, the first twist sweeps a spoke
   // around the bone's own axis.
   const int b = d.selected_bone;
-  if (b < 0 || b >= static_cast<int>(s.shown.size()) || d.playback_clip >= 0) return;
+  if (b < 0 || b >= static_cast<int>(s.shown.size())) return;
   const Bone& bone = s.shown[b];
-  const Eigen::Affine3d frame = (bone.parent >= 0 ? s.T[bone.parent] : Eigen::Affine3d::Identity()) * bone.rest_T;
+  const Eigen::Affine3d frame =
+      (bone.parent >= 0 ? s.T[bone.parent] : Eigen::Affine3d::Identity()) * bone.motion * bone.rest_T;
   const Eigen::Vector3d joint = frame * Eigen::Vector3d::Zero();
   const double r = 0.6 * std::max(bone.length, 1e-6);
   const glm::vec4 colours[3] = {{1, 0.35f, 0.35f, 1}, {0.35f, 1, 0.35f, 1}, {0.4f, 0.55f, 1, 1}};

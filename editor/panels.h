@@ -29,8 +29,9 @@ struct UiState {
   double key_drag_applied = 0;  // the shift the history holds for this drag
   std::vector<KeyRef> key_drag_origin;  // the selection when the drag began
   // Prompts.
-  bool open_prompt = false, save_prompt = false, quit_prompt = false;
+  bool open_prompt = false, save_prompt = false, export_prompt = false, quit_prompt = false;
   char path_buffer[1024] = {0};
+  char clip_name[256] = {0};  // the rename prompt's text
   bool quit_confirmed = false;  // the user chose to quit (saved or discarded)
   // Files dropped on the window, opened at the next frame.
   std::vector<std::string> dropped;

@@ -21,8 +21,9 @@ const std::map<std::string, std::pair<int, int>>& verbs() {
       {"clip-length", {1, 1}}, {"copy-pose", {0, 0}}, {"paste-pose", {0, 0}}, {"add-target", {1, 1}},
       {"remove-target", {1, 1}}, {"pin-target", {2, 2}}, {"drag-target", {4, 5}}, {"solver", {1, 2}},
       {"undo", {0, 0}}, {"redo", {0, 0}}, {"save", {1, 1}}, {"open", {1, 1}}, {"camera", {3, 3}},
-      {"frame-all", {0, 0}}, {"frame-selected", {0, 0}}, {"display", {2, 2}}, {"playback-clip", {1, 1}},
-      {"bake", {0, 0}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}};
+      {"frame-all", {0, 0}}, {"frame-selected", {0, 0}}, {"display", {2, 2}}, {"clip", {1, 1}},
+      {"add-clip", {1, 2}}, {"rename-clip", {2, 2}}, {"duplicate-clip", {2, 2}}, {"delete-clip", {1, 1}},
+      {"bake", {0, 0}}, {"export", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}};
   return table;
 }
 
@@ -73,6 +74,8 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
     for (std::size_t i = 0; i < step.args.size(); ++i) {
       const std::string& a = step.args[i];
       const bool textual = step.verb == "save" || step.verb == "open" || step.verb == "screenshot" ||
+                           step.verb == "export" || step.verb == "clip" || (step.verb == "add-clip" && i == 0) ||
+                           ((step.verb == "rename-clip" || step.verb == "duplicate-clip") && i == 1) ||
                            (step.verb == "interpolation" && i == 1) || step.verb == "display" ||
                            (step.verb == "solver" && i == 0) || (step.verb == "pin-target" && i == 1) ||
                            (step.verb == "select-key" && i == 2);
@@ -186,12 +189,19 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     else if (what == "weights") d.weight_colours = on;
     else if (what == "dqs") d.skinning = on ? SkinningMethod::Dqs : SkinningMethod::Lbs;
     else throw Error(file_, "line " + std::to_string(st.line), "unknown display toggle \"" + what + "\"");
-  } else if (v == "playback-clip") {
-    const int k = idx(0);
-    if (k >= static_cast<int>(s.doc.rig->clips.size()) || (k >= 0 && !s.doc.rig->clips[k].transforms))
-      throw Error(file_, "line " + std::to_string(st.line), "clip " + std::to_string(k) + " is not a glTF clip of the rig");
-    s.doc.playback_clip = std::max(-1, k);
-  } else if (v == "bake") s.bake_playback_clip(kFrameRate);
+  } else if (v == "clip") {
+    const int k = s.clip_index(st.args[0]);
+    if (k < 0) throw Error(file_, "line " + std::to_string(st.line), "the document has no clip \"" + st.args[0] + "\"");
+    s.choose_clip(k);
+  } else if (v == "add-clip") {
+    if (s.execute(add_clip(st.args[0], st.args.size() == 2 ? num(1) : s.doc.state.clip().length))) s.after_clip_change();
+  } else if (v == "rename-clip") s.execute(rename_clip(idx(0), st.args[1]));
+  else if (v == "duplicate-clip") {
+    if (s.execute(duplicate_clip(idx(0), st.args[1]))) s.after_clip_change();
+  } else if (v == "delete-clip") {
+    if (s.execute(delete_clip(idx(0)))) s.after_clip_change();
+  } else if (v == "bake") s.bake_current_clip();
+  else if (v == "export") s.export_gltf(st.args[0]);
   else if (v == "screenshot") {
     if (host.screenshot) host.screenshot(st.args[0]);
   } else if (v == "quit") {

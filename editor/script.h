@@ -19,7 +19,10 @@
 //   undo | redo | save PATH | open PATH
 //   camera YAW PITCH DISTANCE | frame-all | frame-selected
 //   display mesh|wireframe|bones|weights|dqs on|off
-//   playback-clip K | bake
+//   clip K|NAME                   edit clip K (an index or a name)
+//   add-clip NAME [LENGTH] | rename-clip K NAME | duplicate-clip K NAME | delete-clip K
+//   bake                          keys for every bone the clip's glTF motion moves
+//   export PATH                   glTF (.gltf or .glb), as `kinema export` writes it
 //   screenshot PATH               the next presented frame, as PNG
 //   quit                          ends the session without asking
 // parse_script() checks every line first: a kinema::Error names the file and line.

@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 
-#include "editor/bake_clip.h"
+#include "kinema/document/bake_clip.h"
 #include "editor/camera.h"
-#include "editor/document_file.h"
+#include "kinema/document/document_file.h"
+#include "kinema/document/document_model.h"
+#include "kinema/offline/export_gltf.h"
 #include "editor/picking.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
@@ -47,12 +50,14 @@ void Session::undo() {
   end_drag();
   if (!history.undo(doc.state)) report("Nothing to undo.");
   sanitise_selection(doc);
+  scrub(doc.time);
 }
 
 void Session::redo() {
   end_drag();
   if (!history.redo(doc.state)) report("Nothing to redo.");
   sanitise_selection(doc);
+  scrub(doc.time);
 }
 
 void Session::animate(double dt) {
@@ -61,11 +66,11 @@ void Session::animate(double dt) {
     doc.time = advance_playhead(doc, dt, still_playing);
     doc.playing = still_playing;
   }
-  needs_fk = animate_skeleton(doc, shown, T);
+  animate_skeleton(doc, shown);
 }
 
 void Session::solve_ik() {
-  if (dragged_target < 0 || dragged_target >= static_cast<int>(doc.state.targets.size()) || !needs_fk) return;
+  if (dragged_target < 0 || dragged_target >= static_cast<int>(doc.state.targets.size())) return;
   std::vector<int> effectors;
   std::vector<Eigen::Vector3d> goals;
   for (std::size_t i = 0; i < doc.state.targets.size(); ++i) {
@@ -110,11 +115,10 @@ void Session::solve_ik() {
     return;
   }
   if (execute(combine("Drag IK target " + std::to_string(dragged_target), "drag:" + std::to_string(dragged_target), steps)))
-    needs_fk = animate_skeleton(doc, shown, T);
+    animate_skeleton(doc, shown);
 }
 
 void Session::forward() {
-  if (!needs_fk) return;
   try {
     forward_kinematics(shown, T);
   } catch (const Error& e) {
@@ -151,10 +155,6 @@ void Session::step_frames(int frames) {
 }
 
 void Session::key_bones(const std::vector<int>& bones) {
-  if (doc.playback_clip >= 0) {
-    report("A glTF clip is playing: bake it into keys first (Timeline > Bake).");
-    return;
-  }
   if (bones.empty()) return;
   std::vector<Eigen::Vector3d> angles;
   for (int b : bones) angles.push_back(shown.at(b).xzx);
@@ -283,22 +283,50 @@ void Session::frame_all() {
   frame_box(lo, hi, doc.camera);
 }
 
-void Session::bake_playback_clip(double rate) {
-  if (doc.playback_clip < 0) {
-    report("Choose a glTF clip to bake first.");
+void Session::bake_current_clip() {
+  const DocumentClip& clip = doc.state.clip();
+  if (clip.source < 0) {
+    report("Clip \"" + clip.name + "\" has no glTF motion to bake: its keys are editable already.");
     return;
   }
+  const std::vector<Track> tracks = bake_clip(doc, doc.state.current);
+  if (tracks.size() == clip.tracks.size()) {
+    report("Clip \"" + clip.name + "\" is baked already: every bone its motion moves has keys.");
+    return;
+  }
+  execute(replace_tracks(tracks, "Bake clip \"" + clip.name + "\""));
+}
+
+void Session::choose_clip(int clip) {
+  if (clip == doc.state.current) return;
+  if (execute(kinema::editor::choose_clip(clip))) after_clip_change();
+}
+
+int Session::clip_index(const std::string& text) const {
+  for (std::size_t k = 0; k < doc.state.clips.size(); ++k)
+    if (doc.state.clips[k].name == text) return static_cast<int>(k);
+  char* end = nullptr;
+  const long k = std::strtol(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || k < 0 || k >= static_cast<long>(doc.state.clips.size())) return -1;
+  return static_cast<int>(k);
+}
+
+void Session::after_clip_change() {
+  doc.selected_keys.clear();
+  scrub(doc.time);
+}
+
+bool Session::export_gltf(const std::string& path) {
   try {
-    const std::vector<Track> tracks = bake_clip(*doc.rig, doc.playback_clip, rate);
-    const Clip& clip = doc.rig->clips[doc.playback_clip];
-    const double length = std::max(clip.duration(), 1.0 / kFrameRate);
-    const double time = doc.time - clip.start();
-    if (execute(replace_tracks(tracks, length, "Bake clip \"" + clip.name + "\""))) {
-      doc.playback_clip = -1;
-      scrub(time);
-    }
+    const Model model = document_model(doc);
+    std::vector<int> clips(model.clips.size());
+    for (std::size_t k = 0; k < clips.size(); ++k) clips[k] = static_cast<int>(k);
+    kinema::export_gltf(model, clips, kExportRate, path);
+    report("Exported " + path + " (" + std::to_string(clips.size()) + (clips.size() == 1 ? " clip)" : " clips)"));
+    return true;
   } catch (const Error& e) {
     report(e.what());
+    return false;
   }
 }
 

@@ -13,11 +13,12 @@
 #include <vector>
 
 #include "editor/commands.h"
-#include "editor/document.h"
+#include "kinema/document/document.h"
 
 namespace kinema::editor {
 
-constexpr double kFrameRate = 30.0;  // timeline frames per second (stepping, snapping)
+constexpr double kFrameRate = 30.0;   // timeline frames per second (stepping, snapping)
+constexpr double kExportRate = 60.0;  // glTF samples per second at least, as `kinema export` defaults
 
 struct FrameTimings {
   double animation_ms = 0, ik_ms = 0, fk_ms = 0, upload_ms = 0;  // CPU, this frame
@@ -34,7 +35,6 @@ class Session {
   // Derived each frame by animate() / solve_ik() / forward().
   Skeleton shown;
   Transforms T;
-  bool needs_fk = true;
 
   // IK drag in progress.
   int dragged_target = -1;
@@ -99,11 +99,18 @@ class Session {
   void frame_selected();
   void frame_all();
 
-  // glTF clips.
-  void bake_playback_clip(double rate);
+  // Clips.
+  void choose_clip(int clip);  // an undo step, like every clip edit
+  int clip_index(const std::string& text) const;  // a clip by name or index, -1 for none
+  void after_clip_change();    // keeps the playhead and selection valid after a clip edit
+  // Keys for every bone that the current clip's glTF motion moves (bake_clip).
+  void bake_current_clip();
 
   // Files. Return false (with a message) on failure; nothing is lost.
   bool save(const std::string& path);
+  // Every clip as glTF (.glb or .gltf), through kinema export's writer; a
+  // message names the file.
+  bool export_gltf(const std::string& path);
   bool open(const std::string& path);
 };
 

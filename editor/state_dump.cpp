@@ -4,7 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "editor/camera.h"
-#include "editor/document_file.h"
+#include "kinema/document/document_file.h"
 
 namespace kinema::editor {
 

@@ -7,3 +7,9 @@ target_include_directories(kinema_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinema_engine
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB)
+
+# Documents: what the user authors on a rig, its .kinema file and its posing.
+# Below both the editor and the command line, so neither needs the other.
+file(GLOB KINEMA_DOCUMENT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kinema/document/*.cpp)
+add_library(kinema_document STATIC ${KINEMA_DOCUMENT_SOURCES})
+target_link_libraries(kinema_document PUBLIC kinema_engine PRIVATE nlohmann_json::nlohmann_json)

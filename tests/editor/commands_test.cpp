@@ -46,7 +46,7 @@ TEST(Commands, SetLimitsReclampsThePoseAndTheKeys) {
   history.execute(doc.state, set_angles(2, Eigen::Vector3d(0, 80, 0)));
   history.execute(doc.state, set_limits(2, Eigen::Vector3d(-1e9, -45, -1e9), Eigen::Vector3d(1e9, 45, 1e9)));
   EXPECT_EQ(doc.state.skeleton[2].xzx[1], 45.0);
-  EXPECT_EQ(doc.state.tracks.at(0).keys.at(0).second[1], -45.0);
+  EXPECT_EQ(doc.state.clip().tracks.at(0).keys.at(0).second[1], -45.0);
 }
 
 TEST(Commands, LockHoldsAnAngleAndFreeReleasesIt) {
@@ -67,18 +67,18 @@ TEST(Commands, InsertKeysReplacesAKeyAtTheSameTime) {
   History history;
   history.execute(doc.state, insert_keys({0, 1}, {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(2, 0, 0)}, 0.25));
   history.execute(doc.state, insert_keys({0}, {Eigen::Vector3d(5, 0, 0)}, 0.25));
-  ASSERT_EQ(doc.state.tracks.size(), 2u);
-  ASSERT_EQ(doc.state.tracks[0].keys.size(), 1u);
-  EXPECT_EQ(doc.state.tracks[0].keys[0].second[0], 5.0);
-  EXPECT_EQ(doc.state.tracks[1].keys[0].second[0], 2.0);
+  ASSERT_EQ(doc.state.clip().tracks.size(), 2u);
+  ASSERT_EQ(doc.state.clip().tracks[0].keys.size(), 1u);
+  EXPECT_EQ(doc.state.clip().tracks[0].keys[0].second[0], 5.0);
+  EXPECT_EQ(doc.state.clip().tracks[1].keys[0].second[0], 2.0);
 }
 
 TEST(Commands, InsertKeysRejectsATimeOutsideTheClip) {
   Document doc = chain_document();
   History history;
-  EXPECT_THROW(history.execute(doc.state, insert_keys({0}, {kZero}, doc.state.clip_length + 0.5)), Error);
+  EXPECT_THROW(history.execute(doc.state, insert_keys({0}, {kZero}, doc.state.clip().length + 0.5)), Error);
   EXPECT_THROW(history.execute(doc.state, insert_keys({0}, {kZero}, -0.1)), Error);
-  EXPECT_TRUE(doc.state.tracks.empty());
+  EXPECT_TRUE(doc.state.clip().tracks.empty());
 }
 
 TEST(Commands, MoveKeysShiftsSeveralKeysTogether) {
@@ -88,9 +88,9 @@ TEST(Commands, MoveKeysShiftsSeveralKeysTogether) {
   history.execute(doc.state, insert_keys({0, 1}, {kZero, kZero}, 1.0));
   history.execute(doc.state, insert_keys({0}, {kZero}, 2.0));
   history.execute(doc.state, move_keys({{0, 1.0}, {1, 1.0}}, 0.5));
-  EXPECT_EQ(doc.state.tracks[0].keys[0].first, 1.5);
-  EXPECT_EQ(doc.state.tracks[0].keys[1].first, 2.0);
-  EXPECT_EQ(doc.state.tracks[1].keys[0].first, 1.5);
+  EXPECT_EQ(doc.state.clip().tracks[0].keys[0].first, 1.5);
+  EXPECT_EQ(doc.state.clip().tracks[0].keys[1].first, 2.0);
+  EXPECT_EQ(doc.state.clip().tracks[1].keys[0].first, 1.5);
 }
 
 TEST(Commands, MoveKeysRefusesToStackTwoKeysAtOneTime) {
@@ -99,7 +99,7 @@ TEST(Commands, MoveKeysRefusesToStackTwoKeysAtOneTime) {
   history.execute(doc.state, insert_keys({0}, {kZero}, 0.25));
   history.execute(doc.state, insert_keys({0}, {kZero}, 0.5));
   EXPECT_THROW(history.execute(doc.state, move_keys({{0, 0.25}}, 0.25)), Error);
-  EXPECT_EQ(doc.state.tracks[0].keys[0].first, 0.25);
+  EXPECT_EQ(doc.state.clip().tracks[0].keys[0].first, 0.25);
 }
 
 TEST(Commands, DeletingTheLastKeyRemovesTheTrackAndKeepsItsPose) {
@@ -107,7 +107,7 @@ TEST(Commands, DeletingTheLastKeyRemovesTheTrackAndKeepsItsPose) {
   History history;
   history.execute(doc.state, insert_keys({1}, {Eigen::Vector3d(0, 12, 0)}, 0.5));
   history.execute(doc.state, delete_keys({{1, 0.5}}));
-  EXPECT_TRUE(doc.state.tracks.empty());
+  EXPECT_TRUE(doc.state.clip().tracks.empty());
   EXPECT_EQ(doc.state.skeleton[1].xzx[1], 12.0);
   EXPECT_THROW(history.execute(doc.state, delete_keys({{1, 0.5}})), Error);
 }
@@ -120,7 +120,7 @@ TEST(Commands, ClipLengthCannotCutOffKeys) {
   EXPECT_THROW(history.execute(doc.state, set_clip_length(2.0)), Error);
   EXPECT_THROW(history.execute(doc.state, set_clip_length(0.0)), Error);
   history.execute(doc.state, set_clip_length(2.5));
-  EXPECT_EQ(doc.state.clip_length, 2.5);
+  EXPECT_EQ(doc.state.clip().length, 2.5);
 }
 
 TEST(Commands, InterpolationIsSetPerTrack) {
@@ -129,8 +129,8 @@ TEST(Commands, InterpolationIsSetPerTrack) {
   EXPECT_THROW(history.execute(doc.state, set_interpolation(0, Interpolation::Step)), Error);
   history.execute(doc.state, insert_keys({0, 1}, {kZero, kZero}, 0.0));
   history.execute(doc.state, set_interpolation(1, Interpolation::Step));
-  EXPECT_EQ(doc.state.tracks[0].interpolation, Interpolation::CatmullRom);
-  EXPECT_EQ(doc.state.tracks[1].interpolation, Interpolation::Step);
+  EXPECT_EQ(doc.state.clip().tracks[0].interpolation, Interpolation::CatmullRom);
+  EXPECT_EQ(doc.state.clip().tracks[1].interpolation, Interpolation::Step);
 }
 
 TEST(Commands, IkTargetsAreAddedPinnedMovedAndRemoved) {

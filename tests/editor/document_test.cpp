@@ -1,4 +1,4 @@
-#include "editor/document.h"
+#include "kinema/document/document.h"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "editor/commands.h"
-#include "editor/document_file.h"
+#include "kinema/document/document_file.h"
 #include "editor_test_rig.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
@@ -79,7 +79,7 @@ TEST(ShownPose, APosedBoneIgnoresItsTrackUntilKeyed) {
 
 TEST(ShownPose, PlayheadLoopsOrStopsAtTheEnd) {
   Document doc = chain_document();
-  doc.state.clip_length = 2.0;
+  doc.state.clip().length = 2.0;
   doc.time = 1.5;
   bool playing = true;
   EXPECT_DOUBLE_EQ(advance_playhead(doc, 1.0, playing), 0.5);
@@ -152,19 +152,19 @@ TEST(DocumentFile, RejectsAnglesOutsideTheirLimits) {
 
 TEST(DocumentFile, RejectsTwoKeysAtOneTime) {
   Document doc = busy_document();
-  doc.state.tracks[1].keys[1].first = doc.state.tracks[1].keys[0].first;
-  expect_rejected(document_to_json(doc, "doc.kinema"), "tracks[1].keys");
+  doc.state.clip().tracks[1].keys[1].first = doc.state.clip().tracks[1].keys[0].first;
+  expect_rejected(document_to_json(doc, "doc.kinema"), "clips[0].tracks[1].keys");
 }
 
 TEST(DocumentFile, RejectsATrackOfAMissingBone) {
   Document doc = busy_document();
-  doc.state.tracks[1].bone = 9;
-  expect_rejected(document_to_json(doc, "doc.kinema"), "tracks[1].bone");
+  doc.state.clip().tracks[1].bone = 9;
+  expect_rejected(document_to_json(doc, "doc.kinema"), "clips[0].tracks[1].bone");
 }
 
-TEST(DocumentFile, RejectsAnUnknownInterpolation) { expect_rejected(edited("\"step\"", "\"cubic\""), "tracks[1].interpolation"); }
+TEST(DocumentFile, RejectsAnUnknownInterpolation) { expect_rejected(edited("\"step\"", "\"cubic\""), "clips[0].tracks[1].interpolation"); }
 
-TEST(DocumentFile, RejectsAKeyAfterTheClipEnd) { expect_rejected(edited("\"clip_length\": 2.0", "\"clip_length\": 1.0"), "tracks[1].keys[1].t"); }
+TEST(DocumentFile, RejectsAKeyAfterTheClipEnd) { expect_rejected(edited("\"length\": 2.0", "\"length\": 1.0"), "clips[0].tracks[1].keys[1].t"); }
 
 TEST(DocumentFile, RejectsAnAbsoluteRigPath) {
   const std::string dir = kinema_test::scratch_dir("document_absolute_rig");
@@ -205,5 +205,5 @@ TEST(DocumentFile, ACourseRigSavedAndReopenedIsTheSameDocument) {
   const Document back = open_document(path);
   EXPECT_EQ(back.state, doc.state);
   EXPECT_EQ(back.path, path);
-  EXPECT_FALSE(back.state.tracks.empty());  // the rig's fk_animation became editable keys
+  EXPECT_FALSE(back.state.clip().tracks.empty());  // the rig's fk_animation became editable keys
 }

@@ -17,10 +17,15 @@ void scrub_to(const Editor& editor, double t) {
   editor.click(ruler_x(s, t), ruler_y(s));
 }
 
-// The document's track of a bone as an engine track.
+// The tracks of the document's current clip.
+const nlohmann::json& current_tracks(const nlohmann::json& s) {
+  return s["document"]["clips"][s["document"]["clip"].get<int>()]["tracks"];
+}
+
+// The current clip's track of a bone as an engine track.
 kinema::Track track_of(const nlohmann::json& s, int bone) {
   kinema::Track track;
-  for (const auto& t : s["document"]["tracks"])
+  for (const auto& t : current_tracks(s))
     if (t["bone"] == bone) {
       track.bone = bone;
       kinema::parse_interpolation(t["interpolation"].get<std::string>(), track.interpolation);
@@ -49,7 +54,7 @@ TEST(EditorWindow, KeysInsertedMovedAndDeletedChangePlaybackAndUndoIsExact) {
   editor.key("i");
   nlohmann::json s = editor.state();
   kinema::Track track = track_of(s, 2);
-  ASSERT_EQ(track.keys.size(), 2u) << s["document"]["tracks"].dump();
+  ASSERT_EQ(track.keys.size(), 2u) << current_tracks(s).dump();
   EXPECT_EQ(track.keys[0].second[1], 30.0);
   const double t1 = track.keys[1].first, bend1 = track.keys[1].second[1];
   EXPECT_GT(bend1, 50.0);

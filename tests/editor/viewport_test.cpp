@@ -89,11 +89,11 @@ TEST(Script, RunsActionsAndWaitsFrameByFrame) {
   ScriptRunner runner(parse_script("set-angles 1 0 45 0\nwait-frames 2\nkey-all\n", "s.txt"), "s.txt");
   runner.frame(session, {});
   EXPECT_EQ(session.doc.state.skeleton[1].xzx[1], 45.0);
-  EXPECT_TRUE(session.doc.state.tracks.empty());
+  EXPECT_TRUE(session.doc.state.clip().tracks.empty());
   runner.frame(session, {});
   runner.frame(session, {});
-  EXPECT_TRUE(session.doc.state.tracks.empty());
+  EXPECT_TRUE(session.doc.state.clip().tracks.empty());
   runner.frame(session, {});
-  EXPECT_EQ(session.doc.state.tracks.size(), 3u);
+  EXPECT_EQ(session.doc.state.clip().tracks.size(), 3u);
   EXPECT_TRUE(runner.done());
 }

@@ -256,6 +256,19 @@ double model_size(const Eigen::MatrixXd& V) {
 
 json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
 
+// A bone's finite limits, one entry per limited angle; a free side is left
+// out (JSON has no infinity, and glTF readers may drop nulls from arrays).
+json limits_json(const Bone& bone) {
+  json out = json::array();
+  for (int c = 0; c < 3; ++c) {
+    json axis = {{"axis", c}};
+    if (std::isfinite(bone.xzx_min[c])) axis["min"] = bone.xzx_min[c];
+    if (std::isfinite(bone.xzx_max[c])) axis["max"] = bone.xzx_max[c];
+    if (axis.size() > 1) out.push_back(axis);
+  }
+  return out;
+}
+
 json quaternion_json(const Eigen::Quaterniond& q) { return json::array({q.x(), q.y(), q.z(), q.w()}); }
 
 // Writes one clip as an animation; returns the number of sample times.
@@ -311,6 +324,7 @@ std::size_t add_animation(const Model& model, int clip_index, double fps, const 
   if (channels.empty()) add_rotation_channel(0);
   json animation = {{"samplers", samplers}, {"channels", channels}};
   if (!clip.name.empty()) animation["name"] = clip.name;
+  if (clip.length > 0) animation["extras"] = {{"kinema", {{"length", clip.length}}}};
   animations.push_back(animation);
   return samples;
 }
@@ -352,6 +366,9 @@ void GltfExportJob::Validate() const {
                                   std::to_string(vertices));
   for (const std::uint16_t bone : m.skin.bones)
     if (bone > n) throw Error(file, "skin", "an influence names bone " + std::to_string(bone) + ", past the last");
+  for (std::size_t t = 0; t < m.ik_targets.size(); ++t)
+    if (m.ik_targets[t].bone < 0 || m.ik_targets[t].bone >= static_cast<int>(n) || !m.ik_targets[t].position.allFinite())
+      throw Error(file, "ik_targets[" + std::to_string(t) + "]", "names no bone of the model or is not finite");
   if (!std::isfinite(fps) || fps < 1.0 || fps > 1000.0)
     throw Error(file, "fps", std::to_string(fps) + " samples per second, outside [1, 1000]");
   std::vector<char> chosen(m.clips.size(), 0);
@@ -361,6 +378,7 @@ void GltfExportJob::Validate() const {
       throw Error(file, place, "no such clip (the model has " + std::to_string(m.clips.size()) + ")");
     if (chosen[c]++) throw Error(file, place, "listed twice");
     const Clip& clip = m.clips[c];
+    if (!std::isfinite(clip.length) || clip.length < 0) throw Error(file, place, "its length is not a finite duration");
     for (const Track& track : clip.tracks)
       if (track.bone < 0 || track.bone >= static_cast<int>(n))
         throw Error(file, place, "a track drives bone " + std::to_string(track.bone) + ", which does not exist");
@@ -449,10 +467,20 @@ void GltfExportJob::Run() {
                  {"rotation", quaternion_json(rest[i].rotation)}};
     if ((rest[i].scale - Eigen::Vector3d::Ones()).norm() > kSameScale) node["scale"] = vector_json(rest[i].scale);
     if (!children[i].empty()) node["children"] = children[i];
+    const json limits = limits_json(m.skeleton[i]);
+    if (!limits.empty()) node["extras"] = {{"kinema", {{"limits", limits}}}};
     nodes.push_back(node);
   }
   nodes.push_back({{"name", "kinema_root"}, {"children", children[n]}});
   nodes.push_back({{"name", "mesh"}, {"mesh", 0}, {"skin", 0}});
+
+  json scene = {{"nodes", json::array({n, n + 1})}};
+  if (!m.ik_targets.empty()) {
+    json targets = json::array();
+    for (const IkTarget& t : m.ik_targets)
+      targets.push_back({{"bone", t.bone}, {"position", vector_json(t.position)}, {"pinned", t.pinned}});
+    scene["extras"] = {{"kinema", {{"ik_targets", targets}}}};
+  }
 
   json animations = json::array();
   std::size_t sample_count = 0;
@@ -462,7 +490,7 @@ void GltfExportJob::Run() {
   json document = {
       {"asset", {{"version", "2.0"}, {"generator", "Kinema"}}},
       {"scene", 0},
-      {"scenes", json::array({{{"nodes", json::array({n, n + 1})}}})},
+      {"scenes", json::array({scene})},
       {"nodes", nodes},
       {"meshes", json::array({{{"name", "mesh"},
                                {"primitives", json::array({{{"attributes", attributes},

@@ -17,6 +17,13 @@
 // identity as its inverse bind matrix, so they stay at rest as in Kinema; the
 // root is a joint only when some vertex needs it.
 //
+// Kinema's own data, which glTF cannot express, goes in extras under
+// "kinema", where load_gltf reads it back: a joint's finite limits on its
+// node ({"limits": [{"axis": 0..2, "min": degrees, "max": degrees}]}, a free
+// side left out), the IK targets on the
+// scene ({"ik_targets": [{"bone", "position", "pinned"}]}), and an authored
+// clip's length on its animation ({"length": seconds}).
+//
 // Sampling. Viewers interpolate glTF rotations by slerp, not Catmull-Rom on
 // Euler angles, so each clip is sampled at every key time and on a uniform
 // grid of at least `fps` samples per second spanning the clip, and written as
@@ -43,7 +50,8 @@
 //   - a skin without #V vertices, influences outside [1, kMaxInfluences], or a
 //     bone index above #bones
 //   - fps not finite or outside [1, 1000]
-//   - a clip index outside [0, #clips) or listed twice
+//   - an IK target on no bone of the model, or at a position not finite
+//   - a clip index outside [0, #clips) or listed twice, or a length not finite or negative
 //   - a track whose bone is outside [0, #bones), or a transform clip whose
 //     animation drives another number of bones
 //   - a clip needing more than kMaxExportSamples sample times (duration × fps)

@@ -518,6 +518,82 @@ void check_required_extensions(const std::string& file, const tinygltf::Model& g
   }
 }
 
+// What Kinema keeps in glTF's extras when it exports a document, read back:
+// joint limits on the joint nodes, IK targets on the scene, clip lengths on
+// the animations (export_gltf.h). Other applications' extras are ignored.
+const tinygltf::Value* kinema_extras(const tinygltf::Value& extras) {
+  return extras.IsObject() && extras.Has("kinema") ? &extras.Get("kinema") : nullptr;
+}
+
+Eigen::Vector3d extras_vector(const std::string& file, const tinygltf::Value& v, const std::string& place) {
+  if (!v.IsArray() || v.ArrayLen() != 3) throw Error(file, place, "must be a list of 3 numbers");
+  Eigen::Vector3d out;
+  for (int c = 0; c < 3; ++c) {
+    const tinygltf::Value& x = v.Get(c);
+    if (!x.IsNumber() || !std::isfinite(x.GetNumberAsDouble())) throw Error(file, at(place, c), "must be a finite number");
+    out[c] = x.GetNumberAsDouble();
+  }
+  return out;
+}
+
+double extras_number(const std::string& file, const tinygltf::Value& v, const std::string& place) {
+  if (!v.IsNumber() || !std::isfinite(v.GetNumberAsDouble())) throw Error(file, place, "must be a finite number");
+  return v.GetNumberAsDouble();
+}
+
+void read_kinema_extras(const std::string& file, const tinygltf::Model& gltf, const Bones& bones, Model& model) {
+  for (std::size_t b = 0; b < model.skeleton.size(); ++b) {
+    const int node = bones.node[b];
+    const tinygltf::Value* extras = kinema_extras(gltf.nodes[node].extras);
+    if (!extras) continue;
+    const std::string place = at("nodes", node) + ".extras.kinema.limits";
+    if (!extras->IsObject() || !extras->Get("limits").IsArray()) throw Error(file, place, "must be a list of joint limits");
+    const tinygltf::Value& limits = extras->Get("limits");
+    Bone& bone = model.skeleton[b];
+    for (std::size_t k = 0; k < limits.ArrayLen(); ++k) {
+      const tinygltf::Value& limit = limits.Get(static_cast<int>(k));
+      const std::string lat = at(place, k);
+      const int axis = limit.IsObject() && limit.Get("axis").IsInt() ? limit.Get("axis").GetNumberAsInt() : -1;
+      if (axis < 0 || axis > 2) throw Error(file, lat + ".axis", "must be 0, 1 or 2");
+      if (limit.Has("min")) bone.xzx_min[axis] = extras_number(file, limit.Get("min"), lat + ".min");
+      if (limit.Has("max")) bone.xzx_max[axis] = extras_number(file, limit.Get("max"), lat + ".max");
+      if (bone.xzx_min[axis] > bone.xzx_max[axis]) throw Error(file, lat, "the minimum exceeds the maximum");
+    }
+  }
+  for (std::size_t i = 0; i < gltf.scenes.size(); ++i) {
+    const tinygltf::Value* extras = kinema_extras(gltf.scenes[i].extras);
+    if (!extras) continue;
+    const std::string place = at("scenes", i) + ".extras.kinema.ik_targets";
+    if (!extras->IsObject() || !extras->Has("ik_targets") || !extras->Get("ik_targets").IsArray())
+      throw Error(file, place, "must be a list of IK targets");
+    const tinygltf::Value& targets = extras->Get("ik_targets");
+    for (std::size_t t = 0; t < targets.ArrayLen(); ++t) {
+      const tinygltf::Value& target = targets.Get(static_cast<int>(t));
+      const std::string tat = at(place, t);
+      if (!target.IsObject() || !target.Get("bone").IsInt() || !target.Get("pinned").IsBool())
+        throw Error(file, tat, "must hold bone (an index), position and pinned");
+      IkTarget out;
+      out.bone = target.Get("bone").GetNumberAsInt();
+      if (out.bone < 0 || out.bone >= static_cast<int>(model.skeleton.size()))
+        throw Error(file, tat + ".bone", "bone " + std::to_string(out.bone) + " does not exist");
+      for (const IkTarget& other : model.ik_targets)
+        if (other.bone == out.bone) throw Error(file, tat + ".bone", "a second target on the same bone");
+      out.position = extras_vector(file, target.Get("position"), tat + ".position");
+      out.pinned = target.Get("pinned").Get<bool>();
+      model.ik_targets.push_back(out);
+    }
+  }
+  for (std::size_t a = 0; a < gltf.animations.size(); ++a) {
+    const tinygltf::Value* extras = kinema_extras(gltf.animations[a].extras);
+    if (!extras) continue;
+    const std::string place = at("animations", a) + ".extras.kinema.length";
+    const tinygltf::Value& length = extras->IsObject() ? extras->Get("length") : tinygltf::Value();
+    if (!length.IsNumber() || !(length.GetNumberAsDouble() > 0) || !std::isfinite(length.GetNumberAsDouble()))
+      throw Error(file, place, "must be a positive number of seconds");
+    model.clips[a].length = length.GetNumberAsDouble();
+  }
+}
+
 }  // namespace
 
 Model load_gltf(const std::string& path) {
@@ -545,6 +621,7 @@ Model load_gltf(const std::string& path) {
   model.renormalised_vertices = build_compact_skin(static_cast<int>(model.skeleton.size()), mesh.vertex_bones,
                                                    mesh.vertex_weights, kMaxInfluences, model.skin);
   for (std::size_t a = 0; a < gltf.animations.size(); ++a) model.clips.push_back(read_clip(path, gltf, a, hierarchy, bones));
+  read_kinema_extras(path, gltf, bones, model);
   // The ends of the chains are what a user reaches for first.
   std::vector<char> has_child(model.skeleton.size(), 0);
   for (const Bone& bone : model.skeleton)

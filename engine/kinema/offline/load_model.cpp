@@ -15,7 +15,7 @@ Model load_model(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (extension == ".json") return load_course_rig(path);
   if (extension == ".gltf" || extension == ".glb") return load_gltf(path);
-  throw Error(path, "", "unknown file type \"" + extension + "\" (expected .json, .gltf or .glb)");
+  throw Error(path, "", "unknown file type \"" + extension + "\" (expected .json, .gltf or .glb, or a .kinema document)");
 }
 
 }  // namespace kinema

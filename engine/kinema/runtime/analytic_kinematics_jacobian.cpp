@@ -15,11 +15,17 @@ KinematicsWorkspace::KinematicsWorkspace(const Skeleton& skeleton)
       translation(skeleton.size()),
       joint(skeleton.size()),
       axes(skeleton.size()),
-      tip(skeleton.size()) {
+      tip(skeleton.size()),
+      scaled(skeleton.size(), 0) {
   for (size_t i = 0; i < skeleton.size(); ++i) {
     // rest_T is rigid, so its inverse is the transposed rotation.
     rest_inverse[i] = skeleton[i].rest_T.linear().transpose();
     rest_offset[i] = -rest_inverse[i] * skeleton[i].rest_T.translation();
+  }
+  for (const int i : order) {
+    const Eigen::Matrix3d& m = skeleton[i].motion.linear();
+    const bool rigid = (m.transpose() * m - Eigen::Matrix3d::Identity()).norm() < 1e-12;
+    scaled[i] = !rigid || (skeleton[i].parent >= 0 && scaled[skeleton[i].parent]);
   }
 }
 
@@ -37,9 +43,9 @@ void tips_and_jacobian(const Skeleton& skeleton, const Eigen::VectorXd& A,
     Rz2 << c2, -s2, 0, s2, c2, 0, 0, 0, 1;
     Rx1 << 1, 0, 0, 0, c1, -s1, 0, s1, c1;
 
-    // M = T_parent · rest_T
-    Eigen::Matrix3d M_linear = bone.rest_T.linear();
-    Eigen::Vector3d M_translation = bone.rest_T.translation();
+    // M = T_parent · motion · rest_T
+    Eigen::Matrix3d M_linear = bone.motion.linear() * bone.rest_T.linear();
+    Eigen::Vector3d M_translation = bone.motion * bone.rest_T.translation();
     if (bone.parent >= 0) {
       M_translation = work.linear[bone.parent] * M_translation + work.translation[bone.parent];
       M_linear = work.linear[bone.parent] * M_linear;
@@ -50,6 +56,8 @@ void tips_and_jacobian(const Skeleton& skeleton, const Eigen::VectorXd& A,
     work.axes[i].col(0) = M32.col(0);
     work.axes[i].col(1) = M3.col(2);
     work.axes[i].col(2) = M_linear.col(0);
+    // Under a scaled frame M = s·Q the derivative is (Q·axis) × arm: unit axes.
+    if (work.scaled[i]) work.axes[i].colwise().normalize();
     work.joint[i] = M_translation;
     // T_i = M · R · rest_T⁻¹; the tip is M · R · (length, 0, 0).
     work.linear[i] = MR * work.rest_inverse[i];

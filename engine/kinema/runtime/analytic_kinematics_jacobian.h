@@ -4,8 +4,9 @@
 // approximates by finite differences).
 //
 // Each Euler angle of bone j is a revolute joint about a world axis through
-// the joint p_j = T_p · rest_T_j · 0 (T_p the parent's pose transform). With
-// R = Rx(θ3) · Rz(θ2) · Rx(θ1) and M = T_p · rest_T_j, the axes are
+// the joint p_j = T_p · motion_j · rest_T_j · 0 (T_p the parent's pose
+// transform). With R = Rx(θ3) · Rz(θ2) · Rx(θ1) and M = T_p · motion_j · rest_T_j,
+// the axes are (normalised where a clip's motion scales M: uniform scale is exact)
 //   θ3: M · x,   θ2: M · Rx(θ3) · z,   θ1: M · Rx(θ3) · Rz(θ2) · x,
 // and the column of an effector tip x is (axis × (x − p_j)) · π/180 (per degree)
 // when the effector is j or one of its descendants, zero otherwise. Cost:
@@ -41,6 +42,7 @@ struct KinematicsWorkspace {
   std::vector<Eigen::Vector3d> joint;         // #bones, p_j
   std::vector<Eigen::Matrix3d> axes;          // #bones, columns: world axes of θ1, θ2, θ3
   std::vector<Eigen::Vector3d> tip;           // #bones, tip x_j
+  std::vector<char> scaled;  // #bones, 1 where a glTF clip's motion (here or above) scales the frame
 };
 
 // Tips, and optionally the Jacobian, at stacked angles A (instead of the

@@ -4,7 +4,8 @@
 // The canonical bone lies on +x with its tail at the origin and its tip at
 // (length, 0, 0). rest_T maps the canonical bone to the rest bone; the pose
 // angles xzx = (twist, bend, twist) are in degrees, clamped by the editor and
-// the IK solvers into [xzx_min, xzx_max].
+// the IK solvers into [xzx_min, xzx_max]. Pose transform:
+//   T_i = T_parent · motion_i · rest_T_i · R(xzx_i) · rest_T_i⁻¹
 #include <Eigen/Geometry>
 #include <limits>
 #include <string>
@@ -21,6 +22,11 @@ struct Bone {
   Eigen::Vector3d xzx = Eigen::Vector3d::Zero();          // degrees
   Eigen::Vector3d xzx_min = Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity());
   Eigen::Vector3d xzx_max = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  // A glTF clip's own motion of the bone as its parent sees it (T_parent⁻¹ ·
+  // T_clip, see sample_bone_motion), applied before the angles so that they
+  // edit the clip rather than replace it. The identity for course rigs and
+  // whenever no glTF clip plays: SPEC §1 exactly.
+  Eigen::Affine3d motion = Eigen::Affine3d::Identity();
 };
 
 using Skeleton = std::vector<Bone>;

@@ -6,19 +6,31 @@
 namespace kinema {
 
 double Clip::start() const {
-  if (transforms) return transforms->start;
-  double t = std::numeric_limits<double>::infinity();
+  if (length > 0) return 0.0;
+  double t = transforms ? transforms->start : std::numeric_limits<double>::infinity();
   for (const Track& track : tracks)
     if (!track.keys.empty()) t = std::min(t, track.keys.front().first);
   return t == std::numeric_limits<double>::infinity() ? 0.0 : t;
 }
 
 double Clip::end() const {
-  if (transforms) return transforms->end;
-  double t = -std::numeric_limits<double>::infinity();
+  if (length > 0) return length;
+  double t = transforms ? transforms->end : -std::numeric_limits<double>::infinity();
   for (const Track& track : tracks)
     if (!track.keys.empty()) t = std::max(t, track.keys.back().first);
   return t == -std::numeric_limits<double>::infinity() ? 0.0 : t;
+}
+
+void apply_clip(const Clip& clip, double t, Skeleton& skeleton) {
+  if (clip.transforms) {
+    thread_local Transforms motion;
+    sample_bone_motion(*clip.transforms, skeleton, t, motion);
+    for (std::size_t i = 0; i < skeleton.size(); ++i) skeleton[i].motion = motion[i];
+  } else {
+    for (Bone& bone : skeleton) bone.motion = Eigen::Affine3d::Identity();
+  }
+  for (const Track& track : clip.tracks)
+    if (!track.keys.empty()) skeleton[track.bone].xzx = sample_track(track, t);
 }
 
 }  // namespace kinema

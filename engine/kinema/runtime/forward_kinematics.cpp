@@ -12,7 +12,8 @@ void forward_kinematics(const Skeleton& skeleton, Transforms& T) {
     // rest_T is rigid, so its inverse is the transposed rotation.
     const Eigen::Affine3d local =
         bone.rest_T * euler_angles_to_transform(bone.xzx) * bone.rest_T.inverse(Eigen::Isometry);
-    T[i] = bone.parent < 0 ? local : T[bone.parent] * local;
+    // Multiplying by an identity motion is exact, so course rigs get SPEC §1's bits.
+    T[i] = (bone.parent < 0 ? bone.motion : T[bone.parent] * bone.motion) * local;
   }
 }
 

@@ -9,6 +9,7 @@
 #include "kinema/runtime/bone.h"
 #include "kinema/runtime/clip.h"
 #include "kinema/runtime/compact_skin.h"
+#include "kinema/runtime/ik_target.h"
 
 namespace kinema {
 
@@ -23,6 +24,7 @@ struct Model {
   CompactSkin skin;    // per-vertex influences for both formats
   std::vector<Clip> clips;
   std::vector<int> ik_effectors;  // bones whose tips IK constrains by default
+  std::vector<IkTarget> ik_targets;  // targets saved with the rig (a file Kinema exported)
   int renormalised_vertices = 0;  // vertices whose weights summed off 1 by > 1e-3
 };
 

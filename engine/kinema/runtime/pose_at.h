@@ -6,8 +6,8 @@
 //   clip   index into model.clips, or -1 for none (the skeleton's own angles)
 //   t      seconds; each track clamps to its own keys
 // Outputs:
-//   posed  the skeleton with the clip's angles on its tracked bones (a glTF
-//          clip leaves the angles as they are: it drives transforms directly)
+//   posed  the skeleton with the clip's motion and the angles of its tracked
+//          bones (see apply_clip)
 //   T      #bones pose transforms, rest space -> pose space
 #include "kinema/runtime/model.h"
 

@@ -135,13 +135,16 @@ void prepare_transform_animation(const std::string& source, TransformAnimation& 
   std::vector<char> state(nodes, 0);  // 0 not needed, 1 needed, 2 emitted
   std::vector<int> chain;
   animation.evaluation_order.clear();
+  animation.bind.resize(animation.inverse_bind.size());
+  for (size_t b = 0; b < animation.bind.size(); ++b) animation.bind[b] = animation.inverse_bind[b].inverse();
   for (size_t b = 0; b < animation.bone_node.size(); ++b) {
     const int node = animation.bone_node[b];
     const std::string place = "bones[" + std::to_string(b) + "]";
     if (node < 0 || node >= static_cast<int>(nodes))
       throw Error(source, place, "node " + std::to_string(node) + " does not exist");
-    if (!animation.inverse_bind[b].matrix().allFinite())
-      throw Error(source, place, "inverse bind matrix is not finite");
+    if (!animation.inverse_bind[b].matrix().allFinite() ||
+        !(std::abs(animation.inverse_bind[b].linear().determinant()) > 1e-300))
+      throw Error(source, place, "inverse bind matrix is not finite or not invertible");
     chain.clear();
     for (int i = node; i >= 0 && state[i] != 2; i = animation.node_parent[i]) {
       if (chain.size() >= nodes)
@@ -155,14 +158,16 @@ void prepare_transform_animation(const std::string& source, TransformAnimation& 
   }
 }
 
-void sample_transform_animation(const TransformAnimation& animation, double t, Transforms& T) {
-  // Global transforms of the nodes; kept per thread so playback allocates once.
-  thread_local std::vector<Eigen::Affine3d> global;
+namespace {
+
+// Local and global transforms of the nodes the bones depend on, at time t.
+void sample_nodes(const TransformAnimation& animation, double t, std::vector<Eigen::Affine3d>& local,
+                  std::vector<Eigen::Affine3d>& global) {
+  local.resize(animation.node_parent.size());
   global.resize(animation.node_parent.size());
   for (const int i : animation.evaluation_order) {
-    Eigen::Affine3d local;
     if (animation.node_has_matrix[i]) {
-      local = animation.node_matrix[i];
+      local[i] = animation.node_matrix[i];
     } else {
       const NodeTRS& rest = animation.node_rest[i];
       const std::array<int, 3>& channel = animation.node_channels[i];
@@ -172,15 +177,45 @@ void sample_transform_animation(const TransformAnimation& animation, double t, T
       if (channel[0] >= 0) sample_channel(animation.channels[channel[0]], t, v), translation = {v[0], v[1], v[2]};
       if (channel[1] >= 0) sample_channel(animation.channels[channel[1]], t, v), rotation = Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
       if (channel[2] >= 0) sample_channel(animation.channels[channel[2]], t, v), scale = {v[0], v[1], v[2]};
-      local.linear() = rotation.toRotationMatrix() * scale.asDiagonal();
-      local.translation() = translation;
-      local.makeAffine();
+      local[i].linear() = rotation.toRotationMatrix() * scale.asDiagonal();
+      local[i].translation() = translation;
+      local[i].makeAffine();
     }
     const int parent = animation.node_parent[i];
-    global[i] = parent < 0 ? local : global[parent] * local;
+    global[i] = parent < 0 ? local[i] : global[parent] * local[i];
   }
+}
+
+// Node transforms kept per thread so playback allocates once.
+thread_local std::vector<Eigen::Affine3d> node_local, node_global;
+
+}  // namespace
+
+void sample_transform_animation(const TransformAnimation& animation, double t, Transforms& T) {
+  sample_nodes(animation, t, node_local, node_global);
   T.resize(animation.bone_node.size());
-  for (size_t b = 0; b < T.size(); ++b) T[b] = global[animation.bone_node[b]] * animation.inverse_bind[b];
+  for (size_t b = 0; b < T.size(); ++b) T[b] = node_global[animation.bone_node[b]] * animation.inverse_bind[b];
+}
+
+void sample_bone_motion(const TransformAnimation& animation, const Skeleton& skeleton, double t, Transforms& motion) {
+  sample_nodes(animation, t, node_local, node_global);
+  motion.resize(skeleton.size());
+  for (size_t b = 0; b < skeleton.size(); ++b) {
+    const int node = animation.bone_node[b], parent = skeleton[b].parent;
+    if (parent < 0) {
+      motion[b] = node_global[node] * animation.inverse_bind[b];
+      continue;
+    }
+    // T_parent⁻¹ · T_b = bind_parent · (G_parent_node⁻¹ · G_node) · IBM_b, where the middle factor is
+    // the product of the locals from the parent's node down to this node: no animated matrix is
+    // inverted, so a joint scaled to zero still passes its motion on exactly.
+    const int parent_node = animation.bone_node[parent];
+    Eigen::Affine3d path = Eigen::Affine3d::Identity();
+    int n = node;
+    for (; n >= 0 && n != parent_node; n = animation.node_parent[n]) path = node_local[n] * path;
+    if (n < 0) path = node_global[parent_node].inverse() * node_global[node];  // parent not an ancestor node
+    motion[b] = animation.bind[parent] * path * animation.inverse_bind[b];
+  }
 }
 
 }  // namespace kinema

@@ -44,6 +44,7 @@ struct TransformAnimation {
   // Caches filled by prepare_transform_animation, so sampling allocates nothing:
   std::vector<int> evaluation_order;               // nodes the bones depend on, parents first
   std::vector<std::array<int, 3>> node_channels;  // #nodes, channel animating T, R, S, or -1
+  std::vector<Eigen::Affine3d> bind;               // #bones, inverse_bind⁻¹
 };
 
 // Checks an animation's structure and fills its caches; call it once after
@@ -70,5 +71,18 @@ void prepare_transform_animation(const std::string& source, TransformAnimation& 
 // Outputs:
 //   T          #bones maps from bind space to pose space
 void sample_transform_animation(const TransformAnimation& animation, double t, Transforms& T);
+
+// Each bone's motion relative to its parent bone at time t, T_parent⁻¹ · T_b
+// (T_b for a root), so that forward kinematics with these as Bone::motion and
+// zero angles gives back sample_transform_animation's T. Computed from the
+// node locals between the two joints, not by inverting T_parent.
+//
+// Inputs:
+//   animation  as for sample_transform_animation
+//   skeleton   #bones bones whose parents are the animation's joint hierarchy
+//   t          seconds
+// Outputs:
+//   motion     #bones maps of rest space: how each bone moves as its parent sees it
+void sample_bone_motion(const TransformAnimation& animation, const Skeleton& skeleton, double t, Transforms& motion);
 
 }  // namespace kinema

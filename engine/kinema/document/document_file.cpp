@@ -1,4 +1,4 @@
-#include "editor/document_file.h"
+#include "kinema/document/document_file.h"
 
 #include <algorithm>
 #include <cmath>
@@ -10,7 +10,7 @@
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 
-namespace kinema::editor {
+namespace kinema {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -19,6 +19,8 @@ namespace {
 
 constexpr std::size_t kMaxDocumentBytes = std::size_t(256) << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// Far beyond any hand-made document; they bound what a damaged or hostile file costs.
+constexpr std::size_t kMaxClips = 10000, kMaxKeys = 1000000;
 
 json vec(const Eigen::Vector3d& v) {
   json a = json::array();
@@ -106,13 +108,46 @@ json parse(const std::string& text, const std::string& path) {
   }
 }
 
+
+// A clip's tracks: keys in [0, length], one track per bone, sorted by bone.
+std::vector<Track> read_tracks(const Reader& r, const json& list, const std::string& place, double length,
+                               std::size_t bones) {
+  std::vector<Track> tracks;
+  const json& items = r.array(list, place);
+  std::size_t key_count = 0;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string at = place + "[" + std::to_string(i) + "]";
+    Track track;
+    track.bone = r.integer(r.member(items[i], "bone", at), at + ".bone");
+    if (track.bone < 0 || track.bone >= static_cast<int>(bones)) r.fail(at + ".bone", "no such bone");
+    const json& name = r.member(items[i], "interpolation", at);
+    if (!name.is_string() || !parse_interpolation(name.get<std::string>(), track.interpolation))
+      r.fail(at + ".interpolation", "must be \"catmull-rom\", \"linear\" or \"step\"");
+    const json& keys = r.array(r.member(items[i], "keys", at), at + ".keys");
+    if (keys.empty()) r.fail(at + ".keys", "a track needs at least one key");
+    key_count += keys.size();
+    if (key_count > kMaxKeys) r.fail(at + ".keys", "more than " + std::to_string(kMaxKeys) + " keys in one clip");
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const std::string kat = at + ".keys[" + std::to_string(k) + "]";
+      const double t = r.number(r.member(keys[k], "t", kat), kat + ".t");
+      if (t < 0 || t > length) r.fail(kat + ".t", "lies outside the clip [0, " + std::to_string(length) + "]");
+      track.keys.push_back({t, r.vector(r.member(keys[k], "xzx", kat), kat + ".xzx")});
+    }
+    if (sort_keys_by_time(track.keys) >= 0) r.fail(at + ".keys", "two keys at the same time");
+    for (const Track& other : tracks)
+      if (other.bone == track.bone) r.fail(at + ".bone", "a second track for the same bone");
+    tracks.push_back(std::move(track));
+  }
+  std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
+  return tracks;
+}
 }  // namespace
 
 std::string document_to_json(const Document& doc, const std::string& path) {
   const fs::path folder = fs::absolute(fs::path(path)).parent_path();
   json root;
   root["format"] = "kinema-document";
-  root["version"] = 1;
+  root["version"] = 2;
   root["rig"] = fs::absolute(doc.rig->path).lexically_normal().lexically_relative(folder.lexically_normal()).generic_string();
   json bones = json::array();
   for (std::size_t i = 0; i < doc.state.skeleton.size(); ++i) {
@@ -121,14 +156,20 @@ std::string document_to_json(const Document& doc, const std::string& path) {
                      {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}});
   }
   root["bones"] = bones;
-  root["clip_length"] = doc.state.clip_length;
-  json tracks = json::array();
-  for (const Track& track : doc.state.tracks) {
-    json keys = json::array();
-    for (const Keyframe& k : track.keys) keys.push_back({{"t", k.first}, {"xzx", vec(k.second)}});
-    tracks.push_back({{"bone", track.bone}, {"interpolation", interpolation_name(track.interpolation)}, {"keys", keys}});
+  json clips = json::array();
+  for (const DocumentClip& clip : doc.state.clips) {
+    json tracks = json::array();
+    for (const Track& track : clip.tracks) {
+      json keys = json::array();
+      for (const Keyframe& k : track.keys) keys.push_back({{"t", k.first}, {"xzx", vec(k.second)}});
+      tracks.push_back({{"bone", track.bone}, {"interpolation", interpolation_name(track.interpolation)}, {"keys", keys}});
+    }
+    json source = nullptr;
+    if (clip.source >= 0) source = {{"index", clip.source}, {"name", doc.rig->clips[clip.source].name}};
+    clips.push_back({{"name", clip.name}, {"length", clip.length}, {"source", source}, {"tracks", tracks}});
   }
-  root["tracks"] = tracks;
+  root["clips"] = clips;
+  root["clip"] = doc.state.current;
   json targets = json::array();
   for (const IkTarget& t : doc.state.targets)
     targets.push_back({{"bone", t.bone}, {"position", vec(t.position)}, {"pinned", t.pinned}});
@@ -138,7 +179,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["display"] = {{"mesh", doc.display.mesh}, {"wireframe", doc.display.wireframe}, {"bones", doc.display.bones},
                      {"weight_colours", doc.display.weight_colours},
                      {"skinning", skinning_method_name(doc.display.skinning)}};
-  root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}, {"clip", doc.playback_clip}};
+  root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}};
   root["ik"] = {{"solver", doc.ik_solver}, {"iterations", doc.ik_iterations}};
   return root.dump(1) + "\n";
 }
@@ -148,7 +189,8 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   const json root = parse(text, path);
   if (!root.is_object() || root.value("format", "") != "kinema-document")
     r.fail("format", "not a Kinema document (expected \"format\": \"kinema-document\")");
-  if (r.integer(r.member(root, "version", ""), "version") != 1) r.fail("version", "only version 1 is known");
+  const int version = r.integer(r.member(root, "version", ""), "version");
+  if (version != 1 && version != 2) r.fail("version", "only versions 1 and 2 are known");
 
   Document out = doc;  // filled completely, then swapped in
   const Skeleton& rig = doc.rig->skeleton;
@@ -157,12 +199,14 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   s.posed.assign(rig.size(), 0);
   const json& bones = r.array(r.member(root, "bones", ""), "bones");
   if (bones.size() != rig.size())
-    r.fail("bones", "lists " + std::to_string(bones.size()) + " bones but the rig has " + std::to_string(rig.size()));
+    r.fail("bones", "lists " + std::to_string(bones.size()) + " bones but the rig " + doc.rig->path + " has " +
+                        std::to_string(rig.size()) + " (was the rig changed?)");
   for (std::size_t i = 0; i < rig.size(); ++i) {
     const std::string at = "bones[" + std::to_string(i) + "]";
     const json& b = bones[i];
     if (r.member(b, "name", at) != rig[i].name)
-      r.fail(at + ".name", "does not match the rig's bone \"" + rig[i].name + "\" (was the rig changed?)");
+      r.fail(at + ".name", "does not match bone \"" + rig[i].name + "\" of the rig " + doc.rig->path +
+                               " (was the rig changed?)");
     Bone& bone = s.skeleton[i];
     bone.xzx_min = r.vector(r.member(b, "xzx_min", at), at + ".xzx_min", -kInf);
     bone.xzx_max = r.vector(r.member(b, "xzx_max", at), at + ".xzx_max", kInf);
@@ -174,33 +218,59 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     }
     s.posed[i] = r.boolean(r.member(b, "posed", at), at + ".posed");
   }
-  s.clip_length = r.number(r.member(root, "clip_length", ""), "clip_length");
-  if (s.clip_length <= 0) r.fail("clip_length", "must be positive");
-
-  s.tracks.clear();
-  const json& tracks = r.array(r.member(root, "tracks", ""), "tracks");
-  for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const std::string at = "tracks[" + std::to_string(i) + "]";
-    Track track;
-    track.bone = r.integer(r.member(tracks[i], "bone", at), at + ".bone");
-    if (track.bone < 0 || track.bone >= static_cast<int>(rig.size())) r.fail(at + ".bone", "no such bone");
-    const json& name = r.member(tracks[i], "interpolation", at);
-    if (!name.is_string() || !parse_interpolation(name.get<std::string>(), track.interpolation))
-      r.fail(at + ".interpolation", "must be \"catmull-rom\", \"linear\" or \"step\"");
-    const json& keys = r.array(r.member(tracks[i], "keys", at), at + ".keys");
-    if (keys.empty()) r.fail(at + ".keys", "a track needs at least one key");
-    for (std::size_t k = 0; k < keys.size(); ++k) {
-      const std::string kat = at + ".keys[" + std::to_string(k) + "]";
-      const double t = r.number(r.member(keys[k], "t", kat), kat + ".t");
-      if (t < 0 || t > s.clip_length) r.fail(kat + ".t", "lies outside [0, clip_length]");
-      track.keys.push_back({t, r.vector(r.member(keys[k], "xzx", kat), kat + ".xzx")});
+  s.clips.clear();
+  s.current = 0;
+  if (version == 1) {
+    // Version 1 had one clip of keys, and glTF clips that played read-only.
+    DocumentClip keys;
+    keys.name = "keys";
+    keys.length = r.number(r.member(root, "clip_length", ""), "clip_length");
+    if (keys.length <= 0) r.fail("clip_length", "must be positive");
+    keys.tracks = read_tracks(r, r.member(root, "tracks", ""), "tracks", keys.length, rig.size());
+    s.clips.push_back(std::move(keys));
+    const int played = r.integer(r.member(r.member(root, "playback", ""), "clip", "playback"), "playback.clip");
+    if (played < -1 || played >= static_cast<int>(doc.rig->clips.size()) ||
+        (played >= 0 && !doc.rig->clips[played].transforms))
+      r.fail("playback.clip", "must be -1 (the keys) or one of the rig's glTF clips");
+    for (const DocumentClip& clip : doc.state.clips)
+      if (clip.source >= 0) {
+        if (clip.source == played) s.current = static_cast<int>(s.clips.size());
+        s.clips.push_back(clip);
+      }
+  } else {
+    const json& clips = r.array(r.member(root, "clips", ""), "clips");
+    if (clips.empty()) r.fail("clips", "a document needs at least one clip");
+    if (clips.size() > kMaxClips) r.fail("clips", "more than " + std::to_string(kMaxClips) + " clips");
+    for (std::size_t c = 0; c < clips.size(); ++c) {
+      const std::string at = "clips[" + std::to_string(c) + "]";
+      DocumentClip clip;
+      const json& name = r.member(clips[c], "name", at);
+      if (!name.is_string() || name.get<std::string>().empty()) r.fail(at + ".name", "must be a non-empty name");
+      clip.name = name.get<std::string>();
+      for (const DocumentClip& other : s.clips)
+        if (other.name == clip.name) r.fail(at + ".name", "a second clip named \"" + clip.name + "\"");
+      clip.length = r.number(r.member(clips[c], "length", at), at + ".length");
+      if (clip.length <= 0) r.fail(at + ".length", "must be positive");
+      const json& source = r.member(clips[c], "source", at);
+      if (!source.is_null()) {
+        clip.source = r.integer(r.member(source, "index", at + ".source"), at + ".source.index");
+        const json& source_name = r.member(source, "name", at + ".source");
+        if (clip.source < 0 || clip.source >= static_cast<int>(doc.rig->clips.size()) ||
+            !doc.rig->clips[clip.source].transforms)
+          r.fail(at + ".source", "the rig " + doc.rig->path + " has no glTF clip " + std::to_string(clip.source) +
+                                     " (was the rig changed?)");
+        if (!source_name.is_string() || source_name.get<std::string>() != doc.rig->clips[clip.source].name)
+          r.fail(at + ".source.name", "does not match clip " + std::to_string(clip.source) + " \"" +
+                                          doc.rig->clips[clip.source].name + "\" of the rig " + doc.rig->path +
+                                          " (was the rig changed?)");
+      }
+      clip.tracks = read_tracks(r, r.member(clips[c], "tracks", at), at + ".tracks", clip.length, rig.size());
+      s.clips.push_back(std::move(clip));
     }
-    if (sort_keys_by_time(track.keys) >= 0) r.fail(at + ".keys", "two keys at the same time");
-    for (const Track& other : s.tracks)
-      if (other.bone == track.bone) r.fail(at + ".bone", "a second track for the same bone");
-    s.tracks.push_back(std::move(track));
+    s.current = r.integer(r.member(root, "clip", ""), "clip");
+    if (s.current < 0 || s.current >= static_cast<int>(s.clips.size()))
+      r.fail("clip", "must be the index of one of the document's clips");
   }
-  std::sort(s.tracks.begin(), s.tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
 
   s.targets.clear();
   const json& targets = r.array(r.member(root, "ik_targets", ""), "ik_targets");
@@ -238,10 +308,6 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   out.time = r.number(r.member(playback, "time", "playback"), "playback.time");
   out.loop = r.boolean(r.member(playback, "loop", "playback"), "playback.loop");
   out.speed = r.number(r.member(playback, "speed", "playback"), "playback.speed");
-  out.playback_clip = r.integer(r.member(playback, "clip", "playback"), "playback.clip");
-  if (out.playback_clip < -1 || out.playback_clip >= static_cast<int>(doc.rig->clips.size()) ||
-      (out.playback_clip >= 0 && !doc.rig->clips[out.playback_clip].transforms))
-    r.fail("playback.clip", "must be -1 (the keys) or one of the rig's glTF clips");
 
   const json& ik = r.member(root, "ik", "");
   const json& solver = r.member(ik, "solver", "ik");
@@ -262,22 +328,20 @@ void save_document(Document& doc, const std::string& path) {
   doc.path = path;
 }
 
+bool is_document_path(const std::string& path) { return extension_of(path) == ".kinema"; }
+
 Document open_document(const std::string& path) {
-  const std::string extension = extension_of(path);
-  if (extension != ".kinema") {
-    Document doc = make_document(std::make_shared<const Model>(load_model(path)));
-    return doc;
-  }
+  if (!is_document_path(path)) return make_document(std::make_shared<const Model>(load_model(path)));
   const std::string text = read_file(path, kMaxDocumentBytes);
   const Reader r(path);
   const json root = parse(text, path);
   const std::string reference = rig_reference(root, r);
   const fs::path folder = fs::path(path).parent_path();
   const std::string rig_path = (folder / reference).lexically_normal().string();
-  if (!fs::exists(rig_path)) r.fail("rig", "the rig \"" + rig_path + "\" does not exist");
+  if (!fs::exists(rig_path)) r.fail("rig", "the rig " + rig_path + " does not exist (was it moved or renamed?)");
   Document doc = make_document(std::make_shared<const Model>(load_model(rig_path)));
   document_from_json(text, path, doc);
   return doc;
 }
 
-}  // namespace kinema::editor
+}  // namespace kinema

@@ -1,8 +1,9 @@
 #pragma once
 // The Kinema document file (.kinema, JSON): a reference to the rig, relative
 // to the document's folder, and everything the user edited on it: pose angles,
-// joint limits, keys with their interpolation, clip length, IK targets, camera,
-// display and playback settings. Doubles are written in their shortest
+// joint limits, the named clips (length, the rig's clip each edits, keys with
+// their interpolation), the clip being edited, IK targets, camera, display and
+// playback settings. Version 2; version 1 files (one clip of keys) still open. Doubles are written in their shortest
 // round-trip form, so saving and reopening gives back the same bits; an
 // infinite limit is written as null.
 //
@@ -13,9 +14,9 @@
 // Both throw kinema::Error naming the file and the problem.
 #include <string>
 
-#include "editor/document.h"
+#include "kinema/document/document.h"
 
-namespace kinema::editor {
+namespace kinema {
 
 // The file's text for a document saved at `path`.
 std::string document_to_json(const Document& doc, const std::string& path);
@@ -26,6 +27,9 @@ void document_from_json(const std::string& text, const std::string& path, Docume
 
 void save_document(Document& doc, const std::string& path);
 
+// True for a .kinema path (any case).
+bool is_document_path(const std::string& path);
+
 Document open_document(const std::string& path);
 
-}  // namespace kinema::editor
+}  // namespace kinema

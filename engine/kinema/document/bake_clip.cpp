@@ -1,0 +1,38 @@
+#include "kinema/document/bake_clip.h"
+
+#include <algorithm>
+
+namespace kinema {
+
+std::vector<Track> bake_clip(const Document& doc, int clip) {
+  const DocumentClip& authored = doc.state.clips.at(clip);
+  std::vector<Track> tracks = authored.tracks;
+  if (authored.source < 0) return tracks;
+  const TransformAnimation& animation = *doc.rig->clips.at(authored.source).transforms;
+  const Skeleton& skeleton = doc.state.skeleton;
+  std::vector<std::vector<int>> node_channels(animation.node_parent.size());
+  for (std::size_t c = 0; c < animation.channels.size(); ++c) node_channels[animation.channels[c].node].push_back(static_cast<int>(c));
+
+  for (std::size_t b = 0; b < skeleton.size(); ++b) {
+    if (find_track(doc.state, static_cast<int>(b))) continue;
+    const int parent = skeleton[b].parent;
+    const int stop = parent < 0 ? -1 : animation.bone_node[parent];
+    std::vector<double> times;
+    for (int n = animation.bone_node[b]; n >= 0 && n != stop; n = animation.node_parent[n])
+      for (const int c : node_channels[n])
+        for (const double t : animation.channels[c].times)
+          if (t >= 0 && t <= authored.length) times.push_back(t);
+    if (times.empty()) continue;
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    Track track;
+    track.bone = static_cast<int>(b);
+    track.interpolation = Interpolation::Linear;
+    for (const double t : times) track.keys.push_back({t, skeleton[b].xzx});
+    tracks.push_back(std::move(track));
+  }
+  std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
+  return tracks;
+}
+
+}  // namespace kinema

@@ -1,0 +1,140 @@
+#include "kinema/document/document.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "kinema/runtime/forward_kinematics.h"
+
+namespace kinema {
+
+namespace {
+
+bool same_bits(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+bool same(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return same_bits(a.x(), b.x()) && same_bits(a.y(), b.y()) && same_bits(a.z(), b.z());
+}
+
+bool same_bone(const Bone& a, const Bone& b) {
+  return a.name == b.name && a.parent == b.parent && a.weight_index == b.weight_index &&
+         a.rest_T.matrix() == b.rest_T.matrix() && a.length == b.length && same(a.xzx, b.xzx) &&
+         same(a.xzx_min, b.xzx_min) && same(a.xzx_max, b.xzx_max) && a.motion.matrix() == b.motion.matrix();
+}
+
+bool same_track(const Track& a, const Track& b) {
+  if (a.bone != b.bone || a.interpolation != b.interpolation || a.keys.size() != b.keys.size()) return false;
+  for (std::size_t k = 0; k < a.keys.size(); ++k)
+    if (a.keys[k].first != b.keys[k].first || !same(a.keys[k].second, b.keys[k].second)) return false;
+  return true;
+}
+
+bool same_clip(const DocumentClip& a, const DocumentClip& b) {
+  if (a.name != b.name || a.length != b.length || a.source != b.source || a.tracks.size() != b.tracks.size())
+    return false;
+  for (std::size_t i = 0; i < a.tracks.size(); ++i)
+    if (!same_track(a.tracks[i], b.tracks[i])) return false;
+  return true;
+}
+
+constexpr double kDegrees = M_PI / 180.0;
+
+}  // namespace
+
+bool operator==(const DocumentState& a, const DocumentState& b) {
+  if (a.skeleton.size() != b.skeleton.size() || a.posed != b.posed || a.clips.size() != b.clips.size() ||
+      a.current != b.current || a.targets.size() != b.targets.size())
+    return false;
+  for (std::size_t i = 0; i < a.skeleton.size(); ++i)
+    if (!same_bone(a.skeleton[i], b.skeleton[i])) return false;
+  for (std::size_t i = 0; i < a.clips.size(); ++i)
+    if (!same_clip(a.clips[i], b.clips[i])) return false;
+  for (std::size_t i = 0; i < a.targets.size(); ++i)
+    if (a.targets[i].bone != b.targets[i].bone || !same(a.targets[i].position, b.targets[i].position) ||
+        a.targets[i].pinned != b.targets[i].pinned)
+      return false;
+  return true;
+}
+
+void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera) {
+  camera.target = 0.5 * (lo + hi);
+  const double radius = std::max(0.5 * (hi - lo).norm(), 1e-6);
+  camera.distance = 1.2 * radius / std::sin(0.5 * camera.fov * kDegrees);
+}
+
+Document make_document(std::shared_ptr<const Model> rig) {
+  Document doc;
+  doc.rig = std::move(rig);
+  doc.state.skeleton = doc.rig->skeleton;
+  doc.state.posed.assign(doc.state.skeleton.size(), 0);
+  for (std::size_t k = 0; k < doc.rig->clips.size(); ++k) {
+    const Clip& clip = doc.rig->clips[k];
+    DocumentClip authored;
+    authored.name = clip.name.empty() ? "clip " + std::to_string(k) : clip.name;
+    for (const Track& track : clip.tracks)
+      if (!track.keys.empty()) authored.tracks.push_back(track);
+    std::sort(authored.tracks.begin(), authored.tracks.end(),
+              [](const Track& a, const Track& b) { return a.bone < b.bone; });
+    if (clip.transforms) authored.source = static_cast<int>(k);
+    // Clips play from 0: a glTF clip whose keys start later holds its first pose until then.
+    if (clip.end() > 0) authored.length = clip.end();
+    doc.state.clips.push_back(std::move(authored));
+  }
+  if (doc.state.clips.empty()) doc.state.clips.push_back({"clip", 1.0, {}, -1});
+  doc.state.targets = doc.rig->ik_targets;
+  if (doc.rig->V.rows() > 0) {
+    const Eigen::Vector3d lo = doc.rig->V.colwise().minCoeff(), hi = doc.rig->V.colwise().maxCoeff();
+    frame_box(lo, hi, doc.camera);
+  }
+  return doc;
+}
+
+const Track* find_track(const DocumentState& state, int bone) {
+  for (const Track& track : state.clip().tracks)
+    if (track.bone == bone) return &track;
+  return nullptr;
+}
+
+Clip engine_clip(const Document& doc, int k) {
+  const DocumentClip& authored = doc.state.clips.at(k);
+  Clip clip;
+  clip.name = authored.name;
+  clip.tracks = authored.tracks;
+  clip.length = authored.length;
+  if (authored.source >= 0) clip.transforms = doc.rig->clips.at(authored.source).transforms;
+  return clip;
+}
+
+void animate_skeleton(const Document& doc, Skeleton& skeleton) {
+  skeleton = doc.state.skeleton;
+  const Clip clip = engine_clip(doc, doc.state.current);
+  apply_clip(clip, doc.time, skeleton);
+  // Bones the user posed since they were keyed show the user's angles.
+  for (std::size_t i = 0; i < skeleton.size(); ++i)
+    if (doc.state.posed[i]) skeleton[i].xzx = doc.state.skeleton[i].xzx;
+}
+
+void shown_pose(const Document& doc, Skeleton& skeleton, Transforms& T) {
+  animate_skeleton(doc, skeleton);
+  forward_kinematics(skeleton, T);
+}
+
+double timeline_length(const Document& doc) { return doc.state.clip().length; }
+
+double advance_playhead(const Document& doc, double dt, bool& still_playing) {
+  const double length = timeline_length(doc);
+  double t = doc.time + dt * doc.speed;
+  still_playing = true;
+  if (length <= 0) {
+    still_playing = false;
+    return 0.0;
+  }
+  if (doc.loop) {
+    t = std::fmod(t, length);
+    if (t < 0) t += length;
+    return t;
+  }
+  if (t >= length || t <= 0) still_playing = false;
+  return std::clamp(t, 0.0, length);
+}
+
+}  // namespace kinema

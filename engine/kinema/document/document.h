@@ -1,0 +1,132 @@
+#pragma once
+// A Kinema document: one rig and everything the user authors on it. The
+// editor edits it, every command reads it (`kinema pose doc.kinema`), and the
+// glTF export writes it; this layer knows no window and no GPU.
+//
+// The rig (mesh, weights, rest frames, the file's clips) is shared and never
+// changes. Everything else is split in two:
+//   DocumentState  what edits change and undo restores exactly: pose angles
+//                  and joint limits per bone, the named clips with their
+//                  tracks and lengths, which clip is being edited, IK targets,
+//                  pose overrides
+//   the rest       view settings that are not edits: playhead, playback,
+//                  camera, display toggles, selection, IK solver settings
+//
+// A clip of a glTF rig keeps the rig's clip it came from as its source: the
+// source's motion plays exactly (every rotation, translation and scale), and
+// the clip's xzx tracks turn bones on top of it (Bone::motion, SPEC §4), so
+// an edit changes only the bones it keys. A course rig's clips have no source
+// and their tracks are SPEC §1-2 exactly.
+//
+// The shown pose is derived, never stored: a bone with keys takes its angles
+// from its track at the playhead, unless the user has posed it since it was
+// last keyed ("posed"); any other bone keeps its own angles.
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kinema/runtime/ik_target.h"
+#include "kinema/runtime/keyframes.h"
+#include "kinema/runtime/model.h"
+#include "kinema/runtime/skin_job.h"
+
+namespace kinema {
+
+struct DocumentClip {
+  std::string name;
+  double length = 1.0;        // seconds, > 0; keys lie in [0, length]
+  std::vector<Track> tracks;  // at most one track per bone, sorted by bone
+  int source = -1;            // index of the rig's glTF clip whose motion it edits, or -1
+};
+
+struct DocumentState {
+  Skeleton skeleton;               // the rig's bones with the user's angles and limits
+  std::vector<char> posed;         // #bones: 1 where the user's angles override the track
+  std::vector<DocumentClip> clips;  // at least one
+  int current = 0;                 // the clip being edited and played
+  std::vector<IkTarget> targets;
+
+  DocumentClip& clip() { return clips[current]; }
+  const DocumentClip& clip() const { return clips[current]; }
+};
+
+// Exact comparison: every double compared bit for bit (NaN never appears).
+bool operator==(const DocumentState& a, const DocumentState& b);
+inline bool operator!=(const DocumentState& a, const DocumentState& b) { return !(a == b); }
+
+// Orbit camera: looks at `target` from `distance` away, yaw about +y, pitch up.
+struct Camera {
+  Eigen::Vector3d target = Eigen::Vector3d::Zero();
+  double yaw = 30.0;     // degrees
+  double pitch = 20.0;   // degrees, within (-90, 90)
+  double distance = 5.0; // model units, > 0
+  double fov = 45.0;     // vertical, degrees
+};
+
+// Points the camera at the centre of the box [lo, hi] from far enough to see all of it.
+void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera);
+
+struct Display {
+  bool mesh = true;
+  bool wireframe = false;
+  bool bones = true;
+  bool weight_colours = false;
+  SkinningMethod skinning = SkinningMethod::Lbs;
+};
+
+struct KeyRef {
+  int bone = -1;
+  double time = 0.0;
+  bool operator==(const KeyRef& o) const { return bone == o.bone && time == o.time; }
+};
+
+struct Document {
+  std::shared_ptr<const Model> rig;
+  std::string path;        // the .kinema file, empty until first saved
+  DocumentState state;
+
+  double time = 0.0;       // playhead, seconds
+  bool playing = false;
+  bool loop = true;
+  double speed = 1.0;
+  Camera camera;
+  Display display;
+  int selected_bone = -1;
+  std::vector<KeyRef> selected_keys;
+  std::string ik_solver = "lm";
+  int ik_iterations = 20;
+};
+
+// A fresh document for a rig: rest pose, the rig's limits and saved IK
+// targets, and every clip of the rig as an editable clip (a course rig's
+// keyframe clip as keys; each glTF clip as a clip with that source and no
+// keys); a rig without clips gets one empty clip. The camera frames the rest mesh.
+Document make_document(std::shared_ptr<const Model> rig);
+
+// The track of a bone in the current clip, or null.
+const Track* find_track(const DocumentState& state, int bone);
+
+// Clip k of the document as an engine clip (its source's animation, its
+// tracks, its length), for pose_at, the commands and export.
+Clip engine_clip(const Document& doc, int k);
+
+// The animation step alone: the shown angles and motions at the playhead;
+// forward kinematics of `skeleton` then gives the shown pose.
+void animate_skeleton(const Document& doc, Skeleton& skeleton);
+
+// The pose shown at the document's playhead (see the header comment).
+//
+// Outputs:
+//   skeleton  #bones bones with the shown angles and motions
+//   T         #bones pose transforms, rest space -> pose space
+void shown_pose(const Document& doc, Skeleton& skeleton, Transforms& T);
+
+// Playhead after advancing by dt seconds of wall time at doc.speed, looping
+// over [0, clip length] or stopping at its end.
+double advance_playhead(const Document& doc, double dt, bool& still_playing);
+
+// Length of the timeline: the current clip's length.
+double timeline_length(const Document& doc);
+
+}  // namespace kinema

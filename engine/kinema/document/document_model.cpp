@@ -1,0 +1,19 @@
+#include "kinema/document/document_model.h"
+
+namespace kinema {
+
+Model document_model(const Document& doc) {
+  Model model = *doc.rig;
+  if (!doc.path.empty()) model.path = doc.path;
+  model.skeleton = doc.state.skeleton;
+  model.clips.clear();
+  for (std::size_t k = 0; k < doc.state.clips.size(); ++k) model.clips.push_back(engine_clip(doc, static_cast<int>(k)));
+  model.ik_targets = doc.state.targets;
+  if (!doc.state.targets.empty()) {
+    model.ik_effectors.clear();
+    for (const IkTarget& target : doc.state.targets) model.ik_effectors.push_back(target.bone);
+  }
+  return model;
+}
+
+}  // namespace kinema
