@@ -24,7 +24,7 @@ function(kinema_add_tests folder)
   endforeach()
 endfunction()
 
-kinema_add_tests(engine LIBRARIES kinema_engine kinema_document)
+kinema_add_tests(engine LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json)
 if(TARGET kinema_gpu)
   kinema_add_tests(gpu LIBRARIES kinema_engine kinema_gpu PROPERTIES LABELS gpu)
 endif()

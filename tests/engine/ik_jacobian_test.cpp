@@ -152,3 +152,19 @@ TEST(TipsAndJacobian, TipsMatchForwardKinematicsAtOtherAngles) {
 }
 
 }  // namespace
+
+TEST(AnalyticKinematicsJacobian, AgreesWithCentralDifferencesUnderAClipsMotion) {
+  // A glTF clip's motion moves, turns and uniformly scales each bone before its angles.
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> offset(-0.3, 0.3), scale(0.5, 1.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    Skeleton skeleton = kinema_test::random_chain(8, rng, false);
+    skeleton = kinema::copy_skeleton_at(skeleton, kinema_test::random_admissible_angles(skeleton, rng));
+    for (kinema::Bone& bone : skeleton)
+      bone.motion = Eigen::Translation3d(offset(rng), offset(rng), offset(rng)) *
+                    Eigen::Affine3d(kinema_test::random_rotation(rng, 60.0)) * Eigen::Scaling(scale(rng));
+    Eigen::VectorXi b(2);
+    b << 7, 3;
+    expect_agrees_with_central_differences(skeleton, b);
+  }
+}
