@@ -32,4 +32,4 @@ if(TARGET kinema_editor_lib)
   # Editor tests share one X display and its input focus, so they run one at a time.
   kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PROPERTIES LABELS editor RESOURCE_LOCK x_display)
 endif()
-kinema_add_tests(cli LIBRARIES kinema_engine PROPERTIES LABELS cli)
+kinema_add_tests(cli LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json PROPERTIES LABELS cli)

@@ -219,3 +219,67 @@ TEST(History, TracksUnsavedChanges) {
   history.redo(doc.state);
   EXPECT_FALSE(history.dirty());
 }
+
+TEST(ClipCommands, EachClipKeepsItsOwnKeysAndLength) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, insert_keys({0}, {Eigen::Vector3d(0, 10, 0)}, 0.5));
+  history.execute(doc.state, add_clip("wave", 3.0));
+  EXPECT_EQ(doc.state.current, 1);
+  EXPECT_TRUE(doc.state.clip().tracks.empty());
+  history.execute(doc.state, insert_keys({1}, {Eigen::Vector3d(0, 20, 0)}, 2.5));
+  history.execute(doc.state, set_clip_length(2.75));
+  history.execute(doc.state, choose_clip(0));
+  ASSERT_EQ(doc.state.clip().tracks.size(), 1u);
+  EXPECT_EQ(doc.state.clip().tracks[0].bone, 0);
+  EXPECT_EQ(doc.state.clip().length, 1.0);
+  EXPECT_EQ(doc.state.clips[1].length, 2.75);
+  ASSERT_EQ(doc.state.clips[1].tracks.size(), 1u);
+  EXPECT_EQ(doc.state.clips[1].tracks[0].keys[0].first, 2.5);
+}
+
+TEST(ClipCommands, RenameDuplicateAndDeleteAreUndoneExactly) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, insert_keys({0, 2}, {Eigen::Vector3d(0, 10, 0), Eigen::Vector3d(5, 0, 0)}, 0.25));
+  const DocumentState start = doc.state;
+  history.execute(doc.state, rename_clip(0, "walk"));
+  history.execute(doc.state, duplicate_clip(0, "walk 2"));
+  EXPECT_EQ(doc.state.current, 1);
+  EXPECT_EQ(doc.state.clips[1].name, "walk 2");
+  EXPECT_EQ(doc.state.clips[1].tracks.size(), 2u);
+  history.execute(doc.state, delete_keys({{0, 0.25}}));
+  EXPECT_EQ(doc.state.clips[0].tracks.size(), 2u) << "editing the copy leaves the original";
+  history.execute(doc.state, delete_clip(0));
+  ASSERT_EQ(doc.state.clips.size(), 1u);
+  EXPECT_EQ(doc.state.clip().name, "walk 2");
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(history.undo(doc.state));
+  EXPECT_EQ(doc.state, start);
+}
+
+TEST(ClipCommands, RejectBadNamesMissingClipsAndTheLastClip) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, add_clip("run", 1.0));
+  const DocumentState before = doc.state;
+  EXPECT_THROW(history.execute(doc.state, add_clip("run", 1.0)), Error);
+  EXPECT_THROW(history.execute(doc.state, add_clip("", 1.0)), Error);
+  EXPECT_THROW(history.execute(doc.state, add_clip("jump", 0.0)), Error);
+  EXPECT_THROW(history.execute(doc.state, rename_clip(0, "run")), Error);
+  EXPECT_THROW(history.execute(doc.state, duplicate_clip(5, "copy")), Error);
+  EXPECT_THROW(history.execute(doc.state, choose_clip(-1)), Error);
+  EXPECT_EQ(doc.state, before);
+  history.execute(doc.state, delete_clip(1));
+  EXPECT_THROW(history.execute(doc.state, delete_clip(0)), Error);
+  EXPECT_EQ(doc.state.clips.size(), 1u);
+}
+
+TEST(ClipCommands, SwitchingClipsDropsThePoseOverridesOfTheOldOne) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, insert_keys({0}, {kZero}, 0.0));
+  history.execute(doc.state, set_angles(0, Eigen::Vector3d(0, 30, 0)));
+  ASSERT_TRUE(doc.state.posed[0]);
+  history.execute(doc.state, add_clip("other", 1.0));
+  EXPECT_FALSE(doc.state.posed[0]);
+}
