@@ -6,7 +6,9 @@ KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libgtest-dev libbenchmark-dev xvfb xauth)
-KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick)
+KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs)
+# The Khronos glTF-Validator, from the npm registry, for the export tests.
+KINEMA_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
 
 kinema_install() {
   local missing=()
@@ -19,6 +21,20 @@ kinema_install() {
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
+}
+
+# Installs the glTF-Validator into .tools/gltf-validator (npm comes with
+# nodesource's nodejs; Debian packages it apart).
+kinema_install_gltf_validator() {
+  local dir="$KINEMA_ROOT/.tools/gltf-validator"
+  if [ -f "$dir/node_modules/gltf-validator/package.json" ] &&
+    grep -q "\"version\": \"$KINEMA_GLTF_VALIDATOR_VERSION\"" "$dir/node_modules/gltf-validator/package.json"; then
+    return 0
+  fi
+  command -v npm >/dev/null || kinema_install npm
+  echo "kinema: installing gltf-validator $KINEMA_GLTF_VALIDATOR_VERSION into $dir" >&2
+  mkdir -p "$dir"
+  npm install --silent --no-audit --no-fund --prefix "$dir" "gltf-validator@$KINEMA_GLTF_VALIDATOR_VERSION" >&2
 }
 
 # kinema_build DIR [cmake options...]: configure (Release unless told) and build everything.

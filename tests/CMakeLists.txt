@@ -2,13 +2,21 @@
 # another's results. Files are grouped by folder: engine/, gpu/, editor/, cli/.
 include(GoogleTest)
 
+# The Khronos glTF-Validator runs on Node.js from the npm package that
+# scripts/test.sh installs here (never at build time).
+find_program(KINEMA_NODE node)
+set(KINEMA_GLTF_VALIDATOR "${CMAKE_SOURCE_DIR}/.tools/gltf-validator/node_modules" CACHE PATH
+    "node_modules folder holding the gltf-validator npm package")
+
 add_library(kinema_test_support INTERFACE)
 target_include_directories(kinema_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(kinema_test_support INTERFACE
   KINEMA_SHARED_ASSETS="${KINEMA_SHARED_ASSETS}"
   KINEMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KINEMA_BINARY_DIR="${CMAKE_BINARY_DIR}"
-  KINEMA_CLI_PATH="$<TARGET_FILE:kinema>")
+  KINEMA_CLI_PATH="$<TARGET_FILE:kinema>"
+  KINEMA_NODE="${KINEMA_NODE}"
+  KINEMA_GLTF_VALIDATOR="${KINEMA_GLTF_VALIDATOR}")
 target_link_libraries(kinema_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 function(kinema_add_tests folder)
