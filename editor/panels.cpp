@@ -82,11 +82,14 @@ void shortcuts(Session& s, UiState& ui) {
 
 void menu_bar(Session& s, UiState& ui) {
   if (!ImGui::BeginMainMenuBar()) return;
-  if (ImGui::BeginMenu("File")) {
+  const bool file_menu = ImGui::BeginMenu("File");
+  note(ui, "menu.file");
+  if (file_menu) {
     if (ImGui::MenuItem("Open...", "Ctrl+O")) ui.open_prompt = true;
     if (ImGui::MenuItem("Save", "Ctrl+S")) s.doc.path.empty() ? void(ui.save_prompt = true) : void(s.save(s.doc.path));
     if (ImGui::MenuItem("Save as...")) ui.save_prompt = true;
     if (ImGui::MenuItem("Export glTF...", "Ctrl+E")) ui.export_prompt = true;
+    note(ui, "menu.file.export");
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) ui.quit_prompt = true;
     ImGui::EndMenu();
   }
@@ -162,7 +165,11 @@ void messages(Session& s) {
     ImGui::PushTextWrapPos(560.0f);
     ImGui::TextUnformatted(s.messages.front().c_str());
     ImGui::PopTextWrapPos();
-    if (ImGui::Button("OK") || ImGui::IsKeyPressed(GLFW_KEY_ENTER) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) {
+    // A fresh press only, not on the frame it appears: the Return that
+    // confirmed a prompt, held or repeating, would dismiss its own result.
+    const bool key = !ImGui::IsWindowAppearing() &&
+                     (ImGui::IsKeyPressed(GLFW_KEY_ENTER, false) || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE, false));
+    if (ImGui::Button("OK") || key) {
       s.messages.erase(s.messages.begin());
       ImGui::CloseCurrentPopup();
     }

@@ -76,19 +76,24 @@ TEST(Document, OpeningAGltfRigMakesEveryClipEditableUnderItsName) {
 }
 
 TEST(Document, AGltfClipPlaysItsSourceExactlyIncludingTheRootsTranslation) {
+  // At 240 samples a second, between keys as at them, and after baking: no
+  // sample strays from the source, so none can jump where the source does not.
   REQUIRE_SHARED_ASSET(path, "gltf/Fox/Fox.glb");
   Document doc = make_document(fox());
   const double size = model_size(*doc.rig);
-  for (int k = 0; k < 3; ++k) {
-    doc.state.current = k;
-    for (const double t : {0.0, 0.137, 0.55, doc.state.clip().length}) {
+  for (int k = 0; k < 6; ++k) {
+    doc.state.current = k % 3;
+    if (k >= 3) doc.state.clip().tracks = bake_clip(doc, k % 3);
+    const int samples = static_cast<int>(doc.state.clip().length * 240);
+    for (int i = 0; i <= samples; ++i) {
+      const double t = doc.state.clip().length * i / samples;
       doc.time = t;
       // The source played as glTF defines it: G(joint) · IBM, no kinematic model in between.
       Transforms exact;
-      sample_transform_animation(*doc.rig->clips[k].transforms, t, exact);
+      sample_transform_animation(*doc.rig->clips[k % 3].transforms, t, exact);
       Eigen::MatrixXd U, NU;
       skin_reference(SkinningMethod::Lbs, doc.rig->skin, doc.rig->V, doc.rig->N, exact, U, NU);
-      EXPECT_LT(max_distance(shown_mesh(doc), U), 1e-12 * size) << "clip " << k << " t " << t;
+      ASSERT_LT(max_distance(shown_mesh(doc), U), 1e-12 * size) << "clip " << k << " t " << t;
     }
   }
 }
