@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli_run.h"
+#include "obj_file.h"
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
 #include "kinema/offline/file_io.h"
@@ -51,18 +52,6 @@ std::string make_document_file(const std::string& dir) {
   return dir + "/arm.kinema";
 }
 
-Eigen::MatrixXd obj_vertices(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<double> values;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("v ", 0) == 0) {
-      std::istringstream words(line.substr(2));
-      double x, y, z;
-      words >> x >> y >> z;
-      values.insert(values.end(), {x, y, z});
-    }
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(values.data(), values.size() / 3, 3);
-}
 
 Eigen::MatrixXd lbs(const Model& model, const Skeleton& posed, const Transforms& T) {
   Eigen::MatrixXd U;
@@ -101,10 +90,10 @@ TEST(DocumentCli, PoseWithoutTimeIsThePoseTheEditorShowed) {
   shown_pose(opened, shown, T);
   EXPECT_EQ(shown[3].xzx, Eigen::Vector3d(0, 35, 0)) << "the hand pose overrides bone 3's track";
   const Eigen::MatrixXd expected = lbs(*opened.rig, shown, T);
-  EXPECT_LT((obj_vertices(dir + "/saved.obj") - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((kinema_test::obj_vertices(dir + "/saved.obj") - expected).cwiseAbs().maxCoeff(), 1e-12);
   // --time samples the clip instead: bone 2 follows its track again.
   ASSERT_EQ(run_kinema("pose " + doc + " --time 1.25 --out " + dir + "/sampled.obj").status, 0);
-  EXPECT_GT((obj_vertices(dir + "/sampled.obj") - expected).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_GT((kinema_test::obj_vertices(dir + "/sampled.obj") - expected).cwiseAbs().maxCoeff(), 1e-3);
 }
 
 TEST(DocumentCli, PoseAndTipsSampleAClipChosenByNameOrIndex) {
@@ -118,7 +107,7 @@ TEST(DocumentCli, PoseAndTipsSampleAClipChosenByNameOrIndex) {
   EXPECT_EQ(posed[4].xzx, Eigen::Vector3d(0, -2.5, 0));
   for (const char* clip : {"reach", "1"}) {
     ASSERT_EQ(run_kinema("pose " + doc + " --clip " + clip + " --time 0.5 --out " + dir + "/p.obj").status, 0);
-    EXPECT_LT((obj_vertices(dir + "/p.obj") - lbs(model, posed, T)).cwiseAbs().maxCoeff(), 1e-12) << clip;
+    EXPECT_LT((kinema_test::obj_vertices(dir + "/p.obj") - lbs(model, posed, T)).cwiseAbs().maxCoeff(), 1e-12) << clip;
   }
   const auto tips = run_kinema("tips " + doc + " --clip reach --time 0.5");
   ASSERT_EQ(tips.status, 0) << tips.output;

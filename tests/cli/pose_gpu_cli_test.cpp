@@ -2,32 +2,16 @@
 // pose, the device is named, and with no usable device it fails, writing nothing.
 #include <gtest/gtest.h>
 
-#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <sstream>
 
 #include "cli_run.h"
+#include "obj_file.h"
 #include "test_assets.h"
 
 using kinema_test::quoted;
 using kinema_test::run_kinema;
-
-namespace {
-
-std::vector<std::array<double, 3>> obj_vertices(const std::string& path) {
-  std::vector<std::array<double, 3>> vertices;
-  std::stringstream in(kinema_test::file_text(path));
-  std::string line;
-  while (std::getline(in, line)) {
-    std::array<double, 3> v;
-    if (std::sscanf(line.c_str(), "v %lf %lf %lf", &v[0], &v[1], &v[2]) == 3) vertices.push_back(v);
-  }
-  return vertices;
-}
-
-}  // namespace
 
 TEST(PoseGpuCli, MatchesTheCpuPoseAndNamesTheDevice) {
   REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
@@ -41,16 +25,11 @@ TEST(PoseGpuCli, MatchesTheCpuPoseAndNamesTheDevice) {
     ASSERT_EQ(result.status, 0) << result.output;
     EXPECT_NE(result.output.find("kinema: skinning on "), std::string::npos) << result.output;
     EXPECT_EQ(result.output.find("kinema: vulkan "), std::string::npos) << "validation: " << result.output;
-    const auto expected = obj_vertices(cpu), actual = obj_vertices(gpu);
-    ASSERT_EQ(expected.size(), 4646u);
-    ASSERT_EQ(actual.size(), expected.size());
-    std::array<double, 3> lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
-    for (const auto& v : expected)
-      for (int d = 0; d < 3; ++d) lo[d] = std::min(lo[d], v[d]), hi[d] = std::max(hi[d], v[d]);
-    const double diagonal = std::hypot(hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]);
-    double worst = 0.0;
-    for (size_t j = 0; j < expected.size(); ++j)
-      for (int d = 0; d < 3; ++d) worst = std::max(worst, std::abs(expected[j][d] - actual[j][d]));
+    const Eigen::MatrixXd expected = kinema_test::obj_vertices(cpu), actual = kinema_test::obj_vertices(gpu);
+    ASSERT_EQ(expected.rows(), 4646);
+    ASSERT_EQ(actual.rows(), expected.rows());
+    const double diagonal = (expected.colwise().maxCoeff() - expected.colwise().minCoeff()).norm();
+    const double worst = (expected - actual).cwiseAbs().maxCoeff();
     EXPECT_LE(worst, 1e-5 * diagonal) << method;
   }
 }

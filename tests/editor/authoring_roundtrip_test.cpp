@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli_run.h"
+#include "obj_file.h"
 #include "editor/script.h"
 #include "editor/session.h"
 #include "kinema/document/document_file.h"
@@ -68,19 +69,6 @@ Eigen::MatrixXd gltf_pose(const Model& model, int k, double t) {
   return U;
 }
 
-Eigen::MatrixXd obj_vertices(const std::string& path) {
-  std::ifstream in(path);
-  std::vector<double> values;
-  for (std::string line; std::getline(in, line);)
-    if (line.rfind("v ", 0) == 0) {
-      std::istringstream words(line.substr(2));
-      double x, y, z;
-      words >> x >> y >> z;
-      values.insert(values.end(), {x, y, z});
-    }
-  return Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>>(values.data(),
-                                                                                    values.size() / 3, 3);
-}
 
 }  // namespace
 
@@ -120,7 +108,7 @@ TEST(AuthoringRoundTrip, AScriptedSessionExportedAndReimportedPosesAsKinemaPoseD
         const kinema_test::CliResult posed =
             kinema_test::run_kinema("pose " + doc_path + " --time " + t_text.str() + " --clip " + std::to_string(k) + " --out " + obj);
         ASSERT_EQ(posed.status, 0) << posed.output;
-        EXPECT_LT((obj_vertices(obj) - document_pose(document, k, t)).cwiseAbs().maxCoeff(), 1e-12 * size) << "t " << t;
+        EXPECT_LT((kinema_test::obj_vertices(obj) - document_pose(document, k, t)).cwiseAbs().maxCoeff(), 1e-12 * size) << "t " << t;
       }
     }
     EXPECT_LT(worst, 1e-5 * size) << "clip " << k << ": " << worst / size << " of the size";
