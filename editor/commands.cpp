@@ -120,6 +120,24 @@ void check_target(const DocumentState& s, int index, const std::string& command)
     reject(command, "IK target " + std::to_string(index) + " does not exist");
 }
 
+void check_clip(const DocumentState& s, int clip, const std::string& command) {
+  if (clip < 0 || clip >= static_cast<int>(s.clips.size()))
+    reject(command, "clip " + std::to_string(clip) + " does not exist (the document has " +
+                        std::to_string(s.clips.size()) + ")");
+}
+
+void check_new_name(const DocumentState& s, const std::string& name, const std::string& command) {
+  if (name.empty()) reject(command, "a clip needs a name");
+  for (const DocumentClip& clip : s.clips)
+    if (clip.name == name) reject(command, "a clip named \"" + name + "\" exists already");
+}
+
+// Another clip drives the bones: the user's overrides were made on the old one.
+void switch_to(DocumentState& s, int clip) {
+  s.current = clip;
+  std::fill(s.posed.begin(), s.posed.end(), 0);
+}
+
 }  // namespace
 
 Command set_angles(int bone, const Eigen::Vector3d& xzx) {
@@ -344,24 +362,6 @@ Command replace_tracks(const std::vector<Track>& tracks, const std::string& labe
               for (Keyframe& key : track.keys) key.second = clamped(s.skeleton[track.bone], key.second);
             std::fill(s.posed.begin(), s.posed.end(), 0);
           }};
-}
-
-static void check_clip(const DocumentState& s, int clip, const std::string& command) {
-  if (clip < 0 || clip >= static_cast<int>(s.clips.size()))
-    reject(command, "clip " + std::to_string(clip) + " does not exist (the document has " +
-                        std::to_string(s.clips.size()) + ")");
-}
-
-static void check_new_name(const DocumentState& s, const std::string& name, const std::string& command) {
-  if (name.empty()) reject(command, "a clip needs a name");
-  for (const DocumentClip& clip : s.clips)
-    if (clip.name == name) reject(command, "a clip named \"" + name + "\" exists already");
-}
-
-// Another clip drives the bones: the user's overrides were made on the old one.
-static void switch_to(DocumentState& s, int clip) {
-  s.current = clip;
-  std::fill(s.posed.begin(), s.posed.end(), 0);
 }
 
 Command add_clip(const std::string& name, double length) {
