@@ -4,6 +4,7 @@
 // `kinema pose doc.kinema` does.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -111,6 +112,8 @@ TEST(AuthoringRoundTrip, AScriptedSessionExportedAndReimportedPosesAsKinemaPoseD
         EXPECT_LT((kinema_test::obj_vertices(obj) - document_pose(document, k, t)).cwiseAbs().maxCoeff(), 1e-12 * size) << "t " << t;
       }
     }
+    std::printf("clip %d (%s): largest vertex deviation %.2e of the size over 50 random times\n", k,
+                document.clips[k].name.c_str(), worst / size);
     EXPECT_LT(worst, 1e-5 * size) << "clip " << k << ": " << worst / size << " of the size";
   }
 }

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -290,6 +291,8 @@ TEST(ExportDocument, EveryFoxClipMadeEditableSavedAndExportedPlaysBackAsTheOrigi
     double worst = 0;
     for (const double t : key_times(original.clips[k]))
       worst = std::max(worst, max_distance(skinned(exported, k, t), skinned(original, k, t)));
+    std::printf("%s: largest vertex deviation %.2e of the size at the source's key times\n",
+                original.clips[k].name.c_str(), worst / size);
     EXPECT_LT(worst, 1e-6 * size) << original.clips[k].name;
   }
 }
