@@ -22,6 +22,10 @@ Session::Session(Document document) : doc(std::move(document)) { evaluate(); }
 bool Session::execute(const Command& command) {
   try {
     history.execute(doc.state, command);
+    // The shown pose follows at once, so that what comes next in this frame
+    // (a key, a script line, a panel) sees the edit.
+    animate(0);
+    forward();
     return true;
   } catch (const Error& e) {
     report(e.what());
@@ -51,6 +55,8 @@ void Session::undo() {
   if (!history.undo(doc.state)) report("Nothing to undo.");
   sanitise_selection(doc);
   scrub(doc.time);
+  animate(0);
+  forward();
 }
 
 void Session::redo() {
@@ -58,6 +64,8 @@ void Session::redo() {
   if (!history.redo(doc.state)) report("Nothing to redo.");
   sanitise_selection(doc);
   scrub(doc.time);
+  animate(0);
+  forward();
 }
 
 void Session::animate(double dt) {
@@ -114,8 +122,7 @@ void Session::solve_ik() {
     end_drag();
     return;
   }
-  if (execute(combine("Drag IK target " + std::to_string(dragged_target), "drag:" + std::to_string(dragged_target), steps)))
-    animate_skeleton(doc, shown);
+  execute(combine("Drag IK target " + std::to_string(dragged_target), "drag:" + std::to_string(dragged_target), steps));
 }
 
 void Session::forward() {

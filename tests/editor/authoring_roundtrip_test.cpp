@@ -84,6 +84,12 @@ TEST(AuthoringRoundTrip, AScriptedSessionExportedAndReimportedPosesAsKinemaPoseD
   ASSERT_TRUE(session.messages.empty()) << session.messages.front();
   ASSERT_EQ(session.doc.state.clips.size(), 2u);
   ASSERT_EQ(session.doc.state.clips[1].tracks.size(), 7u);
+  // Each key holds the pose set just before it, in the same frame.
+  const Track& bend = session.doc.state.clips[1].tracks[4];
+  ASSERT_EQ(bend.keys.size(), 3u);
+  EXPECT_EQ(bend.keys[0].second, Eigen::Vector3d(0, 40, 0));
+  EXPECT_EQ(bend.keys[1].second, Eigen::Vector3d(0, -30, 0));
+  EXPECT_EQ(bend.keys[2].second, Eigen::Vector3d(0, 10, 0));
 
   const kinema_test::CliResult exported = kinema_test::run_kinema("export " + doc_path + " --out " + glb);
   ASSERT_EQ(exported.status, 0) << exported.output;
