@@ -7,7 +7,8 @@
 # 1 when a deviation exceeds the bound in scripts/blender/report.py. Figures:
 # docs/blender.md. Blender is heavy, so this is not part of CI.
 #
-# usage: scripts/check_blender.sh [OUT_DIR]   (default build/blender-check)
+# usage: scripts/check_blender.sh [OUT_DIR]   (a new or empty folder; default
+#        build/blender-check, replaced on each run)
 # Needs ../shared/assets, and a display for the editor: Xvfb, started here.
 set -euo pipefail
 
@@ -15,6 +16,15 @@ root="$(cd "$(dirname "$0")/.." && pwd)"
 assets="$root/../shared/assets"
 out="$(realpath -m "${1:-$root/build/blender-check}")"
 times_per_clip=7
+
+# The default folder is this script's own and starts afresh; a folder given
+# on the command line must be new or empty, so nothing else is deleted.
+if [ $# -eq 0 ]; then
+  rm -rf "$out"
+elif [ -e "$out" ] && [ -n "$(ls -A "$out")" ]; then
+  echo "check_blender: $out is not empty" >&2
+  exit 2
+fi
 
 sudo_if_needed() { if [ "$(id -u)" -eq 0 ]; then "$@"; else sudo "$@"; fi; }
 
@@ -34,8 +44,6 @@ done
 [ -f "$root/build/CMakeCache.txt" ] || cmake -S "$root" -B "$root/build" -DCMAKE_BUILD_TYPE=Release
 cmake --build "$root/build" --target kinema
 kinema="$root/build/cli/kinema"
-
-rm -rf "$out"
 mkdir -p "$out"
 
 # The scripted document: an editor session under a virtual display of its own.
