@@ -185,10 +185,10 @@ TEST(GltfMalformed, RejectsLinePrimitives) {
   EXPECT_NE(error_of(f, "lines").find("triangle meshes only"), std::string::npos);
 }
 
-TEST(GltfMalformed, RejectsAFileWithNoSkinnedMesh) {
+TEST(GltfMalformed, RejectsAFileWithNoMesh) {
   GltfFile f = two_joint_rig();
-  f.doc["nodes"][2].erase("skin");
-  EXPECT_NE(error_of(f, "no_skin").find("no skinned mesh"), std::string::npos);
+  f.doc["nodes"][2].erase("mesh");
+  EXPECT_NE(error_of(f, "no_mesh").find("no mesh"), std::string::npos);
 }
 
 TEST(GltfMalformed, RejectsARequiredGeometryExtension) {

@@ -109,13 +109,15 @@ Hierarchy read_hierarchy(const std::string& file, const tinygltf::Model& gltf) {
   return h;
 }
 
-// The bones of all skins. One bone per (skin, joint): two skins that share a
-// joint node each get their own bone, because each has its own inverse bind
-// matrix (and so its own rest pose).
+// The bones of all skins, then of the rigid parts. One bone per (skin, joint):
+// two skins that share a joint node each get their own bone, because each has
+// its own inverse bind matrix (and so its own rest pose).
 struct Bones {
   std::vector<int> skin_base;  // #skins, index of each skin's first bone
   std::vector<int> node;       // #bones
-  std::vector<int> skin;       // #bones
+  std::vector<int> skin;       // #bones, -1 for a rigid part's bone
+  std::vector<char> rigid;     // #bones, 1 for a rigid part's bone (mark_rigid_parts)
+  std::vector<int> node_bone;  // #nodes, the first bone on each node, or -1
   std::vector<Eigen::Affine3d> inverse_bind, bind;
   Skeleton skeleton;           // names and parents; rest frames come later
 };
@@ -176,13 +178,76 @@ Bones read_bones(const std::string& file, const tinygltf::Model& gltf, const Hie
   return bones;
 }
 
-// The skinned mesh, unwelded, with each vertex's (bone, weight) lists.
+// Nodes in depth-first order, so every parent comes before its children.
+std::vector<int> nodes_parents_first(const Hierarchy& h) {
+  std::vector<int> order(h.preorder.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[h.preorder[i]] = static_cast<int>(i);
+  return order;
+}
+
+// Every node's global transform in the file's rest (not animated) state.
+std::vector<Eigen::Affine3d> rest_globals(const Hierarchy& h, const std::vector<int>& order) {
+  std::vector<Eigen::Affine3d> G(order.size());
+  for (const int i : order) {
+    Eigen::Affine3d local = h.matrix[i];
+    if (!h.has_matrix[i]) {
+      local.linear() = h.rest[i].rotation.toRotationMatrix() * h.rest[i].scale.asDiagonal();
+      local.translation() = h.rest[i].translation;
+    }
+    G[i] = h.parent[i] < 0 ? local : G[h.parent[i]] * local;
+  }
+  return G;
+}
+
+// A bone for each mesh node without a skin (a rigid part) that is not a joint
+// already, in depth-first order. Its parent is the bone of its nearest ancestor
+// node that has one. Its bind pose keeps the node's rest placement relative to
+// that ancestor, put on the ancestor bone's bind pose: so a prop on a hand sits
+// in the character's bind pose as it sits in the node tree. A mesh node that is
+// a joint follows that joint's (first) bone.
+void add_rigid_bones(const std::string& file, const tinygltf::Model& gltf, const Hierarchy& h, Bones& bones) {
+  const std::size_t n = gltf.nodes.size();
+  bones.node_bone.assign(n, -1);
+  for (std::size_t b = 0; b < bones.node.size(); ++b)
+    if (bones.node_bone[bones.node[b]] < 0) bones.node_bone[bones.node[b]] = static_cast<int>(b);
+  const std::vector<int> order = nodes_parents_first(h);
+  const std::vector<Eigen::Affine3d> G = rest_globals(h, order);
+  for (const int i : order) {
+    const tinygltf::Node& node = gltf.nodes[i];
+    if (node.mesh < 0 || node.skin >= 0 || bones.node_bone[i] >= 0) continue;
+    if (bones.node.size() >= 65534)
+      throw Error(file, at("nodes", i), "joints and rigid parts add up to more than Kinema's 65534 bones");
+    int p = h.parent[i];
+    while (p >= 0 && bones.node_bone[p] < 0) p = h.parent[p];
+    Bone bone;
+    bone.name = node.name.empty() ? "node" + std::to_string(i) : node.name;
+    bone.parent = p >= 0 ? bones.node_bone[p] : -1;
+    Eigen::Affine3d bind = G[i];
+    if (p >= 0) {
+      if (!(std::abs(G[p].linear().determinant()) > 0.0))
+        throw Error(file, at("nodes", p), "has a singular rest transform, so the rigid mesh of node " +
+                                              std::to_string(i) + " below it has no bind pose");
+      bind = bones.bind[bone.parent] * G[p].inverse() * G[i];
+    }
+    if (!bind.matrix().allFinite() || !(std::abs(bind.linear().determinant()) > 0.0))
+      throw Error(file, at("nodes", i), "has a mesh but a singular or non-finite rest transform (a zero scale?)");
+    bones.node_bone[i] = static_cast<int>(bones.node.size());
+    bones.skeleton.push_back(bone);
+    bones.node.push_back(i);
+    bones.skin.push_back(-1);
+    bones.inverse_bind.push_back(bind.inverse());
+    bones.bind.push_back(bind);
+  }
+}
+
+// The mesh, unwelded, with each vertex's (bone, weight) lists.
 struct Mesh {
   std::vector<double> positions, normals;  // #V·3; normals 0 where the file has none
   std::vector<char> has_normal;            // #V
   std::vector<int> faces;                  // #F·3
   std::vector<std::vector<int>> vertex_bones;
   std::vector<std::vector<double>> vertex_weights;
+  std::vector<RigidPart> parts;
 };
 
 // Triangles of a primitive's index list, per the glTF 2.0 specification,
@@ -281,6 +346,7 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
     mesh.has_normal.insert(mesh.has_normal.end(), n, 0);
   }
 
+  if (skin < 0) return;  // a rigid part: its influences are its node's bone (place_rigid_part)
   const std::size_t sets = influence_sets(file, place, primitive);
   const std::size_t joints = gltf.skins[skin].joints.size();
   mesh.vertex_bones.resize(base + n);
@@ -314,29 +380,70 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
   }
 }
 
-// Every primitive of every skinned mesh node, by node index, then primitive
-// index. Mesh nodes without a skin are left out: Kinema poses skinned meshes,
-// and a rigid mesh has no bone to follow.
+// A rigid part's vertices from its node's space into bind space (bind · p,
+// normals by the inverse transpose), each with weight 1 on the part's bone. A
+// mirroring bind turns the triangles inside out, so their winding is reversed,
+// as glTF 2.0 (section 3.7.4) asks of nodes with a negative determinant.
+void place_rigid_part(const Eigen::Affine3d& bind, int bone, int first_vertex, int first_face, Mesh& mesh) {
+  const int end = static_cast<int>(mesh.has_normal.size());
+  const Eigen::Matrix3d normal_map = bind.linear().inverse().transpose();
+  mesh.vertex_bones.resize(end);
+  mesh.vertex_weights.resize(end);
+  for (int v = first_vertex; v < end; ++v) {
+    Eigen::Map<Eigen::Vector3d> p(&mesh.positions[3 * v]), n(&mesh.normals[3 * v]);
+    p = bind * Eigen::Vector3d(p);
+    n = normal_map * Eigen::Vector3d(n);
+    mesh.vertex_bones[v] = {bone};
+    mesh.vertex_weights[v] = {1.0};
+  }
+  const int faces = static_cast<int>(mesh.faces.size() / 3);
+  if (bind.linear().determinant() < 0.0)
+    for (int f = first_face; f < faces; ++f) std::swap(mesh.faces[3 * f + 1], mesh.faces[3 * f + 2]);
+  mesh.parts.push_back({bone, first_vertex, end - first_vertex, first_face, faces - first_face});
+}
+
+// Every primitive of every mesh node, by node index, then primitive index: a
+// node with a skin is skinned by it, one without is a rigid part of its bone.
 Mesh read_mesh(const std::string& file, const tinygltf::Model& gltf, const Bones& bones) {
   std::size_t buffer_bytes = 0;
   for (const tinygltf::Buffer& buffer : gltf.buffers) buffer_bytes += buffer.data.size();
   Mesh mesh;
   for (std::size_t i = 0; i < gltf.nodes.size(); ++i) {
     const tinygltf::Node& node = gltf.nodes[i];
-    if (node.mesh < 0 || node.skin < 0) continue;
+    if (node.mesh < 0) continue;
+    const int first_vertex = static_cast<int>(mesh.has_normal.size());
+    const int first_face = static_cast<int>(mesh.faces.size() / 3);
     const tinygltf::Mesh& m = gltf.meshes[node.mesh];
     for (std::size_t p = 0; p < m.primitives.size(); ++p) {
       const std::string place = at(at("meshes", node.mesh) + ".primitives", p);
-      read_primitive(file, gltf, m.primitives[p], place, node.skin, bones.skin_base[node.skin], mesh);
+      read_primitive(file, gltf, m.primitives[p], place, node.skin, node.skin >= 0 ? bones.skin_base[node.skin] : 0,
+                     mesh);
       // Primitives may share accessors, so a small file could name far more
       // vertices than it stores; a real one stores at least 4 bytes per vertex.
       if (mesh.has_normal.size() > buffer_bytes / 4)
-        throw Error(file, at("nodes", i), "skinned meshes add up to " + std::to_string(mesh.has_normal.size()) +
+        throw Error(file, at("nodes", i), "meshes add up to " + std::to_string(mesh.has_normal.size()) +
                                               " vertices, more than the file's buffers could describe");
     }
+    if (node.skin < 0) {
+      const int bone = bones.node_bone[i];
+      place_rigid_part(bones.bind[bone], bone, first_vertex, first_face, mesh);
+    }
   }
-  if (mesh.has_normal.empty()) throw Error(file, "", "has no skinned mesh (no node with both a mesh and a skin)");
+  if (mesh.has_normal.empty()) throw Error(file, "", "has no mesh (no node with a mesh)");
   return mesh;
+}
+
+// A bone is a rigid part when its node carries a mesh without a skin and no
+// skinned vertex weights it: the bones add_rigid_bones made, and a joint that
+// only holds a rigid mesh (as export_gltf writes a rigid part back).
+void mark_rigid_parts(const Mesh& mesh, Bones& bones) {
+  std::vector<char> in_part(mesh.vertex_bones.size(), 0), weighted(bones.node.size(), 0);
+  for (const RigidPart& part : mesh.parts) std::fill_n(in_part.begin() + part.first_vertex, part.vertex_count, 1);
+  for (std::size_t v = 0; v < in_part.size(); ++v)
+    for (std::size_t k = 0; k < mesh.vertex_bones[v].size() && !in_part[v]; ++k)
+      if (mesh.vertex_weights[v][k] > 0.0) weighted[mesh.vertex_bones[v][k]] = 1;
+  bones.rigid.assign(bones.node.size(), 0);
+  for (const RigidPart& part : mesh.parts) bones.rigid[part.bone] = !weighted[part.bone];
 }
 
 // Canonical frame whose +x is the unit vector x and whose other axes follow
@@ -355,9 +462,10 @@ Eigen::Matrix3d frame_along(const Eigen::Vector3d& x, const Eigen::Matrix3d& bin
   return R;
 }
 
-// Rest frames (SPEC §4): origin at the joint's bind position, +x towards the
-// first child joint (in node order) that lies apart from it, length the
-// distance to it. A leaf keeps its parent's direction and length. A lone root
+// Rest frames (SPEC §4), of joints and rigid parts alike: origin at the bone's
+// bind position, +x towards the first child joint (in node order) that lies
+// apart from it (for a rigid part, else its first such child rigid part),
+// length the distance to it. A leaf keeps its parent's direction and length. A lone root
 // joint (no child, no parent) takes its bind frame's +x and a tenth of the
 // mesh's bounding-box diagonal.
 void rest_frames(const Bones& bones, const Hierarchy& h, const Eigen::MatrixXd& V, Skeleton& skeleton) {
@@ -368,13 +476,16 @@ void rest_frames(const Bones& bones, const Hierarchy& h, const Eigen::MatrixXd& 
   for (int b = 0; b < count; ++b) order[b] = b;
   // Ancestors come first in a depth-first walk, so this puts parents first.
   std::sort(order.begin(), order.end(), [&](int a, int b) { return h.preorder[bones.node[a]] < h.preorder[bones.node[b]]; });
+  // A joint never points at a rigid part, so a prop in a hand does not turn
+  // the hand; a rigid part points at a child joint, else a child rigid part.
   std::vector<int> first_child(count, -1);
-  for (const int b : order) {
-    const int parent = skeleton[b].parent;
-    if (parent >= 0 && first_child[parent] < 0 &&
-        (bones.bind[b].translation() - bones.bind[parent].translation()).norm() > apart)
-      first_child[parent] = b;
-  }
+  for (const char rigid : {0, 1})
+    for (const int b : order) {
+      const int parent = skeleton[b].parent;
+      if (bones.rigid[b] == rigid && parent >= 0 && (!rigid || bones.rigid[parent]) && first_child[parent] < 0 &&
+          (bones.bind[b].translation() - bones.bind[parent].translation()).norm() > apart)
+        first_child[parent] = b;
+    }
   for (const int b : order) {
     const Eigen::Affine3d& bind = bones.bind[b];
     const Eigen::Vector3d origin = bind.translation();
@@ -525,7 +636,9 @@ Model load_gltf(const std::string& path) {
   check_required_extensions(path, gltf);
   const Hierarchy hierarchy = read_hierarchy(path, gltf);
   Bones bones = read_bones(path, gltf, hierarchy);
+  add_rigid_bones(path, gltf, hierarchy, bones);
   Mesh mesh = read_mesh(path, gltf, bones);
+  mark_rigid_parts(mesh, bones);
 
   Model model;
   model.path = path;
@@ -540,6 +653,7 @@ Model load_gltf(const std::string& path) {
     const Eigen::Vector3d normal(mesh.normals[3 * v], mesh.normals[3 * v + 1], mesh.normals[3 * v + 2]);
     if (mesh.has_normal[v] && normal.norm() > 0.0) model.N.row(v) = normal.normalized().transpose();
   }
+  model.rigid_parts = std::move(mesh.parts);
   model.skeleton = std::move(bones.skeleton);
   rest_frames(bones, hierarchy, model.V, model.skeleton);
   model.renormalised_vertices = build_compact_skin(static_cast<int>(model.skeleton.size()), mesh.vertex_bones,

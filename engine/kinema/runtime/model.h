@@ -12,6 +12,15 @@
 
 namespace kinema {
 
+// A mesh that follows one bone rigidly (a glTF mesh node without a skin): its
+// vertices and faces are contiguous ranges of the model's V and F, and each of
+// its vertices has weight 1 on `bone`.
+struct RigidPart {
+  int bone = -1;
+  int first_vertex = 0, vertex_count = 0;
+  int first_face = 0, face_count = 0;
+};
+
 struct Model {
   std::string path;    // the file it was loaded from
   std::string format;  // "course" or "gltf"
@@ -24,6 +33,7 @@ struct Model {
   std::vector<Clip> clips;
   std::vector<int> ik_effectors;  // bones whose tips IK constrains by default
   int renormalised_vertices = 0;  // vertices whose weights summed off 1 by > 1e-3
+  std::vector<RigidPart> rigid_parts;  // glTF only; by vertex order
 };
 
 }  // namespace kinema
