@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 
 #include "engine/gltf_rigid_rigs.h"
+#include "kinema/offline/export_gltf.h"
 #include "kinema/offline/load_gltf.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
@@ -195,4 +197,65 @@ TEST(GltfRigidParts, RejectsAPropOnAJointWhoseNodeIsScaledToZero) {
     EXPECT_EQ(e.place(), "nodes[1]");
     EXPECT_NE(e.problem().find("singular"), std::string::npos) << e.what();
   }
+}
+
+// Export writes each part back as a mesh on its bone's node, without a skin;
+// the re-import has the same bones, parts, rest frames and poses.
+void expect_same_rig_after_export(const GltfFile& f, const std::string& name) {
+  const kinema::Model original = load_written(f, name);
+  const std::string out = kinema_test::scratch_dir("gltf_rigid_export_" + name) + "/out.gltf";
+  kinema::export_gltf(original, {0}, 60.0, out);
+  const kinema::Model back = kinema::load_gltf(out);
+
+  const json document = ReferenceGltf(out).doc;
+  for (const kinema::RigidPart& part : original.rigid_parts) {
+    const json& node = document["nodes"][part.bone];
+    EXPECT_TRUE(node.contains("mesh")) << "the part is a mesh on its bone's node";
+    EXPECT_FALSE(node.contains("skin")) << "and moves with that node alone";
+  }
+
+  ASSERT_EQ(back.skeleton.size(), original.skeleton.size());
+  for (std::size_t b = 0; b < back.skeleton.size(); ++b) {
+    EXPECT_EQ(back.skeleton[b].name, original.skeleton[b].name);
+    EXPECT_EQ(back.skeleton[b].parent, original.skeleton[b].parent);
+    EXPECT_LT((back.skeleton[b].rest_T.matrix() - original.skeleton[b].rest_T.matrix()).norm(), 1e-6) << b;
+    EXPECT_NEAR(back.skeleton[b].length, original.skeleton[b].length, 1e-6) << b;
+  }
+  ASSERT_EQ(back.rigid_parts.size(), original.rigid_parts.size());
+  ASSERT_EQ(back.V.rows(), original.V.rows());
+  // The re-import lists the parts first (by bone), then the skinned vertices.
+  std::vector<int> order;
+  for (const kinema::RigidPart& part : original.rigid_parts)
+    for (int j = 0; j < part.vertex_count; ++j) order.push_back(part.first_vertex + j);
+  std::vector<char> in_part(original.V.rows(), 0);
+  for (const int j : order) in_part[j] = 1;
+  for (int j = 0; j < original.V.rows(); ++j)
+    if (!in_part[j]) order.push_back(j);
+  for (std::size_t k = 0; k < original.rigid_parts.size(); ++k) {
+    EXPECT_EQ(back.rigid_parts[k].bone, original.rigid_parts[k].bone);
+    EXPECT_EQ(back.rigid_parts[k].vertex_count, original.rigid_parts[k].vertex_count);
+  }
+
+  auto expect_same_pose = [&](const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, double tolerance, const std::string& when) {
+    for (std::size_t k = 0; k < order.size(); ++k)
+      EXPECT_LT((b.row(static_cast<Eigen::Index>(k)) - a.row(order[k])).norm(), tolerance) << when << " vertex " << order[k];
+  };
+  // Float storage bounds the difference: about 1e-7 of the model's size of 5 to 7 units.
+  for (const double t : {0.0, 0.3, 0.5, 1.0})
+    expect_same_pose(posed(original, 0, t), posed(back, 0, t), 5e-6, "t = " + std::to_string(t));
+  // Posing by hand means the same on both: the rest frames came back.
+  kinema::Model original_posed = original, back_posed = back;
+  for (std::size_t b = 0; b < original.skeleton.size(); ++b) {
+    const Eigen::Vector3d angles(10.0 * b + 5, 20.0 - 7 * b, 3.0 * b);
+    original_posed.skeleton[b].xzx = back_posed.skeleton[b].xzx = angles;
+  }
+  expect_same_pose(posed(original_posed, -1, 0), posed(back_posed, -1, 0), 5e-6, "by hand");
+}
+
+TEST(GltfRigidParts, AMechanicalRigComesBackFromExportAsItWent) {
+  expect_same_rig_after_export(mechanical_rig(), "mechanical");
+}
+
+TEST(GltfRigidParts, ACharacterWithAPropComesBackFromExportAsItWent) {
+  expect_same_rig_after_export(character_with_prop(), "prop");
 }

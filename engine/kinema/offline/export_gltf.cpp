@@ -352,6 +352,35 @@ void GltfExportJob::Validate() const {
                                   std::to_string(vertices));
   for (const std::uint16_t bone : m.skin.bones)
     if (bone > n) throw Error(file, "skin", "an influence names bone " + std::to_string(bone) + ", past the last");
+  std::vector<int> vertex_part(vertices, -1), face_part(m.F.rows(), -1);
+  std::vector<char> bone_has_part(n, 0);
+  for (std::size_t k = 0; k < m.rigid_parts.size(); ++k) {
+    const RigidPart& part = m.rigid_parts[k];
+    const std::string place = "rigid_parts[" + std::to_string(k) + "]";
+    if (part.bone < 0 || part.bone >= static_cast<int>(n)) throw Error(file, place, "names a bone that does not exist");
+    if (bone_has_part[part.bone]++) throw Error(file, place, "is a second rigid part on bone " + std::to_string(part.bone));
+    if (part.first_vertex < 0 || part.vertex_count < 1 || part.first_vertex > vertices - part.vertex_count ||
+        part.first_face < 0 || part.face_count < 0 || part.first_face > m.F.rows() - part.face_count)
+      throw Error(file, place, "its vertex or face range lies outside the mesh");
+    for (int j = part.first_vertex; j < part.first_vertex + part.vertex_count; ++j) {
+      if (vertex_part[j] >= 0) throw Error(file, place, "overlaps another rigid part");
+      vertex_part[j] = static_cast<int>(k);
+    }
+    std::fill_n(face_part.begin() + part.first_face, part.face_count, static_cast<int>(k));
+    // The file moves the part with its node alone, so Kinema's skin must too.
+    const int slots = m.skin.influences;
+    for (int j = part.first_vertex; j < part.first_vertex + part.vertex_count; ++j) {
+      double on_bone = 0.0;
+      for (int s = 0; s < slots; ++s)
+        if (m.skin.bones[j * slots + s] == part.bone) on_bone += m.skin.weights[j * slots + s];
+      if (!(std::abs(on_bone - 1.0) <= 1e-6))
+        throw Error(file, place, "vertex " + std::to_string(j) + " is not weighted fully to the part's bone");
+    }
+  }
+  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+    for (int c = 0; c < 3; ++c)
+      if (vertex_part[m.F(f, c)] != face_part[f])
+        throw Error(file, "mesh", "triangle " + std::to_string(f) + " joins a rigid part to another part of the mesh");
   if (!std::isfinite(fps) || fps < 1.0 || fps > 1000.0)
     throw Error(file, "fps", std::to_string(fps) + " samples per second, outside [1, 1000]");
   std::vector<char> chosen(m.clips.size(), 0);
@@ -383,40 +412,81 @@ void GltfExportJob::Run() {
   const int slots = m.skin.influences;
   Buffer buffer;
 
-  // Mesh.
-  std::vector<float> positions(3 * vertices), normals(3 * vertices);
+  // Which vertices and faces belong to a rigid part (-1: the skinned mesh).
+  std::vector<int> vertex_part(vertices, -1), face_part(m.F.rows(), -1);
+  for (std::size_t k = 0; k < m.rigid_parts.size(); ++k) {
+    const RigidPart& part = m.rigid_parts[k];
+    std::fill_n(vertex_part.begin() + part.first_vertex, part.vertex_count, static_cast<int>(k));
+    std::fill_n(face_part.begin() + part.first_face, part.face_count, static_cast<int>(k));
+  }
   Eigen::MatrixXd N = m.N;
   if (N.size() == 0) per_vertex_normals(m.V, m.F, N);
-  for (std::size_t j = 0; j < vertices; ++j)
-    for (int c = 0; c < 3; ++c) {
-      positions[3 * j + c] = static_cast<float>(m.V(j, c));
+
+  // One primitive's positions, normals and triangles: the vertices and faces
+  // of one part (-1: the skinned mesh), mapped by `to_node` into the space of
+  // the node that carries it. Returns the model index of each vertex written.
+  auto add_primitive = [&](int part, const Eigen::Affine3d& to_node, json& attributes) {
+    std::vector<int> local(vertices, -1), written;
+    std::vector<float> positions, normals;
+    for (std::size_t j = 0; j < vertices; ++j) {
+      if (vertex_part[j] != part) continue;
+      local[j] = static_cast<int>(written.size());
+      written.push_back(static_cast<int>(j));
+      const Eigen::Vector3d p = to_node * Eigen::Vector3d(m.V.row(j).transpose());
       // A zero normal (a vertex on no face) becomes +z, as per_vertex_normals gives it.
       const double length = N.row(j).norm();
-      normals[3 * j + c] = static_cast<float>(length > 0.0 ? N(j, c) / length : (c == 2 ? 1.0 : 0.0));
+      const Eigen::Vector3d normal =
+          length > 0.0 ? Eigen::Vector3d(to_node.linear() * N.row(j).transpose() / length) : Eigen::Vector3d::UnitZ();
+      for (int c = 0; c < 3; ++c) positions.push_back(static_cast<float>(p(c)));
+      for (int c = 0; c < 3; ++c) normals.push_back(static_cast<float>(normal(c)));
     }
-  std::vector<std::uint32_t> indices(3 * m.F.rows());
-  for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-    for (int c = 0; c < 3; ++c) indices[3 * f + c] = static_cast<std::uint32_t>(m.F(f, c));
-  const auto [pmin, pmax] = bounds(positions, 3);
-  json attributes = {{"POSITION", add_accessor(buffer, positions, kFloat, "VEC3", vertices, kArrayBuffer, pmin, pmax)},
-                     {"NORMAL", add_accessor(buffer, normals, kFloat, "VEC3", vertices, kArrayBuffer)}};
-  const int index_accessor = add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer);
+    std::vector<std::uint32_t> indices;
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
+      if (face_part[f] == part)
+        for (int c = 0; c < 3; ++c) indices.push_back(static_cast<std::uint32_t>(local[m.F(f, c)]));
+    const auto [pmin, pmax] = bounds(positions, 3);
+    attributes = {{"POSITION", add_accessor(buffer, positions, kFloat, "VEC3", written.size(), kArrayBuffer, pmin, pmax)},
+                  {"NORMAL", add_accessor(buffer, normals, kFloat, "VEC3", written.size(), kArrayBuffer)}};
+    const int index_accessor = add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer);
+    return std::make_pair(written, index_accessor);
+  };
 
-  // Influences, four per set; the identity slot (bone == n) is the root joint n.
+  // The skinned mesh, when any vertex is not in a rigid part.
+  json meshes = json::array();
+  const bool skinned = static_cast<std::size_t>(std::count(vertex_part.begin(), vertex_part.end(), -1)) > 0;
   bool needs_root_joint = false;
-  for (std::size_t k = 0; k < m.skin.bones.size(); ++k)
-    needs_root_joint |= m.skin.bones[k] == n && m.skin.weights[k] > 0.0f;
-  for (int set = 0; 4 * set < slots; ++set) {
-    std::vector<std::uint16_t> joints(4 * vertices, 0);
-    std::vector<float> weights(4 * vertices, 0.0f);
-    for (std::size_t j = 0; j < vertices; ++j)
-      for (int c = 0; c < 4 && 4 * set + c < slots; ++c) {
-        joints[4 * j + c] = m.skin.bones[j * slots + 4 * set + c];
-        weights[4 * j + c] = m.skin.weights[j * slots + 4 * set + c];
-      }
-    const std::string suffix = "_" + std::to_string(set);
-    attributes["JOINTS" + suffix] = add_accessor(buffer, joints, kUnsignedShort, "VEC4", vertices, kArrayBuffer);
-    attributes["WEIGHTS" + suffix] = add_accessor(buffer, weights, kFloat, "VEC4", vertices, kArrayBuffer);
+  if (skinned) {
+    json attributes;
+    const auto [written, index_accessor] = add_primitive(-1, Eigen::Affine3d::Identity(), attributes);
+    // Influences, four per set; the identity slot (bone == n) is the root joint n.
+    for (const int j : written)
+      for (int k = 0; k < slots; ++k)
+        needs_root_joint |= m.skin.bones[j * slots + k] == n && m.skin.weights[j * slots + k] > 0.0f;
+    for (int set = 0; 4 * set < slots; ++set) {
+      std::vector<std::uint16_t> joints(4 * written.size(), 0);
+      std::vector<float> weights(4 * written.size(), 0.0f);
+      for (std::size_t w = 0; w < written.size(); ++w)
+        for (int c = 0; c < 4 && 4 * set + c < slots; ++c) {
+          joints[4 * w + c] = m.skin.bones[written[w] * slots + 4 * set + c];
+          weights[4 * w + c] = m.skin.weights[written[w] * slots + 4 * set + c];
+        }
+      const std::string suffix = "_" + std::to_string(set);
+      attributes["JOINTS" + suffix] = add_accessor(buffer, joints, kUnsignedShort, "VEC4", written.size(), kArrayBuffer);
+      attributes["WEIGHTS" + suffix] = add_accessor(buffer, weights, kFloat, "VEC4", written.size(), kArrayBuffer);
+    }
+    meshes.push_back({{"name", "mesh"},
+                      {"primitives", json::array({{{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}}})}});
+  }
+  // Each rigid part on its bone's joint node, in that node's space (G_i = T_i ·
+  // rest_T_i at rest is rest_T_i, so the points are rest_T_i⁻¹ · V).
+  std::vector<int> bone_mesh(n, -1);
+  for (std::size_t k = 0; k < m.rigid_parts.size(); ++k) {
+    const int bone = m.rigid_parts[k].bone;
+    json attributes;
+    const int index_accessor = add_primitive(static_cast<int>(k), m.skeleton[bone].rest_T.inverse(), attributes).second;
+    bone_mesh[bone] = static_cast<int>(meshes.size());
+    meshes.push_back({{"name", m.skeleton[bone].name},
+                      {"primitives", json::array({{{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}}})}});
   }
 
   // Skin: IBM_i = rest_T_i⁻¹, column-major.
@@ -449,10 +519,11 @@ void GltfExportJob::Run() {
                  {"rotation", quaternion_json(rest[i].rotation)}};
     if ((rest[i].scale - Eigen::Vector3d::Ones()).norm() > kSameScale) node["scale"] = vector_json(rest[i].scale);
     if (!children[i].empty()) node["children"] = children[i];
+    if (bone_mesh[i] >= 0) node["mesh"] = bone_mesh[i];
     nodes.push_back(node);
   }
   nodes.push_back({{"name", "kinema_root"}, {"children", children[n]}});
-  nodes.push_back({{"name", "mesh"}, {"mesh", 0}, {"skin", 0}});
+  if (skinned) nodes.push_back({{"name", "mesh"}, {"mesh", 0}, {"skin", 0}});
 
   json animations = json::array();
   std::size_t sample_count = 0;
@@ -462,12 +533,9 @@ void GltfExportJob::Run() {
   json document = {
       {"asset", {{"version", "2.0"}, {"generator", "Kinema"}}},
       {"scene", 0},
-      {"scenes", json::array({{{"nodes", json::array({n, n + 1})}}})},
+      {"scenes", json::array({{{"nodes", skinned ? json::array({n, n + 1}) : json::array({n})}}})},
       {"nodes", nodes},
-      {"meshes", json::array({{{"name", "mesh"},
-                               {"primitives", json::array({{{"attributes", attributes},
-                                                            {"indices", index_accessor},
-                                                            {"mode", 4}}})}}})},
+      {"meshes", meshes},
       {"skins", json::array({{{"joints", joints}, {"inverseBindMatrices", ibm_accessor}, {"skeleton", n}}})},
       {"accessors", buffer.accessors},
       {"bufferViews", buffer.views},

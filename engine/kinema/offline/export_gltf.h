@@ -17,6 +17,14 @@
 // identity as its inverse bind matrix, so they stay at rest as in Kinema; the
 // root is a joint only when some vertex needs it.
 //
+// Rigid parts (model.rigid_parts, a glTF mesh node without a skin) go back as
+// they came: each is a mesh without a skin on its bone's joint node, its
+// vertices in that node's space (rest_T_i⁻¹ · V), so a viewer moves it with the
+// node and load_gltf gives it back to the same bone at the same rest positions.
+// The mesh node holds only the other vertices, and is left out when there are
+// none. On re-import the parts' vertices come first (in bone order), then the
+// skinned ones.
+//
 // Sampling. Viewers interpolate glTF rotations by slerp, not Catmull-Rom on
 // Euler angles, so each clip is sampled at every key time and on a uniform
 // grid of at least `fps` samples per second spanning the clip, and written as
@@ -42,6 +50,10 @@
 //   - N neither empty (computed from V, F) nor #V×3
 //   - a skin without #V vertices, influences outside [1, kMaxInfluences], or a
 //     bone index above #bones
+//   - a rigid part on no bone or on a bone that has one already, with a vertex
+//     or face range outside the mesh or overlapping another part's, or with
+//     a vertex not weighted 1 to its bone; a triangle joining two parts (or a
+//     part and the skinned mesh)
 //   - fps not finite or outside [1, 1000]
 //   - a clip index outside [0, #clips) or listed twice
 //   - a track whose bone is outside [0, #bones), or a transform clip whose
