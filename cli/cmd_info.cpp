@@ -35,6 +35,9 @@ nlohmann::json info_json(const Model& model) {
   info["faces"] = model.F.rows();
   info["influences_per_vertex"] = model.skin.influences;
   info["renormalised_vertices"] = model.renormalised_vertices;
+  info["rigid_parts"] = nlohmann::json::array();
+  for (const RigidPart& part : model.rigid_parts)
+    info["rigid_parts"].push_back({{"bone", part.bone}, {"vertices", part.vertex_count}, {"faces", part.face_count}});
   info["clips"] = nlohmann::json::array();
   for (const Clip& clip : model.clips)
     info["clips"].push_back({{"name", clip.name}, {"start", clip.start()}, {"duration", clip.duration()}});
@@ -65,6 +68,10 @@ void print_text(const Model& model, std::ostream& out) {
   out << "vertices: " << model.V.rows() << "\nfaces: " << model.F.rows() << "\n";
   out << "influences per vertex: " << model.skin.influences << "\n";
   out << "vertices renormalised: " << model.renormalised_vertices << "\n";
+  out << "rigid parts: " << model.rigid_parts.size() << "\n";
+  for (const RigidPart& part : model.rigid_parts)
+    out << "  bone " << part.bone << "  " << model.skeleton[part.bone].name << "  " << part.vertex_count
+        << " vertices, " << part.face_count << " faces\n";
   out << "clips: " << model.clips.size() << "\n";
   for (size_t k = 0; k < model.clips.size(); ++k)
     out << "  " << k << "  " << model.clips[k].name << "  " << model.clips[k].duration() << " s\n";
@@ -89,7 +96,8 @@ KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "usage: kinema info FILE [--json]\n\n"
                "Prints the format, every bone (index, name, parent, length, joint limits),\n"
                "vertex and face counts, influences per vertex, how many vertices had weights\n"
-               "summing off 1 by more than 1e-3 (renormalised), the clips (name, duration)\n"
+               "summing off 1 by more than 1e-3 (renormalised), the rigid parts (glTF meshes\n"
+               "without a skin, each following its bone), the clips (name, duration)\n"
                "and the IK effectors. --json prints the same as JSON (free limits as null).\n",
                run_info);
 
