@@ -59,10 +59,12 @@ bool refuse_write(std::string* err, const std::string&, const std::vector<unsign
   return false;
 }
 
-// Accepts image bytes without decoding them: Kinema draws no textures, and an
-// undecoded image cannot exploit the decoder.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                void*) {
+// Keeps image bytes as they are (image.as_is): load_gltf decodes only the
+// images a material draws, with its own size checks (decode_image.h).
+bool keep_image_bytes(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                      const unsigned char* bytes, int size, void*) {
+  image->as_is = true;
+  image->image.assign(bytes, bytes + size);
   return true;
 }
 
@@ -108,7 +110,7 @@ tinygltf::Model parse_gltf_document(const std::string& path) {
   FileAccess access{path, "", ""};
   tinygltf::TinyGLTF parser;
   parser.SetFsCallbacks({&file_exists, &expand_file_path, &read_whole_file, &refuse_write, &access});
-  parser.SetImageLoader(&skip_image, nullptr);
+  parser.SetImageLoader(&keep_image_bytes, nullptr);
 
   tinygltf::Model gltf;
   std::string err, warn;

@@ -3,10 +3,11 @@
 // tinygltf, safely for untrusted files:
 //   - the file and every external buffer or image go through read_file's size
 //     limit; external URIs go through resolve_relative, so an absolute path or
-//     one leaving the file's folder is an error (images too, though unused)
+//     one leaving the file's folder is an error (images too)
 //   - a .glb's header and chunk lengths are checked against the file size
 //     before tinygltf sees it
-//   - images are never decoded (Kinema does not draw textures)
+//   - images are not decoded here: each keeps its encoded bytes (as_is), for
+//     load_gltf to decode the ones a material uses (decode_image.h)
 //
 // Inputs:
 //   path     the .gltf or .glb file

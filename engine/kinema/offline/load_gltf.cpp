@@ -3,12 +3,14 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <set>
 #include <tiny_gltf.h>
 #include <unordered_map>
 #include <utility>
 
+#include "kinema/offline/decode_image.h"
 #include "kinema/offline/gltf_accessor.h"
 #include "kinema/offline/gltf_document.h"
 #include "kinema/runtime/compact_skin.h"
@@ -248,6 +250,9 @@ struct Mesh {
   std::vector<std::vector<int>> vertex_bones;
   std::vector<std::vector<double>> vertex_weights;
   std::vector<RigidPart> parts;
+  std::vector<double> uv;          // #V·2, 0 where the primitive has no TEXCOORD_0
+  bool any_uv = false;
+  std::vector<int> face_material;  // #F, -1 for none
 };
 
 // Triangles of a primitive's index list, per the glTF 2.0 specification,
@@ -298,6 +303,31 @@ std::size_t influence_sets(const std::string& file, const std::string& place, co
   return sets;
 }
 
+// A primitive's TEXCOORD_0 (for its base colour texture) and material.
+void read_appearance(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Primitive& primitive,
+                     const std::string& place, std::size_t vertices, std::size_t faces, Mesh& mesh) {
+  const int material = primitive.material;
+  if (material < -1 || material >= static_cast<int>(gltf.materials.size()))
+    throw Error(file, place + ".material", "material " + std::to_string(material) + " does not exist");
+  mesh.face_material.insert(mesh.face_material.end(), faces, material);
+  int accessor;
+  if (attribute(primitive, "TEXCOORD_0", accessor)) {
+    const AccessorValues uv = read_accessor(
+        file, gltf, accessor, place + ".attributes.TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
+        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+        Numbers::Reals);
+    if (uv.count != vertices)
+      throw Error(file, place + ".attributes.TEXCOORD_0", std::to_string(uv.count) + " elements for " +
+                                                             std::to_string(vertices) + " vertices");
+    mesh.uv.insert(mesh.uv.end(), uv.values.begin(), uv.values.end());
+    mesh.any_uv = true;
+  } else {
+    if (material >= 0 && gltf.materials[material].pbrMetallicRoughness.baseColorTexture.index >= 0)
+      throw Error(file, place, "its material has a base colour texture, but it has no TEXCOORD_0");
+    mesh.uv.insert(mesh.uv.end(), 2 * vertices, 0.0);
+  }
+}
+
 void read_primitive(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Primitive& primitive,
                     const std::string& place, int skin, int skin_base, Mesh& mesh) {
   const int mode = primitive.mode;
@@ -310,6 +340,7 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
                                                  {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
   const std::size_t n = positions.count;
   const int base = static_cast<int>(mesh.has_normal.size());
+  const std::size_t first_face = mesh.faces.size() / 3;
 
   std::vector<int> index;
   if (primitive.indices >= 0) {
@@ -345,6 +376,7 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
     mesh.normals.insert(mesh.normals.end(), 3 * n, 0.0);
     mesh.has_normal.insert(mesh.has_normal.end(), n, 0);
   }
+  read_appearance(file, gltf, primitive, place, n, mesh.faces.size() / 3 - first_face, mesh);
 
   if (skin < 0) return;  // a rigid part: its influences are its node's bone (place_rigid_part)
   const std::size_t sets = influence_sets(file, place, primitive);
@@ -616,6 +648,86 @@ Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t
   return clip;
 }
 
+TextureWrap wrap_mode(const std::string& file, const std::string& place, int mode) {
+  switch (mode) {
+    case TINYGLTF_TEXTURE_WRAP_REPEAT: return TextureWrap::Repeat;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return TextureWrap::MirroredRepeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return TextureWrap::ClampToEdge;
+  }
+  throw Error(file, place, std::to_string(mode) + " is not a glTF wrap mode (33071, 33648 or 10497)");
+}
+
+// The sampler's modes; where the file leaves a filter undefined, linear
+// filtering with linear mipmaps (glTF lets the viewer choose).
+void read_sampler(const std::string& file, const tinygltf::Model& gltf, int index, Texture& texture) {
+  if (index < 0) return;
+  if (index >= static_cast<int>(gltf.samplers.size()))
+    throw Error(file, "samplers[" + std::to_string(index) + "]", "does not exist");
+  const tinygltf::Sampler& sampler = gltf.samplers[index];
+  const std::string place = at("samplers", index);
+  texture.wrap_s = wrap_mode(file, place + ".wrapS", sampler.wrapS);
+  texture.wrap_t = wrap_mode(file, place + ".wrapT", sampler.wrapT);
+  if (sampler.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST)
+    texture.mag_filter = TextureFilter::Nearest;
+  else if (sampler.magFilter != -1 && sampler.magFilter != TINYGLTF_TEXTURE_FILTER_LINEAR)
+    throw Error(file, place + ".magFilter", std::to_string(sampler.magFilter) + " is not NEAREST or LINEAR");
+  using F = TextureFilter;
+  switch (sampler.minFilter) {
+    case -1: break;
+    case TINYGLTF_TEXTURE_FILTER_NEAREST: texture.min_filter = F::Nearest, texture.mipmaps = false; break;
+    case TINYGLTF_TEXTURE_FILTER_LINEAR: texture.min_filter = F::Linear, texture.mipmaps = false; break;
+    case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST: texture.min_filter = F::Nearest, texture.mipmap_filter = F::Nearest; break;
+    case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_NEAREST: texture.min_filter = F::Linear, texture.mipmap_filter = F::Nearest; break;
+    case TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_LINEAR: texture.min_filter = F::Nearest, texture.mipmap_filter = F::Linear; break;
+    case TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR: texture.min_filter = F::Linear, texture.mipmap_filter = F::Linear; break;
+    default: throw Error(file, place + ".minFilter", std::to_string(sampler.minFilter) + " is not a glTF filter");
+  }
+}
+
+// Every material's base colour (pbrMetallicRoughness), and one texture per
+// glTF texture a base colour names, its image decoded. A texture whose image
+// comes only through an extension (KHR_texture_basisu, EXT_texture_webp) has
+// no source Kinema can decode: its material keeps the factor alone.
+void read_materials(const std::string& file, const tinygltf::Model& gltf, Model& model) {
+  std::map<int, int> texture_of;  // glTF texture -> index in model.textures
+  std::size_t pixels_left = std::size_t(kMaxImageSide) * kMaxImageSide;
+  for (std::size_t m = 0; m < gltf.materials.size(); ++m) {
+    const tinygltf::PbrMetallicRoughness& pbr = gltf.materials[m].pbrMetallicRoughness;
+    const std::string place = at("materials", m) + ".pbrMetallicRoughness";
+    Material material;
+    material.name = gltf.materials[m].name;
+    if (pbr.baseColorFactor.size() != 4)
+      throw Error(file, place + ".baseColorFactor", std::to_string(pbr.baseColorFactor.size()) + " numbers, expected 4");
+    for (int c = 0; c < 4; ++c) {
+      const double v = pbr.baseColorFactor[c];
+      if (!(v >= 0.0 && v <= 1.0)) throw Error(file, place + ".baseColorFactor", "a component is outside [0, 1]");
+      material.base_colour(c) = v;
+    }
+    const int t = pbr.baseColorTexture.index;
+    if (t >= static_cast<int>(gltf.textures.size()))
+      throw Error(file, place + ".baseColorTexture", "texture " + std::to_string(t) + " does not exist");
+    if (t >= 0 && pbr.baseColorTexture.texCoord != 0)
+      throw Error(file, place + ".baseColorTexture.texCoord",
+                  "is " + std::to_string(pbr.baseColorTexture.texCoord) + "; Kinema reads TEXCOORD_0 only");
+    const int source = t >= 0 ? gltf.textures[t].source : -1;
+    if (source >= static_cast<int>(gltf.images.size()))
+      throw Error(file, at("textures", t) + ".source", "image " + std::to_string(source) + " does not exist");
+    if (source >= 0) {
+      if (!texture_of.count(t)) {
+        Texture texture;
+        read_sampler(file, gltf, gltf.textures[t].sampler, texture);
+        decode_image(file, at("images", source), gltf.images[source].image, pixels_left, texture.width, texture.height,
+                     texture.rgba);
+        pixels_left -= std::size_t(texture.width) * texture.height;
+        texture_of[t] = static_cast<int>(model.textures.size());
+        model.textures.push_back(std::move(texture));
+      }
+      material.base_colour_texture = texture_of[t];
+    }
+    model.materials.push_back(material);
+  }
+}
+
 // Required extensions that change only appearance are harmless to a rig;
 // any other (Draco or meshopt compression, quantization, ...) would change
 // what the accessors mean, so the file is refused rather than misread.
@@ -654,6 +766,10 @@ Model load_gltf(const std::string& path) {
     if (mesh.has_normal[v] && normal.norm() > 0.0) model.N.row(v) = normal.normalized().transpose();
   }
   model.rigid_parts = std::move(mesh.parts);
+  if (mesh.any_uv)
+    model.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(mesh.uv.data(), n, 2);
+  read_materials(path, gltf, model);
+  if (!model.materials.empty()) model.face_material = std::move(mesh.face_material);
   model.skeleton = std::move(bones.skeleton);
   rest_frames(bones, hierarchy, model.V, model.skeleton);
   model.renormalised_vertices = build_compact_skin(static_cast<int>(model.skeleton.size()), mesh.vertex_bones,

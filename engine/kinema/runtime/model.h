@@ -9,6 +9,7 @@
 #include "kinema/runtime/bone.h"
 #include "kinema/runtime/clip.h"
 #include "kinema/runtime/compact_skin.h"
+#include "kinema/runtime/material.h"
 
 namespace kinema {
 
@@ -34,6 +35,11 @@ struct Model {
   std::vector<int> ik_effectors;  // bones whose tips IK constrains by default
   int renormalised_vertices = 0;  // vertices whose weights summed off 1 by > 1e-3
   std::vector<RigidPart> rigid_parts;  // glTF only; by vertex order
+  // Appearance (glTF only; empty for course rigs, which are drawn as clay):
+  Eigen::MatrixXd UV;              // #V×2 TEXCOORD_0, (0,0) the image's top left; empty when no primitive has one
+  std::vector<int> face_material;  // #F index into materials, -1 for none; empty when the file has no materials
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
 };
 
 }  // namespace kinema
