@@ -41,6 +41,16 @@
 //             the earliest to the latest key of its channels; morph-target
 //             "weights" channels are ignored (Kinema has no morph targets)
 //   ik_effectors  the leaf bones
+//   materials every material's base colour factor (linear RGBA in [0, 1]) and
+//             texture (pbrMetallicRoughness); face_material gives each face its
+//             primitive's material (-1 for none; empty when the file has no
+//             materials); UV the TEXCOORD_0 values (0 where a primitive has
+//             none; empty when none has). textures: one per glTF texture a
+//             base colour names, its image (PNG or JPEG: a buffer view, a data
+//             URI, or a file in the model's folder) decoded by decode_image.h
+//             within its size limits, with the sampler's wrap and filter modes;
+//             a texture whose image only an extension gives (basisu, webp)
+//             leaves its material with the factor alone.
 //
 // Inputs:
 //   path  the .gltf or .glb file
@@ -55,7 +65,11 @@
 // ancestor) has a singular rest transform, key times not strictly increasing, a value
 // count not matching the times, external files outside the file's folder,
 // a required extension other than appearance-only ones (materials, textures,
-// lights), and whatever tinygltf refuses (its message included).
+// lights), a material, texture, image or sampler index out of range, a
+// base colour factor outside [0, 1], a base colour texture read through a set
+// other than TEXCOORD_0 or on a primitive without TEXCOORD_0, an image that is
+// missing, not PNG or JPEG, too large or corrupt, and whatever tinygltf
+// refuses (its message included).
 #include <string>
 
 #include "kinema/runtime/model.h"
