@@ -1,5 +1,5 @@
 // kinema render FILE [--time T] [--clip K] [--angles A.json] [--size WxH] [--skinning lbs|dqs]
-//                    [--yaw D] [--pitch D] [--distance D] [--weights] [--wireframe]
+//                    [--yaw D] [--pitch D] [--distance D] [--weights] [--clay] [--wireframe]
 //                    [--no-bones] [--no-grid] (--out F.png | --frames N --out DIR/)
 #include <cstdio>
 #include <filesystem>
@@ -23,7 +23,7 @@ int run_render(const std::vector<std::string>& args) {
   std::set<std::string> with_value = kPoseOptions;
   with_value.insert({"--size", "--skinning", "--yaw", "--pitch", "--distance", "--frames", "--out"});
   const Arguments arguments =
-      parse_arguments(args, with_value, {"--weights", "--wireframe", "--no-bones", "--no-grid"});
+      parse_arguments(args, with_value, {"--weights", "--clay", "--wireframe", "--no-bones", "--no-grid"});
   const std::string input = single_input(arguments);
   const std::string output = required_output(arguments);
   int width = 800, height = 600;
@@ -39,6 +39,7 @@ int run_render(const std::vector<std::string>& args) {
   if (arguments.has("--distance") && !(options.orbit.distance > 0.0f))
     throw UsageError("--distance must be positive");
   options.weight_colours = arguments.has("--weights");
+  options.materials = !arguments.has("--clay");
   options.wireframe = arguments.has("--wireframe");
   options.show_bones = !arguments.has("--no-bones");
   options.show_grid = !arguments.has("--no-grid");
@@ -96,9 +97,10 @@ int run_render(const std::vector<std::string>& args) {
 KINEMA_COMMAND("render", "render the posed model and skeleton to PNG (headless Vulkan)",
                "usage: kinema render FILE [--time T] [--clip K] [--angles A.json] [--size WxH]\n"
                "                     [--skinning lbs|dqs] [--yaw D] [--pitch D] [--distance D]\n"
-               "                     [--weights] [--wireframe] [--no-bones] [--no-grid] --out F.png\n"
+               "                     [--weights] [--clay] [--wireframe] [--no-bones] [--no-grid] --out F.png\n"
                "       kinema render FILE --frames N [--clip K] [options] --out DIR/\n\n"
-               "Skins the mesh in the Vulkan compute shader and draws it lit, with the skeleton\n"
+               "Skins the mesh in the Vulkan compute shader and draws it lit in its materials'\n"
+               "base colours and textures (glTF; clay grey where there are none), with the skeleton\n"
                "as pointed bones and a ground grid, without a window. The device is named on\n"
                "stderr (KINEMA_DEVICE=<name part> picks one); no Vulkan device is an error.\n"
                "  --time T        seconds into the clip (default 0)\n"
@@ -110,6 +112,7 @@ KINEMA_COMMAND("render", "render the posed model and skeleton to PNG (headless V
                "  --pitch D       camera height above the horizon, degrees in [-90, 90] (default 20)\n"
                "  --distance D    camera distance from the model's centre (default: frame it all)\n"
                "  --weights       colour the mesh by skinning weights (a colour per bone)\n"
+               "  --clay          ignore the materials: the plain grey shading\n"
                "  --wireframe     draw the mesh's edges instead of its surface\n"
                "  --no-bones      hide the skeleton\n"
                "  --no-grid       hide the ground grid\n"

@@ -1,7 +1,8 @@
 # GLSL 450 shaders compiled to SPIR-V at build time and embedded in the binary
 # as uint32 arrays (glslangValidator --vn). A shader that fails to compile
 # fails the build. Consumers include "kinema/shaders/<file>_<stage>.h".
-set(KINEMA_SHADER_SOURCES skin.comp scene_lit.vert scene_lit.frag scene_line.vert scene_line.frag)
+set(KINEMA_SHADER_SOURCES skin.comp scene_lit.vert scene_lit.frag scene_textured.vert scene_textured.frag
+  scene_line.vert scene_line.frag)
 set(KINEMA_SHADER_INCLUDE_DIR ${CMAKE_CURRENT_BINARY_DIR}/include)
 set(KINEMA_SHADER_HEADERS)
 foreach(shader ${KINEMA_SHADER_SOURCES})

@@ -80,6 +80,7 @@ using BufferHandle = Handle<VkBuffer, DeviceChild<VkBuffer, vkDestroyBuffer>>;
 using MemoryHandle = Handle<VkDeviceMemory, DeviceChild<VkDeviceMemory, vkFreeMemory>>;
 using ImageHandle = Handle<VkImage, DeviceChild<VkImage, vkDestroyImage>>;
 using ImageView = Handle<VkImageView, DeviceChild<VkImageView, vkDestroyImageView>>;
+using Sampler = Handle<VkSampler, DeviceChild<VkSampler, vkDestroySampler>>;
 using CommandPool = Handle<VkCommandPool, DeviceChild<VkCommandPool, vkDestroyCommandPool>>;
 using Fence = Handle<VkFence, DeviceChild<VkFence, vkDestroyFence>>;
 using QueryPool = Handle<VkQueryPool, DeviceChild<VkQueryPool, vkDestroyQueryPool>>;

@@ -11,6 +11,7 @@ ModelRenderer::ModelRenderer(const Context& context, const Model& model, std::ui
       scene_(context, target_.render_pass(), 0) {
   skinner_.upload(model.skin, model.V, model.N, model.skeleton.size());
   scene_.set_mesh(skinner_, model.F, model.skin);
+  scene_.set_materials(model.UV, model.face_material, model.materials, model.textures);
 }
 
 Box ModelRenderer::skinned_box(const Skeleton& posed, const Transforms& T, SkinningMethod method) {
@@ -49,6 +50,7 @@ Image ModelRenderer::render(const Skeleton& posed, const Transforms& T, const Re
   view.show_bones = options.show_bones;
   view.show_grid = options.show_grid;
   view.weight_colours = options.weight_colours;
+  view.materials = options.materials;
   view.wireframe = options.wireframe;
   view.selected_bone = options.selected_bone;
   view.skeleton = &posed;

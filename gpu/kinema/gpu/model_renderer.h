@@ -35,6 +35,7 @@ struct RenderOptions {
   Box framed;  // the camera frames this box; the grid lies under it
   bool show_mesh = true, show_bones = true, show_grid = true;
   bool weight_colours = false, wireframe = false;
+  bool materials = true;  // base colours and textures where the model has materials (else clay)
   int selected_bone = -1;
   glm::vec4 background{0.12f, 0.13f, 0.16f, 1.0f};
 };

@@ -10,6 +10,8 @@
 #include "kinema/shaders/scene_line_vert.h"
 #include "kinema/shaders/scene_lit_frag.h"
 #include "kinema/shaders/scene_lit_vert.h"
+#include "kinema/shaders/scene_textured_frag.h"
+#include "kinema/shaders/scene_textured_vert.h"
 
 namespace kinema::gpu {
 
@@ -246,14 +248,37 @@ SceneRenderer::SceneRenderer(const Context& context, VkRenderPass render_pass, s
   check(vkCreatePipelineLayout(device, &layout_info, nullptr, &layout), "vkCreatePipelineLayout");
   layout_ = PipelineLayout(layout, {device});
 
+  VkDescriptorSetLayoutBinding sampler_binding{};
+  sampler_binding.binding = 0;
+  sampler_binding.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  sampler_binding.descriptorCount = 1;
+  sampler_binding.stageFlags = VK_SHADER_STAGE_FRAGMENT_BIT;
+  VkDescriptorSetLayoutCreateInfo set_info{};
+  set_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO;
+  set_info.bindingCount = 1;
+  set_info.pBindings = &sampler_binding;
+  VkDescriptorSetLayout set_layout = VK_NULL_HANDLE;
+  check(vkCreateDescriptorSetLayout(device, &set_info, nullptr, &set_layout), "vkCreateDescriptorSetLayout");
+  texture_set_layout_ = DescriptorSetLayout(set_layout, {device});
+  layout_info.setLayoutCount = 1;
+  layout_info.pSetLayouts = &set_layout;
+  VkPipelineLayout textured_layout = VK_NULL_HANDLE;
+  check(vkCreatePipelineLayout(device, &layout_info, nullptr, &textured_layout), "vkCreatePipelineLayout");
+  textured_layout_ = PipelineLayout(textured_layout, {device});
+
   lit_vert_ = make_module(device, kinema_shader_scene_lit_vert, sizeof(kinema_shader_scene_lit_vert));
   lit_frag_ = make_module(device, kinema_shader_scene_lit_frag, sizeof(kinema_shader_scene_lit_frag));
+  textured_vert_ = make_module(device, kinema_shader_scene_textured_vert, sizeof(kinema_shader_scene_textured_vert));
+  textured_frag_ = make_module(device, kinema_shader_scene_textured_frag, sizeof(kinema_shader_scene_textured_frag));
   line_vert_ = make_module(device, kinema_shader_scene_line_vert, sizeof(kinema_shader_scene_line_vert));
   line_frag_ = make_module(device, kinema_shader_scene_line_frag, sizeof(kinema_shader_scene_line_frag));
-  const VkFormat vec3 = VK_FORMAT_R32G32B32_SFLOAT, vec4 = VK_FORMAT_R32G32B32A32_SFLOAT;
+  const VkFormat vec2 = VK_FORMAT_R32G32_SFLOAT, vec3 = VK_FORMAT_R32G32B32_SFLOAT, vec4 = VK_FORMAT_R32G32B32A32_SFLOAT;
   lit_ = make_pipeline(device, layout, render_pass, subpass, samples,
                        {lit_vert_.get(), lit_frag_.get(), {12, 12, 16}, {vec3, vec3, vec4},
                         VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_POLYGON_MODE_FILL});
+  textured_ = make_pipeline(device, textured_layout, render_pass, subpass, samples,
+                            {textured_vert_.get(), textured_frag_.get(), {12, 12, 16, 8}, {vec3, vec3, vec4, vec2},
+                             VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_POLYGON_MODE_FILL});
   lines_ = make_pipeline(device, layout, render_pass, subpass, samples,
                          {line_vert_.get(), line_frag_.get(), {12, 16}, {vec3, vec4},
                           VK_PRIMITIVE_TOPOLOGY_LINE_LIST, VK_POLYGON_MODE_FILL});
@@ -297,6 +322,7 @@ void SceneRenderer::set_mesh(const GpuSkinner& skinner, const Eigen::MatrixXi& F
   }
   const VkBufferUsageFlags vertex = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, index = VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
   triangle_indices_ = static_buffer(context_, triangles, index);
+  triangles_ = triangles;
   mesh_index_count_ = std::uint32_t(triangles.size());
   if (!polygon_mode_line_) {
     std::vector<std::uint32_t> edge_list;
@@ -308,6 +334,101 @@ void SceneRenderer::set_mesh(const GpuSkinner& skinner, const Eigen::MatrixXi& F
   weight_colours_ = static_buffer(context_, weighted, vertex);
   wire_colours_ = static_buffer(context_, wire, vertex);
   skinner_ = &skinner;
+  material_ranges_.clear();
+}
+
+void SceneRenderer::set_materials(const Eigen::MatrixXd& UV, const std::vector<int>& face_material,
+                                  const std::vector<Material>& materials, const std::vector<Texture>& textures) {
+  if (!skinner_) throw Error("scene renderer", "materials", "set_mesh comes first");
+  const std::size_t vertices = skinner_->vertex_count(), faces = mesh_index_count_ / 3;
+  material_ranges_.clear();
+  if (face_material.empty()) return;
+  if (face_material.size() != faces)
+    throw Error("scene renderer", "materials", std::to_string(face_material.size()) + " face materials for " +
+                                                   std::to_string(faces) + " faces");
+  bool textured = false;
+  for (std::size_t m = 0; m < materials.size(); ++m) {
+    const int t = materials[m].base_colour_texture;
+    if (t < -1 || t >= static_cast<int>(textures.size()))
+      throw Error("scene renderer", "materials[" + std::to_string(m) + "]", "names a texture that does not exist");
+    textured |= t >= 0;
+  }
+  if (UV.size() != 0 && (UV.rows() != static_cast<Eigen::Index>(vertices) || UV.cols() != 2))
+    throw Error("scene renderer", "uv", "texture coordinates are not #V×2");
+  if (textured && UV.size() == 0) throw Error("scene renderer", "uv", "a material has a texture but the mesh has no UV");
+
+  // Factors per vertex (unwelded meshes: a vertex belongs to one material);
+  // faces without a material keep the clay grey, decoded to linear light.
+  auto linear = [](float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); };
+  const glm::vec4 clay(linear(kMeshColour.r), linear(kMeshColour.g), linear(kMeshColour.b), 1.0f);
+  std::vector<glm::vec4> factors(vertices, clay);
+  std::vector<glm::vec2> uvs(vertices, glm::vec2(0.0f));
+  for (std::size_t j = 0; j < vertices && UV.size() != 0; ++j) uvs[j] = glm::vec2(float(UV(j, 0)), float(UV(j, 1)));
+  std::vector<std::uint32_t> slot_of_face(faces);
+  const std::uint32_t white = static_cast<std::uint32_t>(textures.size());
+  bool any = false;
+  for (std::size_t f = 0; f < faces; ++f) {
+    const int m = face_material[f];
+    if (m < -1 || m >= static_cast<int>(materials.size()))
+      throw Error("scene renderer", "face " + std::to_string(f), "material " + std::to_string(m) + " does not exist");
+    slot_of_face[f] = m >= 0 && materials[m].base_colour_texture >= 0 ? std::uint32_t(materials[m].base_colour_texture) : white;
+    if (m < 0) continue;
+    any = true;
+    const Eigen::Vector4d& c = materials[m].base_colour;
+    for (int k = 0; k < 3; ++k)
+      factors[triangles_[3 * f + k]] = glm::vec4(float(c(0)), float(c(1)), float(c(2)), float(c(3)));
+  }
+  if (!any) return;
+
+  std::vector<std::unique_ptr<GpuTexture>> uploaded;
+  for (const Texture& texture : textures) uploaded.push_back(std::make_unique<GpuTexture>(context_, texture));
+  Texture plain;
+  plain.width = plain.height = 1;
+  plain.rgba = {255, 255, 255, 255};
+  plain.mipmaps = false;
+  plain.mag_filter = plain.min_filter = TextureFilter::Nearest;
+  uploaded.push_back(std::make_unique<GpuTexture>(context_, plain));
+
+  VkDevice device = context_.device();
+  const std::uint32_t sets = static_cast<std::uint32_t>(uploaded.size());
+  const VkDescriptorPoolSize size{VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, sets};
+  VkDescriptorPoolCreateInfo pool_info{};
+  pool_info.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO;
+  pool_info.maxSets = sets;
+  pool_info.poolSizeCount = 1;
+  pool_info.pPoolSizes = &size;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  check(vkCreateDescriptorPool(device, &pool_info, nullptr, &pool), "vkCreateDescriptorPool");
+  DescriptorPool new_pool(pool, {device});
+  const std::vector<VkDescriptorSetLayout> layouts(sets, texture_set_layout_.get());
+  VkDescriptorSetAllocateInfo allocate{};
+  allocate.sType = VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO;
+  allocate.descriptorPool = pool;
+  allocate.descriptorSetCount = sets;
+  allocate.pSetLayouts = layouts.data();
+  std::vector<VkDescriptorSet> new_sets(sets);
+  check(vkAllocateDescriptorSets(device, &allocate, new_sets.data()), "vkAllocateDescriptorSets");
+  for (std::uint32_t k = 0; k < sets; ++k) {
+    const VkDescriptorImageInfo image{uploaded[k]->sampler(), uploaded[k]->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+    VkWriteDescriptorSet write{};
+    write.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    write.dstSet = new_sets[k];
+    write.dstBinding = 0;
+    write.descriptorCount = 1;
+    write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+    write.pImageInfo = &image;
+    vkUpdateDescriptorSets(device, 1, &write, 0, nullptr);
+  }
+  base_colours_ = static_buffer(context_, factors, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  uvs_ = static_buffer(context_, uvs, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT);
+  descriptor_pool_ = std::move(new_pool);
+  texture_sets_ = std::move(new_sets);
+  textures_ = std::move(uploaded);
+  for (std::size_t f = 0; f < faces; ++f) {
+    if (material_ranges_.empty() || material_ranges_.back().set != slot_of_face[f])
+      material_ranges_.push_back({std::uint32_t(3 * f), 0, slot_of_face[f]});
+    material_ranges_.back().index_count += 3;
+  }
 }
 
 void SceneRenderer::prepare(std::uint32_t frame_index, const SceneView& view) {
@@ -317,6 +438,7 @@ void SceneRenderer::prepare(std::uint32_t frame_index, const SceneView& view) {
   frame.show_mesh = view.show_mesh;
   frame.weight_colours = view.weight_colours;
   frame.wireframe = view.wireframe;
+  frame.materials = view.materials;
 
   Solids solids;
   if (view.show_bones && view.skeleton && view.T) add_bones(*view.skeleton, *view.T, view.selected_bone, solids);
@@ -367,6 +489,20 @@ void SceneRenderer::record(VkCommandBuffer cmd, std::uint32_t frame_index, VkExt
       vkCmdBindIndexBuffer(cmd, polygon_mode_line_ ? triangle_indices_.get() : edge_indices_.get(), 0,
                            VK_INDEX_TYPE_UINT32);
       vkCmdDrawIndexed(cmd, polygon_mode_line_ ? mesh_index_count_ : edge_index_count_, 1, 0, 0, 0);
+    } else if (frame.materials && !frame.weight_colours && !material_ranges_.empty()) {
+      const VkBuffer buffers[4] = {skinner_->positions_buffer(), skinner_->normals_buffer(), base_colours_.get(),
+                                   uvs_.get()};
+      const VkDeviceSize offsets[4] = {0, 0, 0, 0};
+      vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, textured_.get());
+      vkCmdPushConstants(cmd, textured_layout_.get(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                         sizeof(push), &push);
+      vkCmdBindVertexBuffers(cmd, 0, 4, buffers, offsets);
+      vkCmdBindIndexBuffer(cmd, triangle_indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+      for (const DrawRange& range : material_ranges_) {
+        vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, textured_layout_.get(), 0, 1,
+                                &texture_sets_[range.set], 0, nullptr);
+        vkCmdDrawIndexed(cmd, range.index_count, 1, range.first_index, 0, 0);
+      }
     } else {
       const VkBuffer buffers[3] = {skinner_->positions_buffer(), skinner_->normals_buffer(),
                                    frame.weight_colours ? weight_colours_.get() : plain_colours_.get()};

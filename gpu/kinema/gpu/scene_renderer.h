@@ -1,7 +1,8 @@
 #pragma once
 // Draws a Kinema scene into a render pass the caller owns: the skinned mesh
-// (straight from GpuSkinner's output buffers, lit by its normals, optionally
-// coloured by weights or drawn as a wireframe), the skeleton as the course's
+// (straight from GpuSkinner's output buffers, lit by its normals, in its
+// materials' base colours and textures, or in clay grey, or coloured by
+// weights, or drawn as a wireframe), the skeleton as the course's
 // pointed bones (octahedra from tail to tip, coloured by depth in the tree, the
 // selected one highlighted), a ground grid, and the caller's line and marker
 // overlays (IK targets, limit arcs). The editor draws it into its swapchain
@@ -21,13 +22,16 @@
 
 #include <Eigen/Core>
 #include <glm/glm.hpp>
+#include <memory>
 #include <vector>
 
 #include "kinema/gpu/buffer.h"
 #include "kinema/gpu/camera.h"
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/gpu_skinner.h"
+#include "kinema/gpu/texture.h"
 #include "kinema/runtime/bone.h"
+#include "kinema/runtime/material.h"
 
 namespace kinema::gpu {
 
@@ -49,6 +53,10 @@ struct SceneView {
   bool show_bones = true;
   bool show_grid = true;
   bool weight_colours = false;  // each bone a colour, blended by the vertex's weights
+  // The materials' base colours (factor × texture, lit in linear light) where
+  // set_materials gave some; off, or without materials: the clay grey.
+  // Weight colours and wireframe take precedence.
+  bool materials = true;
   bool wireframe = false;       // the mesh's edges instead of its shaded surface
   int selected_bone = -1;       // highlighted; -1 for none
   // Bones are drawn when both are set: tail T_i·rest_T_i·0, tip T_i·rest_T_i·(length,0,0).
@@ -74,6 +82,13 @@ class SceneRenderer {
   // (#F×3, indices < #V) and the influences for weight colouring. The skinner
   // must outlive the renderer or the next set_mesh.
   void set_mesh(const GpuSkinner& skinner, const Eigen::MatrixXi& F, const CompactSkin& skin);
+  // The mesh's materials (after set_mesh, which forgets them): face f is drawn
+  // with materials[face_material[f]] (-1: clay grey), textures sampled at UV.
+  // face_material is #F or empty (no materials); UV is #V×2, or empty when no
+  // material has a texture. Throws kinema::Error for sizes or indices that do
+  // not match, and whatever GpuTexture refuses.
+  void set_materials(const Eigen::MatrixXd& UV, const std::vector<int>& face_material,
+                     const std::vector<Material>& materials, const std::vector<Texture>& textures);
   void prepare(std::uint32_t frame, const SceneView& view);
   void record(VkCommandBuffer cmd, std::uint32_t frame, VkExtent2D extent) const;
 
@@ -85,14 +100,28 @@ class SceneRenderer {
   const Context& context_;
   bool polygon_mode_line_ = false;
   PipelineLayout layout_;
-  ShaderModule lit_vert_, lit_frag_, line_vert_, line_frag_;
-  Pipeline lit_, lines_, wire_;
+  DescriptorSetLayout texture_set_layout_;  // one combined image sampler
+  PipelineLayout textured_layout_;
+  ShaderModule lit_vert_, lit_frag_, textured_vert_, textured_frag_, line_vert_, line_frag_;
+  Pipeline lit_, textured_, lines_, wire_;
   const GpuSkinner* skinner_ = nullptr;
   std::uint32_t mesh_index_count_ = 0, edge_index_count_ = 0;
   Buffer triangle_indices_, edge_indices_, plain_colours_, weight_colours_, wire_colours_;
+  // Materials: per-vertex base colour factors and UVs, one texture (and its
+  // descriptor set) per model texture plus a white one for untextured faces,
+  // and the runs of triangles that share a texture.
+  std::vector<std::uint32_t> triangles_;  // the index buffer's contents, F in order
+  Buffer base_colours_, uvs_;
+  std::vector<std::unique_ptr<GpuTexture>> textures_;
+  DescriptorPool descriptor_pool_;
+  std::vector<VkDescriptorSet> texture_sets_;  // freed with the pool
+  struct DrawRange {
+    std::uint32_t first_index = 0, index_count = 0, set = 0;
+  };
+  std::vector<DrawRange> material_ranges_;  // empty: no materials, draw clay
   struct Frame {
     Camera camera;
-    bool show_mesh = false, weight_colours = false, wireframe = false;
+    bool show_mesh = false, weight_colours = false, wireframe = false, materials = false;
     Buffer solids;  // triangles of bones and markers: all positions, then normals, then colours
     std::uint32_t solid_vertices = 0;
     Buffer lines;   // grid then overlay segments: all positions, then colours
