@@ -56,6 +56,7 @@ struct Display {
   bool wireframe = false;
   bool bones = true;
   bool weight_colours = false;
+  bool materials = true;  // the rig's base colours and textures (glTF); off: clay grey
   SkinningMethod skinning = SkinningMethod::Lbs;
 };
 

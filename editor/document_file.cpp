@@ -136,7 +136,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["camera"] = {{"target", vec(doc.camera.target)}, {"yaw", doc.camera.yaw}, {"pitch", doc.camera.pitch},
                     {"distance", doc.camera.distance}, {"fov", doc.camera.fov}};
   root["display"] = {{"mesh", doc.display.mesh}, {"wireframe", doc.display.wireframe}, {"bones", doc.display.bones},
-                     {"weight_colours", doc.display.weight_colours},
+                     {"weight_colours", doc.display.weight_colours}, {"materials", doc.display.materials},
                      {"skinning", skinning_method_name(doc.display.skinning)}};
   root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}, {"clip", doc.playback_clip}};
   root["ik"] = {{"solver", doc.ik_solver}, {"iterations", doc.ik_iterations}};
@@ -230,6 +230,9 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   out.display.wireframe = r.boolean(r.member(display, "wireframe", "display"), "display.wireframe");
   out.display.bones = r.boolean(r.member(display, "bones", "display"), "display.bones");
   out.display.weight_colours = r.boolean(r.member(display, "weight_colours", "display"), "display.weight_colours");
+  // Documents saved before materials were drawn lack the toggle: they show materials.
+  if (display.is_object() && display.contains("materials"))
+    out.display.materials = r.boolean(display["materials"], "display.materials");
   const json& skinning = r.member(display, "skinning", "display");
   if (!skinning.is_string() || !parse_skinning_method(skinning.get<std::string>(), out.display.skinning))
     r.fail("display.skinning", "must be \"lbs\" or \"dqs\"");

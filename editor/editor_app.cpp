@@ -268,6 +268,7 @@ class EditorApp {
     vkDeviceWaitIdle(context_.device());
     skinner_.upload(rig.skin, rig.V, rig.N, rig.skeleton.size());
     renderer_.set_mesh(skinner_, rig.F, rig.skin);
+    renderer_.set_materials(rig.UV, rig.face_material, rig.materials, rig.textures);
     if (!rig.V.rows()) return;
     box_min_ = rig.V.colwise().minCoeff().transpose().cast<float>();
     box_max_ = rig.V.colwise().maxCoeff().transpose().cast<float>();

@@ -101,6 +101,7 @@ void menu_bar(Session& s, UiState& ui) {
     ImGui::MenuItem("Mesh", nullptr, &d.mesh);
     ImGui::MenuItem("Wireframe", nullptr, &d.wireframe);
     ImGui::MenuItem("Bones", nullptr, &d.bones);
+    ImGui::MenuItem("Materials", nullptr, &d.materials);
     ImGui::MenuItem("Weight colours", nullptr, &d.weight_colours);
     if (ImGui::MenuItem("Dual quaternion skinning", nullptr, d.skinning == SkinningMethod::Dqs))
       d.skinning = d.skinning == SkinningMethod::Dqs ? SkinningMethod::Lbs : SkinningMethod::Dqs;
@@ -646,6 +647,7 @@ void scene_overlays(const Session& s, gpu::SceneView& view) {
   view.show_bones = d.display.bones;
   view.wireframe = d.display.wireframe;
   view.weight_colours = d.display.weight_colours;
+  view.materials = d.display.materials;
   view.selected_bone = d.selected_bone;
   view.skeleton = &s.shown;
   view.T = &s.T;

@@ -184,6 +184,7 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     else if (what == "wireframe") d.wireframe = on;
     else if (what == "bones") d.bones = on;
     else if (what == "weights") d.weight_colours = on;
+    else if (what == "materials") d.materials = on;
     else if (what == "dqs") d.skinning = on ? SkinningMethod::Dqs : SkinningMethod::Lbs;
     else throw Error(file_, "line " + std::to_string(st.line), "unknown display toggle \"" + what + "\"");
   } else if (v == "playback-clip") {

@@ -18,7 +18,7 @@
 //   solver NAME [ITERATIONS]
 //   undo | redo | save PATH | open PATH
 //   camera YAW PITCH DISTANCE | frame-all | frame-selected
-//   display mesh|wireframe|bones|weights|dqs on|off
+//   display mesh|wireframe|bones|weights|materials|dqs on|off
 //   playback-clip K | bake
 //   screenshot PATH               the next presented frame, as PNG
 //   quit                          ends the session without asking
