@@ -38,6 +38,13 @@ nlohmann::json info_json(const Model& model) {
   info["rigid_parts"] = nlohmann::json::array();
   for (const RigidPart& part : model.rigid_parts)
     info["rigid_parts"].push_back({{"bone", part.bone}, {"vertices", part.vertex_count}, {"faces", part.face_count}});
+  info["materials"] = nlohmann::json::array();
+  for (const Material& m : model.materials)
+    info["materials"].push_back({{"name", m.name},
+                                 {"base_colour", {m.base_colour(0), m.base_colour(1), m.base_colour(2), m.base_colour(3)}},
+                                 {"texture", m.base_colour_texture}});
+  info["textures"] = nlohmann::json::array();
+  for (const Texture& t : model.textures) info["textures"].push_back({{"width", t.width}, {"height", t.height}});
   info["clips"] = nlohmann::json::array();
   for (const Clip& clip : model.clips)
     info["clips"].push_back({{"name", clip.name}, {"start", clip.start()}, {"duration", clip.duration()}});
@@ -72,6 +79,9 @@ void print_text(const Model& model, std::ostream& out) {
   for (const RigidPart& part : model.rigid_parts)
     out << "  bone " << part.bone << "  " << model.skeleton[part.bone].name << "  " << part.vertex_count
         << " vertices, " << part.face_count << " faces\n";
+  out << "materials: " << model.materials.size() << ", textures: " << model.textures.size();
+  for (const Texture& t : model.textures) out << " " << t.width << "x" << t.height;
+  out << "\n";
   out << "clips: " << model.clips.size() << "\n";
   for (size_t k = 0; k < model.clips.size(); ++k)
     out << "  " << k << "  " << model.clips[k].name << "  " << model.clips[k].duration() << " s\n";
@@ -97,7 +107,8 @@ KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "Prints the format, every bone (index, name, parent, length, joint limits),\n"
                "vertex and face counts, influences per vertex, how many vertices had weights\n"
                "summing off 1 by more than 1e-3 (renormalised), the rigid parts (glTF meshes\n"
-               "without a skin, each following its bone), the clips (name, duration)\n"
+               "without a skin, each following its bone), the materials (base colour factor,\n"
+               "texture) and textures (size), the clips (name, duration)\n"
                "and the IK effectors. --json prints the same as JSON (free limits as null).\n",
                run_info);
 
