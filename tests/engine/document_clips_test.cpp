@@ -149,10 +149,10 @@ TEST(BakeClip, ChangingOneBakedKeyMovesOnlyThatBoneAndOnlyNextToTheKey) {
   };
   for (const double t : {before + 0.25 * (key - before), key, key + 0.5 * (after - key)}) {
     EXPECT_GT((local(doc, t, bone).matrix() - local(unedited, t, bone).matrix()).norm(), 1e-3) << "t " << t;
-    for (std::size_t b = 0; b < doc.state.skeleton.size(); ++b)
-      if (static_cast<int>(b) != bone)
-        EXPECT_LT((local(doc, t, static_cast<int>(b)).matrix() - local(unedited, t, static_cast<int>(b)).matrix()).norm(), 1e-12)
-            << "bone " << b << " t " << t;
+    for (int b = 0; b < static_cast<int>(doc.state.skeleton.size()); ++b) {
+      if (b == bone) continue;
+      EXPECT_LT((local(doc, t, b).matrix() - local(unedited, t, b).matrix()).norm(), 1e-12) << "bone " << b << " t " << t;
+    }
   }
   for (const double t : {before, after, after + 0.01})
     EXPECT_LT((local(doc, t, bone).matrix() - local(unedited, t, bone).matrix()).norm(), 1e-12) << "t " << t;

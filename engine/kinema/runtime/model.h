@@ -10,8 +10,18 @@
 #include "kinema/runtime/clip.h"
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/ik_target.h"
+#include "kinema/runtime/material.h"
 
 namespace kinema {
+
+// A mesh that follows one bone rigidly (a glTF mesh node without a skin): its
+// vertices and faces are contiguous ranges of the model's V and F, and each of
+// its vertices has weight 1 on `bone`.
+struct RigidPart {
+  int bone = -1;
+  int first_vertex = 0, vertex_count = 0;
+  int first_face = 0, face_count = 0;
+};
 
 struct Model {
   std::string path;    // the file it was loaded from
@@ -26,6 +36,12 @@ struct Model {
   std::vector<int> ik_effectors;  // bones whose tips IK constrains by default
   std::vector<IkTarget> ik_targets;  // targets saved with the rig (a file Kinema exported)
   int renormalised_vertices = 0;  // vertices whose weights summed off 1 by > 1e-3
+  std::vector<RigidPart> rigid_parts;  // glTF only; by vertex order
+  // Appearance (glTF only; empty for course rigs, which are drawn as clay):
+  Eigen::MatrixXd UV;              // #V×2 TEXCOORD_0, (0,0) the image's top left; empty when no primitive has one
+  std::vector<int> face_material;  // #F index into materials, -1 for none; empty when the file has no materials
+  std::vector<Material> materials;
+  std::vector<Texture> textures;
 };
 
 }  // namespace kinema
