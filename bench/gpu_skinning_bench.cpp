@@ -59,7 +59,7 @@ struct Rig {
         weights[j].push_back(positive(random));
       }
     }
-    kinema::build_compact_skin(kBones, bones, weights, kInfluences, skin);
+    kinema::build_compact_skin(kinema::Skeleton(kBones), V, bones, weights, kInfluences, skin);
     rest.resize(vertices * 3);
     rest_normals.resize(vertices * 3);
     for (std::size_t j = 0; j < vertices; ++j)

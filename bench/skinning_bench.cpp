@@ -8,7 +8,11 @@
 // straightforward one-vertex-at-a-time compact float loop. The dense baseline,
 // skin/lbs/positions/threads:1/dense_seed_10k, is the seed-style loop of
 // linear_blend_skinning.h on a dense #V×64 weight matrix; it is so slow that
-// it runs on the first 10,000 vertices only. Results: docs/benchmarks.md (CPU skinning).
+// it runs on the first 10,000 vertices only. The dense mesh kind,
+//   skin/<lbs|dqs>/<positions|normals>/threads:<N>/dense18
+// is the same rig with 18 influences per vertex (a bounded-biharmonic course
+// rig's count, some weights small negatives), in the compact skin's 24 slots.
+// Results: docs/benchmarks.md (CPU skinning).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -26,6 +30,7 @@ namespace {
 constexpr std::size_t kVertices = 1000000;
 constexpr int kBones = 64;
 constexpr int kInfluences = 4;
+constexpr int kDenseInfluences = 18, kDenseSlots = 24;  // compact_influence_stride(18)
 constexpr std::size_t kDenseVertices = 10000;
 
 struct SyntheticRig {
@@ -33,7 +38,9 @@ struct SyntheticRig {
   kinema::CompactSkin skin;
   std::vector<float> rest, rest_normals, palette, positions, normals;
 
-  SyntheticRig() {
+  // `influences` non-zero weights per vertex in `slots` slots; with more than
+  // four, every fifth weight is a small negative (rows still sum to 1).
+  SyntheticRig(int influences, int slots) {
     std::mt19937 random(20080101u);
     std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
     for (int i = 0; i < kBones; ++i) {
@@ -42,16 +49,18 @@ struct SyntheticRig {
       T.push_back(M);
     }
     kinema::bone_palette(T, palette);
-    skin.influences = kInfluences;
+    skin.influences = slots;
     std::vector<std::uint16_t> order(kBones);
     std::iota(order.begin(), order.end(), 0);
+    std::vector<float> w(influences);
     for (std::size_t j = 0; j < kVertices; ++j) {
       std::shuffle(order.begin(), order.end(), random);  // distinct bones per vertex
-      float w[kInfluences], sum = 0.0f;
-      for (float& x : w) sum += (x = 0.01f + std::abs(unit(random)));
-      for (int k = 0; k < kInfluences; ++k) {
-        skin.bones.push_back(order[k]);
-        skin.weights.push_back(w[k] / sum);
+      float sum = 0.0f;
+      for (int k = 0; k < influences; ++k)
+        sum += (w[k] = influences > 4 && k % 5 == 4 ? -1e-5f : 0.01f + std::abs(unit(random)));
+      for (int k = 0; k < slots; ++k) {
+        skin.bones.push_back(k < influences ? order[k] : 0);
+        skin.weights.push_back(k < influences ? w[k] / sum : 0.0f);
       }
       const Eigen::Vector3f n = Eigen::Vector3f(unit(random), unit(random), unit(random)).normalized();
       for (int c = 0; c < 3; ++c) {
@@ -65,17 +74,22 @@ struct SyntheticRig {
 };
 
 const SyntheticRig& rig() {
-  static const SyntheticRig instance;
+  static const SyntheticRig instance(kInfluences, kInfluences);
+  return instance;
+}
+
+const SyntheticRig& dense_rig() {
+  static const SyntheticRig instance(kDenseInfluences, kDenseSlots);
   return instance;
 }
 
 void skin(benchmark::State& state, kinema::SkinningMethod method, bool with_normals, int threads,
-          kinema::SkinSimd simd) {
+          kinema::SkinSimd simd, bool dense) {
   if (!kinema::skin_simd_supported(simd)) {
     state.SkipWithError("this CPU lacks the path");
     return;
   }
-  SyntheticRig& r = const_cast<SyntheticRig&>(rig());  // outputs only
+  SyntheticRig& r = const_cast<SyntheticRig&>(dense ? dense_rig() : rig());  // outputs only
   kinema::SkinJob job;
   job.method = method;
   job.skin = &r.skin;
@@ -120,9 +134,13 @@ const bool registered = [] {
           std::string name = std::string("skin/") + kinema::skinning_method_name(method) + "/" +
                              (with_normals ? "normals" : "positions") + "/threads:" + std::to_string(threads);
           if (simd != SkinSimd::Automatic) name += std::string("/simd:") + kinema::skin_simd_name(simd);
-          benchmark::RegisterBenchmark(name.c_str(), skin, method, with_normals, threads, simd)
+          benchmark::RegisterBenchmark(name.c_str(), skin, method, with_normals, threads, simd, false)
               ->Unit(benchmark::kMillisecond)
               ->UseRealTime();
+          if (simd == SkinSimd::Automatic)
+            benchmark::RegisterBenchmark((name + "/dense18").c_str(), skin, method, with_normals, threads, simd, true)
+                ->Unit(benchmark::kMillisecond)
+                ->UseRealTime();
         }
   benchmark::RegisterBenchmark("skin/lbs/positions/threads:1/dense_seed_10k", dense_seed)
       ->Unit(benchmark::kMillisecond)

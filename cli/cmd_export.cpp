@@ -23,7 +23,12 @@ int run_export(const std::vector<std::string>& args) {
   } else {
     for (size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
   }
-  export_gltf(model, clips, fps, output);
+  const WeightClamp clamp = export_gltf(model, clips, fps, output);
+  if (clamp.clamped)
+    std::cerr << "clamped " << clamp.clamped << " negative weights (smallest " << clamp.smallest
+              << ") to 0 and renormalised their vertices, as glTF wants weights >= 0: that moves the mesh by "
+              << clamp.shift << " at most (" << clamp.shift / model.skin.size << " of its size), measured by LBS over "
+              << clamp.probe_poses << " poses (each bone bent 90 degrees alone)\n";
   std::cerr << "wrote " << output << " (" << model.skeleton.size() << " joints, " << model.V.rows()
             << " vertices, " << clips.size() << " animation" << (clips.size() == 1 ? "" : "s") << ")\n";
   return 0;
@@ -35,7 +40,10 @@ KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
                "usage: kinema export FILE [--clip K] [--fps F] --out OUT.gltf|OUT.glb\n\n"
                "Writes glTF 2.0: the rest mesh (positions, normals, triangles), a skin\n"
                "with one joint per bone (inverse bind matrix rest_T^-1), JOINTS_n/WEIGHTS_n\n"
-               "from the compact influences, and each clip as an animation. A .glb\n"
+               "from the compact influences (as many sets as needed; glTF wants weights\n"
+               ">= 0, so negative weights are clamped to 0 and their vertices renormalised,\n"
+               "and how far that moves the mesh is measured and printed), and each clip as\n"
+               "an animation. A .glb\n"
                "extension writes binary glTF; anything else a .gltf with the buffer\n"
                "embedded as base64. Vertices without weights are bound to a root joint\n"
                "that never moves, so they stay at rest.\n"

@@ -34,6 +34,12 @@ nlohmann::json info_json(const Model& model) {
   info["vertices"] = model.V.rows();
   info["faces"] = model.F.rows();
   info["influences_per_vertex"] = model.skin.influences;
+  info["influences_kept"] = model.skin.kept_influences;
+  info["influences_in_file"] = model.skin.source_influences;
+  info["negative_weights"] = model.skin.negative_weights;
+  info["smallest_weight"] = model.skin.smallest_weight;
+  info["dropped_bound"] = model.skin.dropped_bound;
+  info["dropped_bound_of_size"] = model.skin.size > 0.0 ? model.skin.dropped_bound / model.skin.size : 0.0;
   info["renormalised_vertices"] = model.renormalised_vertices;
   info["clips"] = nlohmann::json::array();
   for (const Clip& clip : model.clips)
@@ -63,7 +69,13 @@ void print_text(const Model& model, std::ostream& out) {
         << bone.name << "\n";
   }
   out << "vertices: " << model.V.rows() << "\nfaces: " << model.F.rows() << "\n";
-  out << "influences per vertex: " << model.skin.influences << "\n";
+  const CompactSkin& skin = model.skin;
+  out << "influences per vertex: " << skin.influences << " slots, at most " << skin.kept_influences
+      << " kept of the file's " << skin.source_influences << "\n";
+  out << "negative weights: " << skin.negative_weights;
+  if (skin.negative_weights) out << " (smallest " << limit_text(skin.smallest_weight) << ")";
+  out << "\ndropped weights move a vertex by at most: " << limit_text(skin.dropped_bound) << " ("
+      << limit_text(skin.size > 0.0 ? skin.dropped_bound / skin.size : 0.0) << " of the size)\n";
   out << "vertices renormalised: " << model.renormalised_vertices << "\n";
   out << "clips: " << model.clips.size() << "\n";
   for (size_t k = 0; k < model.clips.size(); ++k)
@@ -88,7 +100,11 @@ int run_info(const std::vector<std::string>& args) {
 KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "usage: kinema info FILE [--json]\n\n"
                "Prints the format, every bone (index, name, parent, length, joint limits),\n"
-               "vertex and face counts, influences per vertex, how many vertices had weights\n"
+               "vertex and face counts, influences per vertex (the compact skin's slots, the\n"
+               "most one vertex keeps, the most non-zero weights one vertex has in the file),\n"
+               "how many weights are negative and the smallest, a bound on how far the\n"
+               "weights left out of the compact skin move a vertex (absolute and as a\n"
+               "fraction of the bounding-box diagonal), how many vertices had weights\n"
                "summing off 1 by more than 1e-3 (renormalised), the clips (name, duration)\n"
                "and the IK effectors. --json prints the same as JSON (free limits as null).\n",
                run_info);

@@ -66,7 +66,7 @@ Model strip_model() {
     m.F.row(2 * c + 1) << 2 * c, 2 * c + 3, 2 * c + 1;
   }
   per_vertex_normals(m.V, m.F, m.N);
-  build_compact_skin(m.skeleton, m.W, 8, m.skin);
+  build_compact_skin(m.skeleton, m.V, m.W, 8, m.skin);
   Clip clip;
   clip.name = "wave";
   Track track;
@@ -241,7 +241,7 @@ TEST(ExportGltf, MoreThanFourInfluencesUseASecondSet) {
   m.skeleton.resize(6, m.skeleton[1]);
   for (int i = 2; i < 6; ++i) m.skeleton[i].weight_index = i;
   m.W = Eigen::MatrixXd::Constant(m.V.rows(), 6, 1.0 / 6.0);
-  build_compact_skin(m.skeleton, m.W, 8, m.skin);
+  build_compact_skin(m.skeleton, m.V, m.W, 8, m.skin);
   const json document = exported_document(m, {});
   const json& attributes = document["meshes"][0]["primitives"][0]["attributes"];
   EXPECT_TRUE(attributes.contains("JOINTS_1"));
@@ -253,7 +253,7 @@ TEST(ExportGltf, MoreThanFourInfluencesUseASecondSet) {
 TEST(ExportGltf, UnweightedVertexStaysAtRestAfterReimport) {
   Model m = strip_model();
   m.W.row(0).setZero();
-  build_compact_skin(m.skeleton, m.W, 8, m.skin);
+  build_compact_skin(m.skeleton, m.V, m.W, 8, m.skin);
   const Model reloaded = exported_and_reloaded(m, {0}, "unweighted.gltf");
   // The extra, never-moving root joint becomes a bone of its own.
   ASSERT_EQ(reloaded.skeleton.size(), 3u);

@@ -307,6 +307,77 @@ struct ReferenceGltf {
     return global(doc["skins"][skin]["joints"][k], a, t) * inverse_bind(skin, k);
   }
 
+  // Any accessor's numbers (FLOAT, UNSIGNED_BYTE or UNSIGNED_SHORT; normalised
+  // integers mapped to [0, 1] as glTF says), element by element.
+  std::vector<double> numbers(int index) const {
+    const json& a = doc["accessors"][index];
+    const json& view = doc["bufferViews"][a["bufferView"].get<int>()];
+    const int width = std::map<std::string, int>{{"SCALAR", 1}, {"VEC3", 3}, {"VEC4", 4}, {"MAT4", 16}}.at(a["type"]);
+    const int component = a["componentType"];
+    const std::size_t bytes = component == 5126 ? 4 : component == 5123 ? 2 : 1;
+    const std::size_t stride = view.value("byteStride", bytes * width);
+    const std::size_t start = view.value("byteOffset", 0) + a.value("byteOffset", 0);
+    const std::string& buffer = buffers[view["buffer"].get<int>()];
+    const bool normalised = a.value("normalized", false);
+    std::vector<double> out;
+    for (std::size_t e = 0; e < a["count"].get<std::size_t>(); ++e)
+      for (int c = 0; c < width; ++c) {
+        const char* at = buffer.data() + start + e * stride + bytes * c;
+        double x;
+        if (component == 5126) {
+          float f;
+          std::memcpy(&f, at, 4);
+          x = f;
+        } else if (component == 5123) {
+          std::uint16_t u;
+          std::memcpy(&u, at, 2);
+          x = normalised ? u / 65535.0 : u;
+        } else {
+          x = normalised ? static_cast<std::uint8_t>(*at) / 255.0 : static_cast<std::uint8_t>(*at);
+        }
+        out.push_back(x);
+      }
+    return out;
+  }
+
+  // glTF skinning in double of every skinned vertex (by node, primitive,
+  // vertex) at time t of animation a: Σ w_k · G(joint_k) · IBM_k · p over
+  // every JOINTS_n/WEIGHTS_n set, weights divided by their sum.
+  std::vector<Eigen::Vector3d> skinned(int a, double t) const {
+    std::vector<Eigen::Vector3d> out;
+    for (const json& n : doc["nodes"]) {
+      if (!n.contains("mesh") || !n.contains("skin")) continue;
+      const int skin = n["skin"];
+      std::vector<Eigen::Matrix4d> joint_matrices;
+      for (std::size_t k = 0; k < doc["skins"][skin]["joints"].size(); ++k)
+        joint_matrices.push_back(joint_matrix(skin, static_cast<int>(k), a, t));
+      for (const json& p : doc["meshes"][n["mesh"].get<int>()]["primitives"]) {
+        const json& attributes = p["attributes"];
+        const std::vector<double> v = numbers(attributes["POSITION"]);
+        std::vector<std::vector<double>> joints, weights;
+        for (int set = 0; attributes.contains("JOINTS_" + std::to_string(set)); ++set) {
+          joints.push_back(numbers(attributes["JOINTS_" + std::to_string(set)]));
+          weights.push_back(numbers(attributes["WEIGHTS_" + std::to_string(set)]));
+        }
+        for (std::size_t j = 0; j < v.size() / 3; ++j) {
+          Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
+          double sum = 0.0;
+          for (std::size_t set = 0; set < joints.size(); ++set)
+            for (int c = 0; c < 4; ++c) {
+              const double w = weights[set][4 * j + c];
+              M += w * joint_matrices[static_cast<std::size_t>(joints[set][4 * j + c])];
+              sum += w;
+            }
+          const Eigen::Matrix4d blend = sum > 0.0 ? Eigen::Matrix4d(M / sum) : Eigen::Matrix4d::Identity();
+          const Eigen::Vector4d q = blend *
+                                    Eigen::Vector4d(v[3 * j], v[3 * j + 1], v[3 * j + 2], 1.0);
+          out.push_back(q.head<3>());
+        }
+      }
+    }
+    return out;
+  }
+
   // Raw POSITION values of every skinned primitive, by node, primitive, vertex.
   std::vector<double> skinned_positions() const {
     std::vector<double> out;

@@ -73,8 +73,13 @@ TEST(ReadDmat, RejectsInfinity) {
   EXPECT_NE(error_of("2 1\n0.5 inf\n").find("row 0, column 1: weight is not a finite number"), std::string::npos);
 }
 
-TEST(ReadDmat, RejectsNegativeWeights) {
-  EXPECT_NE(error_of("2 1\n1.5 -0.5\n").find("row 0, column 1: negative weight -0.5"), std::string::npos);
+TEST(ReadDmat, ReadsSmallNegativeWeightsAsTheyAre) {
+  // Bounded biharmonic weights leave values such as -6.49e-08 (SPEC §1).
+  Eigen::MatrixXd W;
+  kinema::parse_dmat("w.dmat", "2 1\n1.0000000649 -6.49e-08\n", W);
+  ASSERT_EQ(W.rows(), 1);
+  EXPECT_EQ(W(0, 1), -6.49e-08);
+  EXPECT_EQ(W(0, 0), 1.0000000649);
 }
 
 TEST(ReadDmat, ReadsTheRobotArmWeightsWithRowsSummingToOne) {

@@ -102,7 +102,7 @@ INSTANTIATE_TEST_SUITE_P(
     EveryPath, SkinJobMatchesReference,
     ::testing::Combine(::testing::Values(SkinningMethod::Lbs, SkinningMethod::Dqs),
                        ::testing::Values(SkinSimd::Scalar, SkinSimd::Avx2, SkinSimd::Avx512),
-                       ::testing::Values(1, 2), ::testing::Range(1, kMaxInfluences + 1)),
+                       ::testing::Values(1, 2), ::testing::Values(1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 24, 32)),
     [](const auto& info) {
       return std::string(skinning_method_name(std::get<0>(info.param))) + "_" +
              skin_simd_name(std::get<1>(info.param)) + "_threads" +
@@ -184,7 +184,7 @@ TEST(SkinJob, VerticesWithoutWeightsStayAtRest) {
   for (int i = 0; i < 6; ++i) skeleton[i].weight_index = i;
   for (int j = 0; j < 20; j += 2) W(j, j % 6) = 1.0;  // odd vertices have no weight
   CompactSkin skin;
-  build_compact_skin(skeleton, W, 4, skin);
+  build_compact_skin(skeleton, rig.V, W, 4, skin);
   for (SkinningMethod method : {SkinningMethod::Lbs, SkinningMethod::Dqs}) {
     std::vector<float> positions(60), normals(60);
     SkinJob job;

@@ -106,15 +106,15 @@ TEST(SkinJobValidate, RejectsZeroVertices) {
 TEST(SkinJobValidate, RejectsZeroInfluences) {
   Rig rig = two_bone_rig();
   rig.skin.influences = 0;
-  expect_rejected(rig.job(SkinningMethod::Lbs), "outside 1..8");
+  expect_rejected(rig.job(SkinningMethod::Lbs), "influences per vertex is 0, not a stride");
 }
 
-TEST(SkinJobValidate, RejectsNineInfluences) {
+TEST(SkinJobValidate, RejectsNineInfluencesWhichNoKernelHas) {
   Rig rig = two_bone_rig();
   rig.skin.influences = 9;
   rig.skin.bones.assign(9, 0);
   rig.skin.weights.assign(9, 1.0f / 9);
-  expect_rejected(rig.job(SkinningMethod::Lbs), "outside 1..8");
+  expect_rejected(rig.job(SkinningMethod::Lbs), "influences per vertex is 9, not a stride");
 }
 
 TEST(SkinJobValidate, RejectsBonesAndWeightsOfDifferentSizes) {

@@ -83,7 +83,7 @@ Tube make_tube(int influences) {
       bones[j].push_back(b);
       weights[j].push_back(std::exp(-d * d));
     }
-  kinema::build_compact_skin(tube.bones, bones, weights, influences, tube.skin);
+  kinema::build_compact_skin(kinema::Skeleton(tube.bones), tube.V, bones, weights, influences, tube.skin);
   return tube;
 }
 

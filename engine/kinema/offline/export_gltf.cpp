@@ -12,6 +12,7 @@
 
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
+#include "kinema/runtime/forward_kinematics.h"
 #include "kinema/runtime/parents_first_order.h"
 #include "kinema/runtime/per_vertex_normals.h"
 #include "kinema/runtime/pose_at.h"
@@ -317,6 +318,80 @@ std::size_t add_animation(const Model& model, int clip_index, double fps, const 
 
 }  // namespace
 
+// The compact influences as glTF wants them: weights ≥ 0 (negatives clamped,
+// each vertex renormalised), in as many sets of four as the busiest vertex
+// needs. Measures how far the clamp moves each touched vertex, by LBS, under
+// every probe pose: each bone bent by 90° alone (a bound over all poses would
+// be the compact_skin.h one; these are what a user does first).
+void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vector<float>& weights, int& stride,
+                     WeightClamp& clamp) {
+  const CompactSkin& skin = m.skin;
+  const int slots = skin.influences;
+  const std::size_t vertices = skin.vertex_count();
+  std::vector<std::size_t> touched;
+  int most = 1;
+  for (std::size_t j = 0; j < vertices; ++j) {
+    int kept = 0;
+    bool negative = false;
+    for (int k = 0; k < slots; ++k) {
+      const float w = skin.weights[j * slots + k];
+      kept += w > 0.0f;
+      if (w < 0.0f) {
+        negative = true;
+        ++clamp.clamped;
+        clamp.smallest = std::min(clamp.smallest, static_cast<double>(w));
+      }
+    }
+    most = std::max(most, kept);
+    if (negative) touched.push_back(j);
+  }
+  stride = (most + 3) / 4 * 4;
+  bones.assign(vertices * stride, 0);
+  weights.assign(vertices * stride, 0.0f);
+  std::vector<float> original(touched.size() * slots), clamped(touched.size() * slots);
+  std::size_t next_touched = 0;
+  for (std::size_t j = 0; j < vertices; ++j) {
+    double sum = 0.0;
+    for (int k = 0; k < slots; ++k) sum += std::max(0.0f, skin.weights[j * slots + k]);
+    int out = 0;
+    const bool is_touched = next_touched < touched.size() && touched[next_touched] == j;
+    for (int k = 0; k < slots; ++k) {
+      const float w = skin.weights[j * slots + k];
+      const float kept = w > 0.0f ? static_cast<float>(w / sum) : 0.0f;
+      if (is_touched) {
+        original[next_touched * slots + k] = w;
+        clamped[next_touched * slots + k] = kept;
+      }
+      if (kept <= 0.0f) continue;
+      bones[j * stride + out] = skin.bones[j * slots + k];
+      weights[j * stride + out] = kept;
+      ++out;
+    }
+    next_touched += is_touched;
+  }
+  if (touched.empty()) return;
+  const std::size_t n = m.skeleton.size();
+  for (std::size_t probe = 0; probe < n; ++probe) {
+    Skeleton posed = m.skeleton;
+    for (Bone& bone : posed) bone.xzx.setZero();
+    posed[probe].xzx = Eigen::Vector3d(0.0, 90.0, 0.0);
+    Transforms T;
+    forward_kinematics(posed, T);
+    for (std::size_t t = 0; t < touched.size(); ++t) {
+      const Eigen::Vector3d v = m.V.row(touched[t]).transpose();
+      Eigen::Vector3d shift = Eigen::Vector3d::Zero();
+      for (int k = 0; k < slots; ++k) {
+        const std::size_t bone = skin.bones[touched[t] * slots + k];
+        const double change = static_cast<double>(clamped[t * slots + k]) - original[t * slots + k];
+        if (change != 0.0 && bone < n) shift += change * (T[bone] * v);
+        else if (change != 0.0) shift += change * v;
+      }
+      clamp.shift = std::max(clamp.shift, shift.norm());
+    }
+  }
+  clamp.probe_poses = static_cast<int>(n);
+}
+
 void GltfExportJob::Validate() const {
   if (!model) throw Error("<export>", "", "no model to export");
   const Model& m = *model;
@@ -380,7 +455,6 @@ void GltfExportJob::Run() {
   const Model& m = *model;
   const std::size_t n = m.skeleton.size();
   const std::size_t vertices = static_cast<std::size_t>(m.V.rows());
-  const int slots = m.skin.influences;
   Buffer buffer;
 
   // Mesh.
@@ -403,16 +477,21 @@ void GltfExportJob::Run() {
   const int index_accessor = add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer);
 
   // Influences, four per set; the identity slot (bone == n) is the root joint n.
+  std::vector<std::uint16_t> influence_bones;
+  std::vector<float> influence_weights;
+  int slots = 0;
+  WeightClamp weight_clamp;
+  gltf_influences(m, influence_bones, influence_weights, slots, weight_clamp);
   bool needs_root_joint = false;
-  for (std::size_t k = 0; k < m.skin.bones.size(); ++k)
-    needs_root_joint |= m.skin.bones[k] == n && m.skin.weights[k] > 0.0f;
+  for (std::size_t k = 0; k < influence_bones.size(); ++k)
+    needs_root_joint |= influence_bones[k] == n && influence_weights[k] > 0.0f;
   for (int set = 0; 4 * set < slots; ++set) {
     std::vector<std::uint16_t> joints(4 * vertices, 0);
     std::vector<float> weights(4 * vertices, 0.0f);
     for (std::size_t j = 0; j < vertices; ++j)
-      for (int c = 0; c < 4 && 4 * set + c < slots; ++c) {
-        joints[4 * j + c] = m.skin.bones[j * slots + 4 * set + c];
-        weights[4 * j + c] = m.skin.weights[j * slots + 4 * set + c];
+      for (int c = 0; c < 4; ++c) {
+        joints[4 * j + c] = influence_bones[j * slots + 4 * set + c];
+        weights[4 * j + c] = influence_weights[j * slots + 4 * set + c];
       }
     const std::string suffix = "_" + std::to_string(set);
     attributes["JOINTS" + suffix] = add_accessor(buffer, joints, kUnsignedShort, "VEC4", vertices, kArrayBuffer);
@@ -479,9 +558,10 @@ void GltfExportJob::Run() {
 
   bytes = binary ? glb(document.dump(), buffer.bin) : document.dump(1) + "\n";
   samples = sample_count;
+  clamp = weight_clamp;
 }
 
-void export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path) {
+WeightClamp export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -492,6 +572,7 @@ void export_gltf(const Model& model, const std::vector<int>& clips, double fps, 
   job.binary = extension == ".glb";
   job.Run();
   write_file_atomically(path, job.bytes);
+  return job.clamp;
 }
 
 }  // namespace kinema

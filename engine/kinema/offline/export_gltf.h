@@ -17,6 +17,11 @@
 // identity as its inverse bind matrix, so they stay at rest as in Kinema; the
 // root is a joint only when some vertex needs it.
 //
+// Weights. glTF wants them ≥ 0, so negative ones (course rigs from weight
+// solvers) are clamped to 0 and each vertex renormalised; the job measures
+// how far that moves the mesh (WeightClamp). JOINTS_n/WEIGHTS_n sets: as many
+// as the vertex with the most positive weights needs.
+//
 // Sampling. Viewers interpolate glTF rotations by slerp, not Catmull-Rom on
 // Euler angles, so each clip is sampled at every key time and on a uniform
 // grid of at least `fps` samples per second spanning the clip, and written as
@@ -61,6 +66,14 @@ namespace kinema {
 constexpr std::size_t kMaxExportBones = 65534;       // joints are unsigned shorts, plus the root
 constexpr std::size_t kMaxExportSamples = 1000000;  // per clip
 
+// What writing weights as glTF wants them (≥ 0) did to a rig with negatives.
+struct WeightClamp {
+  std::size_t clamped = 0;  // negative weights set to 0 (their vertices renormalised)
+  double smallest = 0.0;    // the most negative of them
+  double shift = 0.0;       // largest vertex displacement that causes, model units, by LBS
+  int probe_poses = 0;      // over these poses: each bone bent 90° (θ2) alone
+};
+
 struct GltfExportJob {
   // Inputs
   const Model* model = nullptr;
@@ -71,13 +84,14 @@ struct GltfExportJob {
   // Outputs
   std::string bytes;     // the whole file
   std::size_t samples = 0;  // sample times written, over all animations
+  WeightClamp clamp;        // the negative weights clamped on the way out
 
   void Validate() const;
   void Run();
 };
 
 // Runs the job (.glb when the path ends in .glb, any case, else .gltf) and
-// writes the result with write_file_atomically.
-void export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path);
+// writes the result with write_file_atomically; returns the job's clamp.
+WeightClamp export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path);
 
 }  // namespace kinema

@@ -296,7 +296,7 @@ Model load_course_rig(const std::string& path) {
                   " has only " + std::to_string(model.W.cols()) + " columns");
 
   per_vertex_normals(model.V, model.F, model.N);
-  model.renormalised_vertices = build_compact_skin(model.skeleton, model.W, kMaxInfluences, model.skin);
+  model.renormalised_vertices = build_compact_skin(model.skeleton, model.V, model.W, kMaxInfluences, model.skin);
   return model;
 }
 

@@ -542,8 +542,8 @@ Model load_gltf(const std::string& path) {
   }
   model.skeleton = std::move(bones.skeleton);
   rest_frames(bones, hierarchy, model.V, model.skeleton);
-  model.renormalised_vertices = build_compact_skin(static_cast<int>(model.skeleton.size()), mesh.vertex_bones,
-                                                   mesh.vertex_weights, kMaxInfluences, model.skin);
+  model.renormalised_vertices =
+      build_compact_skin(model.skeleton, model.V, mesh.vertex_bones, mesh.vertex_weights, kMaxInfluences, model.skin);
   for (std::size_t a = 0; a < gltf.animations.size(); ++a) model.clips.push_back(read_clip(path, gltf, a, hierarchy, bones));
   // The ends of the chains are what a user reaches for first.
   std::vector<char> has_child(model.skeleton.size(), 0);

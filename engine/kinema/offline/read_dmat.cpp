@@ -77,7 +77,6 @@ void parse_dmat(const std::string& path, const std::string& bytes, Eigen::Matrix
       if (ec != std::errc() || rest != token.data() + token.size())
         throw Error(path, place(), "\"" + std::string(token) + "\" is not a number");
       if (!std::isfinite(value)) throw Error(path, place(), "weight is not a finite number");
-      if (value < 0.0) throw Error(path, place(), "negative weight " + std::string(token));
       W(r, c) = value;
     }
   }

@@ -10,7 +10,8 @@
 // Throws kinema::Error naming the file and the place ("header", "row r,
 // column c") on: a header that is not two non-negative integers, a size the
 // file's bytes cannot hold (checked before allocating), too few or too many
-// values, non-numeric tokens, NaN or infinite values and negative weights.
+// values, non-numeric tokens, NaN or infinite values. Negative weights are
+// valid (SPEC §1: weight solvers leave small negatives).
 #include <Eigen/Core>
 #include <string>
 

@@ -126,9 +126,10 @@ void SkinJob::Validate() const {
   if (!rest_positions) reject("no rest positions (null pointer)");
   if (!positions) reject("no output positions (null pointer)");
   if (!palette) reject("no bone palette (null pointer)");
-  if (skin->influences < 1 || skin->influences > kMaxInfluences)
-    reject("influences per vertex is " + std::to_string(skin->influences) + ", outside 1.." +
-           std::to_string(kMaxInfluences));
+  if (skin->influences < 1 || skin->influences > kMaxInfluences ||
+      compact_influence_stride(skin->influences) != skin->influences)
+    reject("influences per vertex is " + std::to_string(skin->influences) +
+           ", not a stride the kernels have (1..8, 12, 16, 24, 32)");
   if (skin->bones.size() != skin->weights.size())
     reject("the skin has " + std::to_string(skin->bones.size()) + " bone indices but " +
            std::to_string(skin->weights.size()) + " weights");
@@ -207,9 +208,15 @@ void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen:
   for (Eigen::Index j = 0; j < vertices; ++j) {
     Eigen::Matrix3d L;  // maps normals, up to scale
     if (method == SkinningMethod::Lbs) {
+      // Divided by the weights' sum in double: stored as floats they sum to 1
+      // only within about 1e-7, which would shift vertices far from the origin.
       Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
-      for (int k = 0; k < influences; ++k)
+      double sum = 0.0;
+      for (int k = 0; k < influences; ++k) {
         M += skin.weights[j * influences + k] * bone(skin.bones[j * influences + k]).matrix().topRows<3>();
+        sum += skin.weights[j * influences + k];
+      }
+      M /= sum;
       U.row(j) = (M.leftCols<3>() * V.row(j).transpose() + M.col(3)).transpose();
       // The inverse transpose up to the positive factor |det|: the cofactor
       // matrix times sign(det). Unlike inverse() it stays finite where the

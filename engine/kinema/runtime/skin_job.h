@@ -12,8 +12,8 @@
 //
 // Validate() rejects, with a kinema::Error naming the rule:
 //   - a null skin, rest_positions, positions or palette pointer, zero vertices
-//   - skin->influences outside [1, kMaxInfluences], or bones/weights arrays
-//     whose sizes differ
+//   - skin->influences not one of compact_influence_stride()'s strides
+//     (1..8, 12, 16, 24, 32), or bones/weights arrays whose sizes differ
 //   - a bone index ≥ palette_bones (the palette has #bones + 1 entries)
 //   - normals requested (rest_normals set) without an output, or the reverse
 //   - threads < 1
@@ -67,7 +67,9 @@ struct SkinJob {
 //   skin    #V compact influences
 //   V, N    #V×3 rest positions and unit normals (N may have 0 rows: positions only)
 //   T       #bones pose transforms; bone index #bones is the identity.
-//           LBS: normals by the inverse transpose of the blended 3×3 matrix.
+//           LBS: the blend Σ w·T divided by Σ w in double (the stored float
+//           weights sum to 1 only to about 1e-7); normals by the inverse
+//           transpose of the blended 3×3 matrix.
 //           DQS: dual_quaternion_from_transform (polar rotation, translation)
 // Outputs:
 //   U, NU   #V×3 posed positions and unit normals (NU has N's rows)

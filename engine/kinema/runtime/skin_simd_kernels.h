@@ -254,7 +254,11 @@ BlockLoop block_loop(int influences) {
     case 5: return Loop<5>::run;
     case 6: return Loop<6>::run;
     case 7: return Loop<7>::run;
-    default: return Loop<8>::run;
+    case 8: return Loop<8>::run;
+    case 12: return Loop<12>::run;
+    case 16: return Loop<16>::run;
+    case 24: return Loop<24>::run;
+    default: return Loop<32>::run;  // the strides of compact_influence_stride()
   }
 }
 

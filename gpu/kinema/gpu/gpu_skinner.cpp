@@ -48,10 +48,11 @@ void validate_gpu_skin(const CompactSkin& skin, const Eigen::MatrixXd& V, const 
     throw Error(kFile, "vertices", "positions and normals must both be #V×3 (got " + std::to_string(V.rows()) + "×" +
                                        std::to_string(V.cols()) + " and " + std::to_string(N.rows()) + "×" +
                                        std::to_string(N.cols()) + ")");
-  if (skin.influences < 1 || skin.influences > kMaxInfluences)
+  if (skin.influences < 1 || skin.influences > kMaxInfluences ||
+      compact_influence_stride(skin.influences) != skin.influences)
     throw Error(kFile, "influences",
-                std::to_string(skin.influences) + " influences per vertex; the shader takes 1 to " +
-                    std::to_string(kMaxInfluences));
+                std::to_string(skin.influences) +
+                    " influences per vertex; compact skins have 1..8, 12, 16, 24 or 32 (compact_skin.h)");
   const std::size_t vertices = static_cast<std::size_t>(V.rows());
   const std::size_t slots = vertices * static_cast<std::size_t>(skin.influences);
   if (skin.bones.size() != slots || skin.weights.size() != slots)

@@ -9,7 +9,7 @@
 // #V·3 floats, tightly packed) or read_back() to the CPU.
 //
 // Inputs:
-//   skin      #V compact influences (1..8 per vertex), bone indices ≤ #bones
+//   skin      #V compact influences (a stride of 1..32 per vertex), bone indices ≤ #bones
 //   V, N      #V×3 rest positions and unit normals
 //   T         #bones pose transforms, the same #bones as at upload
 // Outputs:
@@ -35,7 +35,7 @@ namespace kinema::gpu {
 // Checks that a skin can be skinned on a device with these limits. Rejects,
 // with a kinema::Error("gpu skinning", place, problem):
 //   - zero vertices, or V and N with different row counts or not 3 columns
-//   - skin.influences outside [1, kMaxInfluences], or a skin whose slot count
+//   - skin.influences not a compact stride (1..8, 12, 16, 24, 32), or a skin whose slot count
 //     is not #V·influences
 //   - a bone index > bone_count (bone_count itself is the identity entry)
 //   - a palette ((bone_count + 1)·48 bytes) or a per-vertex buffer larger than
