@@ -15,16 +15,17 @@ namespace {
 namespace fs = std::filesystem;
 
 #ifdef KINEMA_HAVE_EDITOR
-// The default scene: assets/default/figure.json beside the working folder,
-// else in the source tree the binary was built from.
+// The default scene ships with the binary: KINEMA_DATA_FROM_BIN/default/figure.json
+// relative to the folder kinema is in (../share/kinema under an install prefix;
+// the build tree mirrors that layout, cli/CMakeLists.txt), so it is found from
+// any working folder.
 std::string default_scene() {
-  const fs::path relative = fs::path("assets") / "default" / "figure.json";
-  if (fs::exists(relative)) return relative.string();
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  for (fs::path dir = exe.parent_path(); !ec && !dir.empty() && dir != dir.root_path(); dir = dir.parent_path())
-    if (fs::exists(dir / relative)) return (dir / relative).string();
-  throw Error(relative.string(), "", "the default scene is missing; name a file to edit");
+  const fs::path scene = (exe.parent_path() / KINEMA_DATA_FROM_BIN / "default" / "figure.json").lexically_normal();
+  if (ec || !fs::exists(scene))
+    throw Error(scene.string(), "", "the default scene is missing (it is installed with kinema); name a file to edit");
+  return scene.string();
 }
 #endif
 
@@ -58,7 +59,8 @@ KINEMA_COMMAND("edit", "the interactive editor (window, Vulkan, Dear ImGui)",
                "usage: kinema edit [FILE] [--size WxH] [--script CMDS.txt] [--dump-state OUT.json]\n"
                "                   [--dump-every N] [--quit-after-frames N] [--screenshot OUT.png] [--no-vsync]\n\n"
                "Opens FILE (a .kinema document, a course rig .json, or a .gltf/.glb) in the\n"
-               "editor; with no FILE, the default scene assets/default/figure.json.\n"
+               "editor; with no FILE, the default scene installed with kinema\n"
+               "(share/kinema/default/figure.json beside its bin folder).\n"
                "  --script CMDS.txt       run scripted actions, one per line (see docs/editor.md)\n"
                "  --dump-state OUT.json   write the session's state on exit (and every N frames\n"
                "                          with --dump-every N)\n"

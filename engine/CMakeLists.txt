@@ -1,9 +1,25 @@
 # The engine: kinematics, animation, skinning and loaders. No window, no GPU.
+# Installed as the CMake package Kinema: find_package(Kinema) gives Kinema::engine.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
 file(GLOB KINEMA_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/kinema/runtime/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/kinema/offline/*.cpp)
 add_library(kinema_engine STATIC ${KINEMA_ENGINE_SOURCES})
-target_include_directories(kinema_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(kinema_engine PROPERTIES EXPORT_NAME engine)
+target_include_directories(kinema_engine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kinema_engine
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB)
+
+install(TARGETS kinema_engine EXPORT KinemaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY kinema/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kinema FILES_MATCHING PATTERN "*.h")
+set(KINEMA_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Kinema)
+install(EXPORT KinemaTargets NAMESPACE Kinema:: DESTINATION ${KINEMA_PACKAGE_DIR})
+configure_package_config_file(KinemaConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/KinemaConfig.cmake
+  INSTALL_DESTINATION ${KINEMA_PACKAGE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/KinemaConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/KinemaConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/KinemaConfigVersion.cmake
+  DESTINATION ${KINEMA_PACKAGE_DIR})

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds Kinema (Release) and opens the editor on the
-# default scene; with no display it renders the default scene headless instead.
+# Installs what is missing, builds the kinema binary only (Release; tests and
+# benchmarks are scripts/test.sh's) and opens the editor on the default scene;
+# with no display it renders the default scene headless instead.
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 kinema_install "${KINEMA_PACKAGES[@]}"
 cd "$KINEMA_ROOT"
-kinema_build build
+kinema_build build --target kinema
 scene=assets/default/figure.json
 if [ -n "${DISPLAY:-}" ] && [ -x build/cli/kinema ] && build/cli/kinema edit --help >/dev/null 2>&1; then
   exec build/cli/kinema edit "$scene"

@@ -21,11 +21,14 @@ kinema_install() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
 }
 
-# kinema_build DIR [cmake options...]: configure (Release unless told) and build everything.
+# kinema_build DIR [--target T]... [cmake options...]: configure (Release unless
+# told) and build the named targets, or everything when none is named.
 kinema_build() {
   local dir="$1"; shift
+  local targets=()
+  while [ "${1:-}" = --target ]; do targets+=(--target "$2"); shift 2; done
   cmake -S "$KINEMA_ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-  cmake --build "$dir" -j"$(nproc)"
+  cmake --build "$dir" -j"$(nproc)" "${targets[@]}"
 }
 
 # Starts Xvfb on a free display when there is no display; stops it at exit.

@@ -33,3 +33,15 @@ if(TARGET kinema_editor_lib)
   kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PROPERTIES LABELS editor RESOURCE_LOCK x_display)
 endif()
 kinema_add_tests(cli LIBRARIES kinema_engine PROPERTIES LABELS cli)
+
+# Installing: the installed binary from another folder, and a consumer of the
+# installed CMake package (tests/install/install_test.cmake).
+set(KINEMA_CONSUMER_FLAGS "")
+if(KINEMA_SANITIZE)
+  set(KINEMA_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME Install.InstalledKinemaRunsFromAnyFolderAndItsPackageBuildsAConsumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
+          "-DFLAGS=${KINEMA_CONSUMER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+set_tests_properties(Install.InstalledKinemaRunsFromAnyFolderAndItsPackageBuildsAConsumer PROPERTIES
+  LABELS "install;editor" RESOURCE_LOCK x_display TIMEOUT 900)

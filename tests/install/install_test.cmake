@@ -1,0 +1,52 @@
+# ctest: installs the build tree into a fresh prefix, runs the installed
+# kinema from another folder (info on the installed default scene; with a
+# display, edit with no file, which must find that scene), then configures,
+# builds and runs a consumer project against the installed Kinema package.
+# Inputs: BUILD (the build tree), SOURCE (the source tree), FLAGS (compile and
+# link flags the consumer needs to link the engine, e.g. sanitizers).
+set(work ${BUILD}/test-scratch/install)
+file(REMOVE_RECURSE ${work})
+file(MAKE_DIRECTORY ${work}/elsewhere)
+set(prefix ${work}/prefix)
+
+function(run what)
+  execute_process(COMMAND ${ARGN} WORKING_DIRECTORY ${work}/elsewhere RESULT_VARIABLE status
+                  OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "${what} failed (${status}):\n${out}\n${err}")
+  endif()
+  set(out "${out}" PARENT_SCOPE)
+endfunction()
+
+run("cmake --install" ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix})
+foreach(file bin/kinema share/kinema/default/figure.json include/kinema/runtime/skin_job.h
+        lib/cmake/Kinema/KinemaConfig.cmake)
+  if(NOT EXISTS ${prefix}/${file})
+    message(FATAL_ERROR "the install lacks ${file}")
+  endif()
+endforeach()
+
+set(scene ${prefix}/share/kinema/default/figure.json)
+run("installed kinema info" ${prefix}/bin/kinema info --json ${scene})
+string(JSON bones LENGTH "${out}" bones)
+
+if(DEFINED ENV{DISPLAY} AND NOT "$ENV{DISPLAY}" STREQUAL "")
+  run("installed kinema edit" ${prefix}/bin/kinema edit --quit-after-frames 3 --dump-state ${work}/state.json)
+  file(READ ${work}/state.json state)
+  string(JSON angles LENGTH "${state}" angles)
+  if(NOT angles EQUAL bones)
+    message(FATAL_ERROR "kinema edit with no file showed ${angles} bones, the default scene has ${bones}")
+  endif()
+else()
+  message(STATUS "no DISPLAY: the installed editor was not started")
+endif()
+
+run("configuring the consumer" ${CMAKE_COMMAND} -S ${SOURCE}/tests/install/consumer -B ${work}/consumer
+    -DCMAKE_PREFIX_PATH=${prefix} -DCMAKE_BUILD_TYPE=Release "-DCMAKE_CXX_FLAGS=${FLAGS}"
+    "-DCMAKE_EXE_LINKER_FLAGS=${FLAGS}")
+run("building the consumer" ${CMAKE_COMMAND} --build ${work}/consumer)
+run("the consumer" ${work}/consumer/consumer ${scene})
+if(NOT out MATCHES "^bones ${bones} tip ")
+  message(FATAL_ERROR "the consumer printed \"${out}\"; the default scene has ${bones} bones")
+endif()
+message(STATUS "consumer: ${out}")
