@@ -3,6 +3,7 @@
 // stays within 1e-6 of the size of SPEC §1's LBS with the file's weights.
 #include <gtest/gtest.h>
 
+#include <iostream>
 #include <random>
 
 #include "dense_weights_rig.h"
@@ -63,12 +64,14 @@ TEST_F(DenseWeights, EveryFastPathStaysWithinAMillionthOfTheSizeOfTheExactPose) 
   std::vector<float> rest, rest_normals;
   for (Eigen::Index j = 0; j < model.V.rows(); ++j)
     for (int c = 0; c < 3; ++c) rest.push_back(static_cast<float>(model.V(j, c))), rest_normals.push_back(static_cast<float>(model.N(j, c)));
+  double worst_reference = 0.0, worst_fast = 0.0;
   for (int trial = 0; trial < 5; ++trial) {
     const Transforms T = random_pose(model.skeleton, random);
     const Eigen::MatrixXd exact = exact_lbs(rig, T);
     Eigen::MatrixXd reference, normals;
     skin_reference(SkinningMethod::Lbs, model.skin, model.V, model.N, T, reference, normals);
     EXPECT_LE((reference - exact).rowwise().norm().maxCoeff(), 1e-6 * rig.size()) << "reference, trial " << trial;
+    worst_reference = std::max(worst_reference, (reference - exact).rowwise().norm().maxCoeff());
     std::vector<float> palette;
     bone_palette(T, palette);
     for (SkinSimd simd : {SkinSimd::Scalar, SkinSimd::Avx2, SkinSimd::Avx512}) {
@@ -89,8 +92,11 @@ TEST_F(DenseWeights, EveryFastPathStaysWithinAMillionthOfTheSizeOfTheExactPose) 
         worst = std::max(worst, (Eigen::Vector3d(positions[3 * j], positions[3 * j + 1], positions[3 * j + 2]) -
                                  exact.row(j).transpose()).norm());
       EXPECT_LE(worst, 1e-6 * rig.size()) << skin_simd_name(simd) << ", trial " << trial;
+      worst_fast = std::max(worst_fast, worst);
     }
   }
+  std::cout << "largest error as a fraction of the size: skin_reference " << worst_reference / rig.size()
+            << ", SkinJob " << worst_fast / rig.size() << "\n";
 }
 
 TEST_F(DenseWeights, TruncatingToEightInfluencesWouldNotBeWithinTheBound) {
@@ -109,4 +115,6 @@ TEST_F(DenseWeights, TruncatingToEightInfluencesWouldNotBeWithinTheBound) {
   }
   EXPECT_GT(worst, 1e-6 * rig.size());
   EXPECT_LE(worst, eight.dropped_bound);
+  std::cout << "eight influences: error " << worst / rig.size() << ", bound " << eight.dropped_bound / rig.size()
+            << " of the size\n";
 }
