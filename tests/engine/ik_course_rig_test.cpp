@@ -3,12 +3,14 @@
 // that some admissible pose reaches.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <random>
 
 #include "ik_test_rigs.h"
 #include "kinema/offline/load_course_rig.h"
 #include "kinema/runtime/analytic_kinematics_jacobian.h"
 #include "kinema/runtime/copy_skeleton_at.h"
+#include "kinema/runtime/forward_kinematics.h"
 #include "kinema/runtime/ik_job.h"
 #include "kinema/runtime/transformed_tips.h"
 #include "test_assets.h"
@@ -66,6 +68,49 @@ double reach_rate(const kinema::Model& model, int trials) {
     if (job.converged && (tips - goals).norm() <= 1e-5 * size) ++reached;
   }
   return static_cast<double>(reached) / trials;
+}
+
+// Share of goals that fix both the tip and the frame T_b · rest_T_b of the
+// rig's effector, taken from random admissible poses, that the default solver
+// reaches from the rest pose: tips within 1e-5 of the model size, frames within
+// 0.01°.
+double six_dof_reach_rate(const kinema::Model& model, int trials) {
+  std::mt19937 rng(43);
+  const Eigen::VectorXi b = effectors_of(model);
+  const double size = kinema_test::total_length(model.skeleton);
+  int reached = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    const Skeleton goal_pose =
+        kinema::copy_skeleton_at(model.skeleton, kinema_test::random_admissible_angles(model.skeleton, rng));
+    kinema::Transforms T;
+    kinema::forward_kinematics(goal_pose, T);
+    kinema::IkJob job;
+    job.skeleton = &model.skeleton;
+    job.effectors = b;
+    job.targets = kinema::transformed_tips(goal_pose, b);
+    job.oriented.resize(b.size());
+    job.orientations.resize(4 * b.size());
+    for (Eigen::Index e = 0; e < b.size(); ++e) {
+      const Eigen::Quaterniond frame((T[b(e)] * goal_pose[b(e)].rest_T).linear());
+      job.oriented(e) = static_cast<int>(e);
+      job.orientations.segment<4>(4 * e) = Eigen::Vector4d(frame.w(), frame.x(), frame.y(), frame.z());
+    }
+    job.Run();
+    if (job.converged && job.position_errors.maxCoeff() <= 1e-5 * size &&
+        job.orientation_errors_deg.maxCoeff() <= 0.01)
+      ++reached;
+  }
+  return static_cast<double>(reached) / trials;
+}
+
+TEST(IkCourseRig, DefaultSolverReachesReachable6DofGoalsOnRobotArm) {
+  REQUIRE_SHARED_ASSET(path, "course/robot-arm.json");
+  EXPECT_GE(six_dof_reach_rate(kinema::load_course_rig(path), 1000), 0.99);
+}
+
+TEST(IkCourseRig, DefaultSolverReachesReachable6DofGoalsOnIkeaLamp) {
+  REQUIRE_SHARED_ASSET(path, "course/ikea-lamp.json");
+  EXPECT_GE(six_dof_reach_rate(kinema::load_course_rig(path), 1000), 0.99);
 }
 
 TEST(IkCourseRig, AnalyticJacobianAgreesWithCentralDifferencesOnRobotArm) {

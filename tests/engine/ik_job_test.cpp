@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "kinema/runtime/error.h"
@@ -136,6 +137,121 @@ TEST_F(IkJobValidity, RejectsAMinimumAboveTheMaximum) {
 TEST_F(IkJobValidity, RejectsNonFiniteStartAngles) {
   skeleton[1].xzx(0) = std::numeric_limits<double>::infinity();
   expect_rejected("bone 1");
+}
+
+// The goals beyond tip positions (orientations, weights, chain lengths, poles).
+class IkJobGoalsValidity : public IkJobValidity {
+ protected:
+  IkJobGoalsValidity() {
+    job.oriented = Eigen::VectorXi::Constant(1, 0);
+    job.orientations = Eigen::Vector4d(std::sqrt(0.5), 0, 0, std::sqrt(0.5));
+    job.weights = Eigen::Vector2d(1.0, 0.5);
+    job.chain_lengths = Eigen::VectorXi::Constant(1, 2);
+    job.poled = Eigen::VectorXi::Constant(1, 0);
+    job.poles = Eigen::Vector3d(0, 0, 1);
+  }
+};
+
+TEST_F(IkJobGoalsValidity, AcceptsOrientationWeightsChainLengthAndPole) {
+  EXPECT_NO_THROW(job.Validate());
+  EXPECT_NO_THROW(job.Run());
+  EXPECT_EQ(job.position_errors.size(), 1);
+  EXPECT_EQ(job.orientation_errors_deg.size(), 1);
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAnOrientedIndexPastTheEffectors) {
+  job.oriented(0) = 1;
+  expect_rejected("oriented[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAnEffectorOrientedTwice) {
+  job.oriented = Eigen::VectorXi::Zero(2);
+  job.orientations = Eigen::Vector<double, 8>(1, 0, 0, 0, 1, 0, 0, 0);
+  expect_rejected("oriented[1]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsOrientationsOfTheWrongSize) {
+  job.orientations = Eigen::Vector3d(1, 0, 0);
+  expect_rejected("orientations");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsANonUnitQuaternion) {
+  job.orientations = Eigen::Vector4d(1, 1, 0, 0);
+  expect_rejected("orientations[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAZeroQuaternion) {
+  job.orientations = Eigen::Vector4d::Zero();
+  expect_rejected("orientations[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsANaNQuaternion) {
+  job.orientations(2) = std::numeric_limits<double>::quiet_NaN();
+  expect_rejected("orientations[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsWeightsOfTheWrongSize) {
+  job.weights = Eigen::VectorXd::Ones(1);
+  expect_rejected("weights");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsANegativeWeight) {
+  job.weights(1) = -0.25;
+  expect_rejected("weights[1]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsANaNWeight) {
+  job.weights(0) = std::numeric_limits<double>::quiet_NaN();
+  expect_rejected("weights[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsChainLengthsOfTheWrongSize) {
+  job.chain_lengths = Eigen::VectorXi::Ones(2);
+  expect_rejected("chain_lengths");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAChainLongerThanTheWayToTheRoot) {
+  job.chain_lengths(0) = 3;  // bone 1 has 2 bones up to its root
+  expect_rejected("chain_lengths[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsANegativeChainLength) {
+  job.chain_lengths(0) = -1;
+  expect_rejected("chain_lengths[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAPoleIndexPastTheEffectors) {
+  job.poled(0) = 2;
+  expect_rejected("poled[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsPolesOfTheWrongSize) {
+  job.poles = Eigen::Vector2d(0, 1);
+  expect_rejected("poles");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsANonFinitePole) {
+  job.poles(1) = std::numeric_limits<double>::infinity();
+  expect_rejected("poles");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAPoleOnAChainOfOneBone) {
+  job.chain_lengths(0) = 1;
+  expect_rejected("poled[0]");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsGoalsBeyondPositionsForTheSeedSolver) {
+  job.solver = "pgd";
+  expect_rejected("solver");
+}
+
+TEST_F(IkJobGoalsValidity, RejectsAnOrientationForTheAnalyticGradientDescent) {
+  job.weights.resize(0);
+  job.chain_lengths.resize(0);
+  job.poled.resize(0);
+  job.poles.resize(0);
+  job.solver = "pgd-analytic";
+  expect_rejected("solver");
 }
 
 TEST(IkSolverNames, ListsTheSeedMethodAndTheDefault) {

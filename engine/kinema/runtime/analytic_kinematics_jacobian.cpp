@@ -15,6 +15,7 @@ KinematicsWorkspace::KinematicsWorkspace(const Skeleton& skeleton)
       translation(skeleton.size()),
       joint(skeleton.size()),
       axes(skeleton.size()),
+      frame(skeleton.size()),
       tip(skeleton.size()),
       scaled(skeleton.size(), 0) {
   for (size_t i = 0; i < skeleton.size(); ++i) {
@@ -29,9 +30,8 @@ KinematicsWorkspace::KinematicsWorkspace(const Skeleton& skeleton)
   }
 }
 
-void tips_and_jacobian(const Skeleton& skeleton, const Eigen::VectorXd& A,
-                       const Eigen::VectorXi& b, KinematicsWorkspace& work, Eigen::VectorXd& x,
-                       Eigen::MatrixXd* J) {
+void pose_joint_frames(const Skeleton& skeleton, const Eigen::VectorXd& A,
+                       KinematicsWorkspace& work) {
   const double to_radians = M_PI / 180.0;
   for (const int i : work.order) {
     const Bone& bone = skeleton[i];
@@ -63,8 +63,16 @@ void tips_and_jacobian(const Skeleton& skeleton, const Eigen::VectorXd& A,
     work.linear[i] = MR * work.rest_inverse[i];
     work.translation[i] = MR * work.rest_offset[i] + M_translation;
     work.tip[i] = M_translation + bone.length * MR.col(0);
+    work.frame[i] = MR;
+    if (work.scaled[i]) work.frame[i].colwise().normalize();
   }
+}
 
+void tips_and_jacobian(const Skeleton& skeleton, const Eigen::VectorXd& A,
+                       const Eigen::VectorXi& b, KinematicsWorkspace& work, Eigen::VectorXd& x,
+                       Eigen::MatrixXd* J) {
+  const double to_radians = M_PI / 180.0;
+  pose_joint_frames(skeleton, A, work);
   const Eigen::Index k = b.size();
   if (x.size() != 3 * k) x.resize(3 * k);
   for (Eigen::Index e = 0; e < k; ++e) x.segment<3>(3 * e) = work.tip[b(e)];

@@ -41,9 +41,22 @@ struct KinematicsWorkspace {
   std::vector<Eigen::Vector3d> translation;   // #bones, translation of T_i
   std::vector<Eigen::Vector3d> joint;         // #bones, p_j
   std::vector<Eigen::Matrix3d> axes;          // #bones, columns: world axes of θ1, θ2, θ3
+  std::vector<Eigen::Matrix3d> frame;         // #bones, rotation of T_j · rest_T_j (columns normalised where scaled)
   std::vector<Eigen::Vector3d> tip;           // #bones, tip x_j
   std::vector<char> scaled;  // #bones, 1 where a glTF clip's motion (here or above) scales the frame
 };
+
+// The pose fields of a workspace (linear, translation, joint, axes, frame,
+// tip) at stacked angles A, in one forward pass.
+//
+// Inputs:
+//   skeleton  #bones list of bones (rest frames, lengths, parents)
+//   A         3·#bones stacked angles, degrees
+//   work      workspace of this skeleton
+// Outputs:
+//   work      its pose fields at A
+void pose_joint_frames(const Skeleton& skeleton, const Eigen::VectorXd& A,
+                       KinematicsWorkspace& work);
 
 // Tips, and optionally the Jacobian, at stacked angles A (instead of the
 // skeleton's own), reusing a workspace built from the same skeleton.

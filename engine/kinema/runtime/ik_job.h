@@ -19,6 +19,21 @@
 // bone lengths (1 when that sum is 0), so that the tolerance means the same on
 // rigs of any scale.
 //
+// Beyond tip positions (SPEC §3), for "lm" only (the seed's PGD stays the
+// seed's position-only problem):
+//   orientations   an effector's frame T_b · rest_T_b turned to a goal rotation;
+//                  E gains w_r · L² · θ², θ the angle (radians) between the
+//                  frame and its goal (ik_residual.h)
+//   weights        per effector, position weight w_p and rotation weight w_r
+//                  (E = Σ w_p ‖x − q‖² + …); w_p = 0 leaves the position free
+//   chain_lengths  N > 0: the effector and its N − 1 nearest ancestors are its
+//                  chain (Blender's chain count); 0: every ancestor. Bones in
+//                  no effector's chain keep their start angles
+//   poles          the chain's bend plane (its top joint, the joint of its
+//                  bone N/2 from the top, the effector's tip) turns towards a
+//                  pole point, as a secondary goal that never costs the primary
+//                  goals accuracy (levenberg_marquardt.h)
+//
 // Validate() rejects, with a kinema::Error naming the rule:
 //   - a null skeleton or an empty one
 //   - a parent index out of range or a parent cycle
@@ -29,6 +44,15 @@
 //   - a negative or non-finite tolerance
 //   - a NaN limit, a bone whose xzx_min > xzx_max on some angle, or non-finite
 //     start angles
+//   - an oriented or poled index outside [0, #k) or given twice
+//   - orientations.size() != 4·oriented.size(), a non-finite quaternion, or one
+//     whose norm is off 1 by more than 1e-4 (it is normalised before use)
+//   - weights neither empty nor 2·#k long, or a negative or non-finite weight
+//   - chain_lengths neither empty nor #k long, or a length below 0 or above the
+//     number of bones from the effector up to its root
+//   - poles.size() != 3·poled.size(), a non-finite pole, or a pole on an
+//     effector whose chain has fewer than 2 bones (no middle joint)
+//   - orientations, weights, chain lengths or poles with a solver other than "lm"
 // Run() validates first and writes nothing when invalid.
 #include <Eigen/Core>
 #include <string>
@@ -48,6 +72,13 @@ struct IkJob {
   std::string solver = "lm";
   int max_iterations = 100;
   double tolerance = 1e-12;            // stop when E(a) ≤ tolerance · (model size)²
+  // Optional goals (empty: none)
+  Eigen::VectorXi oriented;            // #o indices into effectors whose frame is turned to a goal
+  Eigen::VectorXd orientations;        // 4·#o unit quaternions w, x, y, z: goal rotations, pose space
+  Eigen::VectorXd weights;             // empty (all 1) or 2·#k: w_p, w_r per effector
+  Eigen::VectorXi chain_lengths;       // empty (every ancestor) or #k bones per chain, 0: every ancestor
+  Eigen::VectorXi poled;               // #p indices into effectors whose chain bends towards a pole
+  Eigen::VectorXd poles;               // 3·#p pole points, pose space
 
   // Outputs
   Eigen::VectorXd angles;  // 3·#bones solved angles, within limits
@@ -55,6 +86,8 @@ struct IkJob {
   int iterations = 0;      // iterations taken
   bool converged = false;  // E reached the tolerance
   std::vector<double> objective_history;  // 1 + iterations: E at the start, after each iteration
+  Eigen::VectorXd position_errors;         // #k ‖x_b − q‖ at the solution, model units
+  Eigen::VectorXd orientation_errors_deg;  // #k angle of each frame to its goal, degrees; NaN: no goal
 
   void Validate() const;
   void Run();

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "kinema/runtime/analytic_kinematics_jacobian.h"
+#include "kinema/runtime/ik_residual.h"
 
 namespace kinema {
 
@@ -15,30 +15,21 @@ namespace {
 // and reused by each restart.
 class Descent {
  public:
-  Descent(const Skeleton& skeleton, const Eigen::VectorXi& b, const Eigen::VectorXd& q,
-          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
-      : skeleton_(skeleton), b_(b), q_(q), lo_(lo), hi_(hi), n_(lo.size()), rows_(q.size()),
-        work_(skeleton), x_(rows_), x_trial_(rows_), r_(rows_), g_(n_), delta_(n_),
-        trial_(n_), step_(n_), Jstep_(rows_), y_(rows_), J_(rows_, n_), J_trial_(rows_, n_),
-        small_system_(rows_, rows_), small_solver_(rows_) {
+  Descent(IkResidual& residual, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
+      : residual_(residual), lo_(lo), hi_(hi), n_(lo.size()), rows_(residual.rows()), r_(rows_),
+        r_trial_(rows_), g_(n_), delta_(n_), trial_(n_), step_(n_), Jstep_(rows_), y_(rows_),
+        J_(rows_, n_), J_trial_(rows_, n_), small_system_(rows_, rows_), small_solver_(rows_) {
     free_.reserve(n_);
   }
 
   double objective(const Eigen::VectorXd& a) {
-    tips_and_jacobian(skeleton_, a, b_, work_, x_trial_, nullptr);
-    return (x_trial_ - q_).squaredNorm();
+    residual_.evaluate(a, r_trial_, nullptr);
+    return r_trial_.squaredNorm();
   }
 
-  // Descends from a (admissible) for at most `budget` iterations. After each
-  // iteration, appends the best E seen by any descent so far (best_E, kept with
-  // its angles best_a) to history; returns the iterations taken. With
-  // stop_on_stall, also ends after 4 accepted steps in a row that each fail to
-  // cut E by 10%: Gauss–Newton converges fast to a goal it can reach, so slow
-  // progress means a minimum above zero, where a restart does better.
   int run(Eigen::VectorXd a, const int budget, const double stop_objective, const bool stop_on_stall,
           double& best_E, Eigen::VectorXd& best_a, std::vector<double>& history) {
-    tips_and_jacobian(skeleton_, a, b_, work_, x_, &J_);
-    r_ = x_ - q_;
+    residual_.evaluate(a, r_, &J_);
     double E = r_.squaredNorm();
     auto keep_best = [&]() {
       if (E < best_E) {
@@ -114,17 +105,16 @@ class Descent {
         break;
       }
 
-      tips_and_jacobian(skeleton_, trial_, b_, work_, x_trial_, &J_trial_);
-      const double E_trial = (x_trial_ - q_).squaredNorm();
+      residual_.evaluate(trial_, r_trial_, &J_trial_);
+      const double E_trial = r_trial_.squaredNorm();
       Jstep_.noalias() = J_ * step_;
       const double predicted = E - (r_ + Jstep_).squaredNorm();
       if (E_trial < E) {
         slow = E_trial > 0.9 * E ? slow + 1 : 0;
         const double rho = predicted > 0.0 ? (E - E_trial) / predicted : 1.0;
         a = trial_;
-        x_.swap(x_trial_);
+        r_.swap(r_trial_);
         J_.swap(J_trial_);
-        r_ = x_ - q_;
         E = E_trial;
         keep_best();
         lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
@@ -142,14 +132,11 @@ class Descent {
   }
 
  private:
-  const Skeleton& skeleton_;
-  const Eigen::VectorXi& b_;
-  const Eigen::VectorXd& q_;
+  IkResidual& residual_;
   const Eigen::VectorXd& lo_;
   const Eigen::VectorXd& hi_;
   const Eigen::Index n_, rows_;
-  KinematicsWorkspace work_;
-  Eigen::VectorXd x_, x_trial_, r_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
+  Eigen::VectorXd r_, r_trial_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
   Eigen::MatrixXd J_, J_trial_, J_free_, small_system_, large_system_;
   Eigen::LDLT<Eigen::MatrixXd> small_solver_, large_solver_;
   std::vector<Eigen::Index> free_;
@@ -157,8 +144,7 @@ class Descent {
 
 }  // namespace
 
-void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
-                         const Eigen::VectorXd& q, const int max_iters,
+void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const int max_iters,
                          const double stop_objective, Eigen::VectorXd& a,
                          LevenbergMarquardtReport& report) {
   const Eigen::Index n = 3 * static_cast<Eigen::Index>(skeleton.size());
@@ -168,8 +154,13 @@ void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
     hi.segment<3>(3 * i) = skeleton[i].xzx_max;
   }
   a = a.cwiseMax(lo).cwiseMin(hi);
+  // A held bone is one whose limits close on its start angles: no descent
+  // frees it and every restart draws it there.
+  for (size_t i = 0; i < goals.held.size(); ++i)
+    if (goals.held[i]) lo.segment<3>(3 * i) = hi.segment<3>(3 * i) = a.segment<3>(3 * i);
 
-  Descent descent(skeleton, b, q, lo, hi);
+  IkResidual residual(skeleton, goals, false);
+  Descent descent(residual, lo, hi);
   double best_E = descent.objective(a);
   Eigen::VectorXd best_a = a;
   report.objective_history.assign(1, best_E);
@@ -198,6 +189,30 @@ void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
     start = best_a;
     report.iterations += descent.run(start, max_iters - report.iterations, stop_objective, false,
                                      best_E, best_a, report.objective_history);
+  }
+
+  // Poles: half of what is left descends on the primary rows plus the pole
+  // rows at a small weight, from the best pose; the rest polishes that pose on
+  // the primary rows alone. The result replaces the best pose only when its E
+  // is no higher than the best's (or within stop_objective), so a pole never
+  // costs the primary goals accuracy.
+  const int left = max_iters - report.iterations;
+  if (!goals.poles.empty() && left >= 2) {
+    IkResidual with_poles(skeleton, goals, true);
+    Descent secondary(with_poles, lo, hi);
+    Eigen::VectorXd candidate = best_a;
+    double candidate_E = secondary.objective(candidate);
+    std::vector<double> unused;
+    int used = secondary.run(best_a, left / 2, stop_objective, false, candidate_E, candidate, unused);
+    Eigen::VectorXd polished = candidate;
+    double polished_E = descent.objective(polished);
+    used += descent.run(candidate, left - used, stop_objective, false, polished_E, polished, unused);
+    if (polished_E <= std::max(best_E, stop_objective)) {
+      best_E = polished_E;
+      best_a = polished;
+    }
+    report.iterations += used;
+    report.objective_history.insert(report.objective_history.end(), used, best_E);
   }
   a = best_a;
   report.objective = best_E;

@@ -2,10 +2,12 @@
 // Levenberg–Marquardt (damped Gauss–Newton) inverse kinematics for several end
 // effectors at once, with joint limits, on the analytic Jacobian.
 //
-// Each iteration linearises the tips, x(a + δ) ≈ x + J δ, and solves
-//   (J_Fᵀ J_F + λ I) δ_F = −J_Fᵀ (x − q)
-// over the free angles F (or its 3k × 3k twin, δ_F = −J_Fᵀ (J_F J_Fᵀ + λ I)⁻¹ (x − q),
-// when there are fewer residuals than free angles). An angle is not free when
+// Each iteration linearises the residual r of the goals (ik_residual.h:
+// weighted tip positions and frame orientations), r(a + δ) ≈ r + J δ, and solves
+//   (J_Fᵀ J_F + λ I) δ_F = −J_Fᵀ r
+// over the free angles F (or its twin, δ_F = −J_Fᵀ (J_F J_Fᵀ + λ I)⁻¹ r, when
+// there are fewer residuals than free angles). With position goals only and
+// unit weights, r = x − q. An angle is not free when
 // its limits are equal, or when it sits on a limit and the gradient pushes it
 // outwards (the active set), so that steps slide along the limits instead of
 // being cut short by them. The trial a + δ is clamped into the limits and kept
@@ -27,10 +29,17 @@
 // unreachable goal needs to settle precisely. It returns the best pose of all
 // descents.
 //
+// Bones marked held keep their start angles (a chain length: only the bones
+// of some effector's chain move). Poles are secondary: with iterations left
+// after the primary goals, half of them descend on the primary rows plus the
+// pole rows (weight kPoleRowScale², ik_residual.h) from the best pose, the rest
+// polish that pose on the primary rows alone, and the result is kept only when
+// its E is no higher than before (or within stop_objective).
+//
 // Inputs:
 //   skeleton        #bones list of bones (rest frames, lengths, limits)
-//   b               #k end-effector bones
-//   q               3·#k goal positions, pose space
+//   goals           effectors, their goal positions and orientations, weights,
+//                   poles and held bones (ik_residual.h), already validated
 //   max_iters       iterations at most, in all descents (each solves one damped system)
 //   stop_objective  E at which the goals count as reached
 //   a               3·#bones start angles, degrees (projected into the limits first)
@@ -42,6 +51,7 @@
 #include <vector>
 
 #include "kinema/runtime/bone.h"
+#include "kinema/runtime/ik_residual.h"
 
 namespace kinema {
 
@@ -52,12 +62,13 @@ struct LevenbergMarquardtReport {
   double objective = 0.0;  // E at the returned angles
   // 1 + iterations values: E at the start, then the best E so far after each
   // iteration (never increasing: steps that raise E are rejected, and a restart
-  // that starts higher does not replace the best pose)
+  // that starts higher does not replace the best pose); the pole phase's
+  // iterations record E of the pose returned, which may sit higher, within
+  // stop_objective
   std::vector<double> objective_history;
 };
 
-void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
-                         const Eigen::VectorXd& q, const int max_iters,
+void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const int max_iters,
                          const double stop_objective, Eigen::VectorXd& a,
                          LevenbergMarquardtReport& report);
 
