@@ -3,10 +3,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include "cli_run.h"
 #include "kinema/offline/load_model.h"
+#include "kinema/runtime/forward_kinematics.h"
 #include "kinema/runtime/ik_job.h"
 #include "test_assets.h"
 
@@ -184,6 +186,109 @@ TEST(Cli, IkRejectsAnUnknownBone) {
   const auto result = run_kinema("ik " + quoted(rig) + " --target hand=0,0,0 --out /tmp/never.json");
   EXPECT_EQ(result.status, 2);
   EXPECT_NE(result.output.find("no bone named or numbered \"hand\""), std::string::npos) << result.output;
+}
+
+namespace {
+
+// The tip and frame (T_b · rest_T_b, as w,x,y,z) of robot-arm's last bone at
+// admissible angles, by forward kinematics: a 6-DoF goal the arm reaches.
+struct FrameGoal {
+  std::string position, orientation;
+};
+
+FrameGoal robot_arm_goal(const std::string& rig) {
+  kinema::Model model = kinema::load_model(rig);
+  model.skeleton[2].xzx = Eigen::Vector3d(70, 0, 0);
+  model.skeleton[3].xzx = Eigen::Vector3d(0, 30, 0);
+  model.skeleton[4].xzx = Eigen::Vector3d(0, -45, 0);
+  model.skeleton[5].xzx = Eigen::Vector3d(0, 20, 0);
+  model.skeleton[6].xzx = Eigen::Vector3d(0, 0, 100);
+  kinema::Transforms T;
+  kinema::forward_kinematics(model.skeleton, T);
+  const Eigen::Affine3d frame = T[6] * model.skeleton[6].rest_T;
+  const Eigen::Vector3d tip = frame * Eigen::Vector3d(model.skeleton[6].length, 0, 0);
+  const Eigen::Quaterniond q(frame.linear());
+  char position[256], orientation[256];
+  std::snprintf(position, sizeof position, "%.17g,%.17g,%.17g", tip.x(), tip.y(), tip.z());
+  std::snprintf(orientation, sizeof orientation, "%.17g,%.17g,%.17g,%.17g", q.w(), q.x(), q.y(), q.z());
+  return {position, orientation};
+}
+
+nlohmann::json run_ik_json(const std::string& arguments, const std::string& scratch) {
+  const std::string out = kinema_test::scratch_dir(scratch) + "/r.json";
+  const auto result = run_kinema("ik " + arguments + " --out " + quoted(out));
+  EXPECT_EQ(result.status, 0) << result.output;
+  if (result.status != 0) return nlohmann::json();
+  return nlohmann::json::parse(kinema_test::file_text(out));
+}
+
+}  // namespace
+
+TEST(Cli, IkTurnsTheEffectorFrameToAnOrientation) {
+  REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
+  const FrameGoal goal = robot_arm_goal(rig);
+  const auto r = run_ik_json(quoted(rig) + " --target 6=" + goal.position + " --orient 6=" + goal.orientation,
+                             "cli_ik_orient");
+  ASSERT_TRUE(r.is_object());
+  EXPECT_TRUE(r["converged"].get<bool>());
+  ASSERT_EQ(r["effectors"].size(), 1u);
+  EXPECT_EQ(r["effectors"][0]["bone"], 6);
+  // robot-arm's bones add up to about 0.74 model units.
+  EXPECT_LT(r["effectors"][0]["position_error"].get<double>(), 1e-6);
+  EXPECT_LT(r["effectors"][0]["orientation_error_deg"].get<double>(), 0.01);
+}
+
+TEST(Cli, IkGivesANullOrientationErrorWithoutOrient) {
+  REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
+  const FrameGoal goal = robot_arm_goal(rig);
+  const auto r = run_ik_json(quoted(rig) + " --target 6=" + goal.position, "cli_ik_no_orient");
+  ASSERT_TRUE(r.is_object());
+  ASSERT_EQ(r["effectors"].size(), 1u);
+  EXPECT_TRUE(r["effectors"][0]["orientation_error_deg"].is_null());
+  EXPECT_LT(r["effectors"][0]["position_error"].get<double>(), 1e-6);
+}
+
+TEST(Cli, IkChainLeavesTheBonesAboveItAtRest) {
+  REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
+  const FrameGoal goal = robot_arm_goal(rig);
+  const auto r = run_ik_json(quoted(rig) + " --target 6=" + goal.position + " --chain 6=2", "cli_ik_chain");
+  ASSERT_TRUE(r.is_object());
+  for (int bone = 0; bone < 5; ++bone)
+    EXPECT_EQ(r["angles"][bone], nlohmann::json::array({0.0, 0.0, 0.0})) << "bone " << bone;
+}
+
+TEST(Cli, IkTakesAPoleAndWeights) {
+  REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
+  const FrameGoal goal = robot_arm_goal(rig);
+  const auto r = run_ik_json(quoted(rig) + " --target 6=" + goal.position + " --orient 6=" + goal.orientation +
+                                 " --pole 6=0.5,0.5,0 --weight 6=1,0.5",
+                             "cli_ik_pole_weight");
+  ASSERT_TRUE(r.is_object());
+  EXPECT_TRUE(r["converged"].get<bool>());
+  EXPECT_LT(r["effectors"][0]["orientation_error_deg"].get<double>(), 0.01);
+}
+
+TEST(Cli, IkRejectsBadGoalOptions) {
+  REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
+  const std::string base = "ik " + quoted(rig) + " --target 6=0.1,0.2,0.3 --out /tmp/never.json ";
+  const std::pair<const char*, const char*> cases[] = {
+      {"--orient 6=1,1,0,0", "not a unit quaternion"},
+      {"--orient 6=1,0,0", "--orient expects BONE=w,x,y,z"},
+      {"--orient 3=1,0,0,0", "the bone has no --target"},
+      {"--orient 6=1,0,0,0 --orient 6=0,1,0,0", "given twice"},
+      {"--pole 6=1,nan,0", "--pole expects BONE=x,y,z with finite numbers"},
+      {"--chain 6=1.5", "--chain expects BONE=N with a whole number"},
+      {"--chain 6=9", "bones up to its root"},
+      {"--chain 6=1 --pole 6=0,1,0", "no middle joint"},
+      {"--weight 6=-1", "must be finite and non-negative"},
+      {"--weight 6=1,2,3", "--weight expects BONE=P[,R]"},
+      {"--orient 6=1,0,0,0 --solver pgd", "solves tip positions only"},
+  };
+  for (const auto& [options, message] : cases) {
+    const auto result = run_kinema(base + options);
+    EXPECT_EQ(result.status, 2) << options;
+    EXPECT_NE(result.output.find(message), std::string::npos) << options << ": " << result.output;
+  }
 }
 
 TEST(Cli, RenderRejectsAMalformedSize) {
