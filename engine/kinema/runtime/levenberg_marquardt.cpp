@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "kinema/runtime/ik_residual.h"
@@ -10,6 +11,8 @@
 namespace kinema {
 
 namespace {
+
+constexpr int kOrientedDraws = 2;
 
 // One damped Gauss–Newton descent from a start, with every buffer sized once
 // and reused by each restart.
@@ -172,16 +175,32 @@ void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const i
   // Restarts take up to 3/4 of the budget; the rest polishes the best pose
   // without the stall test, for goals that are out of reach, where the best is
   // a minimum above zero.
-  Eigen::VectorXd start = a;
+  Eigen::VectorXd start = a, candidate(n);
+  // Orientation goals over-determine chains with few joints (6 rows on the
+  // robot arm's 5 angles), where stalls under the limits are common: each
+  // restart starts from the lower-E of kOrientedDraws = 2 draws, which costs a
+  // residual evaluation, not an iteration (robot arm, 6-DoF, 3 × 1000 goals:
+  // 98.8–99.2% reached with one draw, 99.6–100% with two; more draws crowd the
+  // starts into the basins of low local minima: 97–98% on the lamp with 4 or
+  // 8). Position goals keep one draw, and with it the results they always had.
+  const int draws = goals.oriented.empty() ? 1 : kOrientedDraws;
   const int restart_budget = max_iters - max_iters / 4;
   while (report.iterations < restart_budget && best_E > stop_objective) {
     ++report.starts;
     report.iterations += descent.run(start, restart_budget - report.iterations, stop_objective,
                                      true, best_E, best_a, report.objective_history);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double low = std::max(lo(i), -180.0), high = std::min(hi(i), 180.0);
-      // A range entirely beyond ±180° gets its point nearest 0.
-      start(i) = low <= high ? low + (high - low) * unit(rng) : std::clamp(0.0, lo(i), hi(i));
+    double start_E = std::numeric_limits<double>::infinity();
+    for (int draw = 0; draw < draws; ++draw) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double low = std::max(lo(i), -180.0), high = std::min(hi(i), 180.0);
+        // A range entirely beyond ±180° gets its point nearest 0.
+        candidate(i) = low <= high ? low + (high - low) * unit(rng) : std::clamp(0.0, lo(i), hi(i));
+      }
+      const double E = draws == 1 ? 0.0 : descent.objective(candidate);
+      if (E < start_E) {
+        start_E = E;
+        start = candidate;
+      }
     }
   }
   if (report.iterations < max_iters && best_E > stop_objective) {

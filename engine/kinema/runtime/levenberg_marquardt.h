@@ -27,7 +27,8 @@
 // angles within ±180°) by a fixed-seed generator. Restarts use up to 3/4 of
 // max_iters; the rest polishes the best pose without the stall test, which an
 // unreachable goal needs to settle precisely. It returns the best pose of all
-// descents.
+// descents (with orientation goals, each restart from the better of two
+// draws).
 //
 // Bones marked held keep their start angles (a chain length: only the bones
 // of some effector's chain move). Poles are secondary: with iterations left
