@@ -55,5 +55,7 @@ if(BUILD_TESTING)
 endif()
 if(KINEMA_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+  # Orocos KDL, the peer IK solvers of bench/ik_kdl_bench.cpp; without it that one program is left out.
+  find_package(orocos_kdl QUIET)
   add_subdirectory(bench)
 endif()
