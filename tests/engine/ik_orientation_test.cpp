@@ -93,8 +93,8 @@ TEST(IkResidual, OrientationRowsAgreeWithCentralDifferencesOnRandomChains) {
   std::mt19937 rng(51);
   for (int trial = 0; trial < 20; ++trial) {
     const Skeleton skeleton = kinema_test::random_chain(8, rng, false);
-    Eigen::VectorXi b(2);
-    b << 7, 3;
+    // The leaf (7) and bones 5 and 3 up the chain.
+    Eigen::VectorXi b = Eigen::VectorXi::LinSpaced(3, 7, 3);
     expect_residual_agrees(skeleton, random_goals(skeleton, b, rng, trial % 2 == 1),
                            kinema_test::random_admissible_angles(skeleton, rng));
   }

@@ -10,6 +10,7 @@
 #include "kinema/runtime/copy_skeleton_at.h"
 #include "kinema/runtime/forward_kinematics.h"
 #include "kinema/runtime/ik_job.h"
+#include "kinema/runtime/ik_residual.h"
 #include "kinema/runtime/transformed_tips.h"
 
 namespace {
@@ -40,6 +41,43 @@ double pole_angle_deg(const Skeleton& limb, const Eigen::Vector3d& pole) {
 Eigen::Vector3d random_unit(std::mt19937& rng) {
   std::normal_distribution<double> normal;
   return Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+}
+
+TEST(IkResidual, PoleRowsAgreeWithCentralDifferences) {
+  // Chains of 5 under a trunk: poles over the last 2, 3 and all 5 bones, so
+  // that joints above the root, between root and middle, and below the middle
+  // are all exercised.
+  std::mt19937 rng(70);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Skeleton chain = kinema_test::random_chain(7, rng, false);
+    kinema::IkGoals goals;
+    goals.effectors = Eigen::VectorXi::Constant(1, 6);
+    goals.positions = Eigen::Vector3d::Zero();
+    goals.position_weights = Eigen::VectorXd::Ones(1);
+    goals.size = kinema_test::total_length(chain);
+    goals.pole_root = {5, 4, 2};
+    goals.pole_middle = {6, 5, 4};
+    goals.pole_end = {6, 6, 6};
+    for (int p = 0; p < 3; ++p) goals.poles.push_back(3.0 * random_unit(rng));
+    kinema::IkResidual residual(chain, goals, true);
+    ASSERT_EQ(residual.rows(), 12);
+    const Eigen::VectorXd A = kinema_test::random_admissible_angles(chain, rng);
+    Eigen::VectorXd r;
+    Eigen::MatrixXd J;
+    residual.evaluate(A, r, &J);
+    const double h = 1e-4;
+    for (Eigen::Index j = 0; j < A.size(); ++j) {
+      Eigen::VectorXd plus = A, minus = A, r_plus, r_minus;
+      plus(j) += h;
+      minus(j) -= h;
+      residual.evaluate(plus, r_plus, nullptr);
+      residual.evaluate(minus, r_minus, nullptr);
+      const Eigen::VectorXd column = (r_plus - r_minus) / (2 * h);
+      // Pole rows are differences of unit vectors scaled by 0.1·L; their
+      // entries per degree are ~1e-3·L, central differences good to ~1e-10·L.
+      EXPECT_LT((J.col(j).tail(9) - column.tail(9)).cwiseAbs().maxCoeff(), 1e-8 * goals.size) << "column " << j;
+    }
+  }
 }
 
 TEST(IkPole, TwoBoneLimbBendsTowardsThePoleWithin1Degree) {

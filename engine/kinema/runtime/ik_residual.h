@@ -24,8 +24,9 @@
 // m⊥ and p⊥ are m − r and pole − r with their u parts removed. The residual is
 // zero when the middle joint lies in the plane of r, x and the pole, on the
 // pole's side (and, having no direction, when the chain or the pole is on the
-// line r–x). Its rows come from central differences (h = 1e-6°): they only
-// steer a secondary descent that never decides the primary goals' accuracy.
+// line r–x). Its Jacobian is the chain rule through u, m⊥ and p⊥ of the
+// tip's and the joints' motions (a joint moves a bone's joint only from above
+// it).
 #include <Eigen/Core>
 #include <vector>
 
@@ -65,15 +66,16 @@ class IkResidual {
   void evaluate(const Eigen::VectorXd& A, Eigen::VectorXd& r, Eigen::MatrixXd* J);
 
  private:
-  void pole_rows(const KinematicsWorkspace& work, Eigen::Ref<Eigen::VectorXd> r) const;
+  // The pole rows of r and, when J is not null, of J, from work_.
+  void pole_rows(Eigen::Ref<Eigen::VectorXd> r, Eigen::MatrixXd* J) const;
 
   const Skeleton& skeleton_;
   const IkGoals& goals_;
   const bool with_poles_;
   Eigen::Index rows_;
   Eigen::Index pole_offset_;
-  KinematicsWorkspace work_, probe_;
-  Eigen::VectorXd probe_angles_, plus_, minus_;
+  KinematicsWorkspace work_;
+  std::vector<Eigen::Vector3d> phi_;  // #o rotation vectors of the last evaluation
 };
 
 }  // namespace kinema
