@@ -247,6 +247,30 @@ Command set_target_pinned(int index, bool pinned) {
           }};
 }
 
+Command set_target_goals(int index, const IkTarget& goals, const std::string& label, const std::string& merge_key) {
+  return {label, merge_key, [=](DocumentState& s) {
+            check_target(s, index, label);
+            if (!goals.orientation.allFinite() || std::abs(goals.orientation.norm() - 1.0) > 1e-4)
+              reject(label, "the orientation must be a unit quaternion");
+            check_finite(goals.pole, label, "the pole");
+            int depth = 0;
+            for (int b = s.targets[index].bone; b >= 0; b = s.skeleton[b].parent) ++depth;
+            if (goals.chain < 0 || goals.chain > depth)
+              reject(label, "the chain length must be 0 (every ancestor) to " + std::to_string(depth));
+            if (!std::isfinite(goals.position_weight) || !std::isfinite(goals.rotation_weight) ||
+                goals.position_weight < 0 || goals.rotation_weight < 0)
+              reject(label, "weights must be finite and not negative");
+            IkTarget& t = s.targets[index];
+            t.oriented = goals.oriented;
+            t.orientation = goals.orientation.normalized();
+            t.has_pole = goals.has_pole;
+            t.pole = goals.pole;
+            t.chain = goals.chain;
+            t.position_weight = goals.position_weight;
+            t.rotation_weight = goals.rotation_weight;
+          }};
+}
+
 Command insert_keys(const std::vector<int>& bones, const std::vector<Eigen::Vector3d>& xzx, double time,
                     const std::string& label) {
   return {label, "", [=](DocumentState& s) {

@@ -72,6 +72,11 @@ Command add_ik_target(int bone, const Eigen::Vector3d& position);
 Command remove_ik_target(int index);
 Command move_ik_target(int index, const Eigen::Vector3d& position);  // merges per target
 Command set_target_pinned(int index, bool pinned);
+// A target's goals beyond its position: orientation, pole, chain length and
+// weights (IkTarget), taken from `goals` (its bone, position and pin are
+// ignored). Drags and sliders pass a merge key so that one gesture is one step.
+Command set_target_goals(int index, const IkTarget& goals, const std::string& label,
+                         const std::string& merge_key = "");
 
 // Keys, in the current clip. Times lie in [0, its length]; two keys of a
 // track never share a time.

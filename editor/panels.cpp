@@ -12,6 +12,7 @@
 
 #include "editor/camera.h"
 #include "editor/picking.h"
+#include "editor/target_gizmo.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/euler_angles_to_transform.h"
 #include "kinema/runtime/ik_job.h"
@@ -192,21 +193,43 @@ void viewport(Session& s, UiState& ui, float width, float height) {
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Right)))
       ui.panning = true;
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt) {
-      // A target under the mouse starts a drag; otherwise the click picks a bone.
-      int hit = -1;
+      // A target, its pole or its rotation ring under the mouse starts a drag
+      // (pole and target markers first, rings within 6 pixels after); otherwise
+      // the click picks a bone.
+      int hit = -1, gizmo = -1;
       double best = 12.0;
+      const double radius = ring_radius(s.shown);
       for (std::size_t i = 0; i < s.doc.state.targets.size(); ++i) {
+        const IkTarget& t = s.doc.state.targets[i];
         Eigen::Vector2d px;
-        if (!project_to_pixel(camera, rect, s.doc.state.targets[i].position, px)) continue;
-        const double d = (px - Eigen::Vector2d(mouse.x, mouse.y)).norm();
-        if (d < best) {
-          best = d;
+        const Eigen::Vector2d at(mouse.x, mouse.y);
+        if (project_to_pixel(camera, rect, t.position, px) && (px - at).norm() < best) {
+          best = (px - at).norm();
           hit = static_cast<int>(i);
+          gizmo = -1;
+        }
+        if (t.has_pole && project_to_pixel(camera, rect, t.pole, px) && (px - at).norm() < best) {
+          best = (px - at).norm();
+          hit = static_cast<int>(i);
+          gizmo = 3;
+        }
+      }
+      for (std::size_t i = 0; hit < 0 && i < s.doc.state.targets.size(); ++i) {
+        const IkTarget& t = s.doc.state.targets[i];
+        if (!t.oriented) continue;
+        const int ring = ring_under_pixel(camera, rect, t, radius, mouse.x, mouse.y);
+        if (ring >= 0) {
+          hit = static_cast<int>(i);
+          gizmo = ring;
         }
       }
       if (hit >= 0) {
         s.begin_drag(hit);
         ui.mouse_drag = true;
+        ui.gizmo = gizmo;
+        ui.grab_x = mouse.x;
+        ui.grab_y = mouse.y;
+        ui.grab_start = s.doc.state.targets[hit];
         s.doc.selected_bone = s.doc.state.targets[hit].bone;
       } else {
         Eigen::Vector3d origin, direction;
@@ -221,8 +244,15 @@ void viewport(Session& s, UiState& ui, float width, float height) {
   if (ui.panning) pan(camera, io.MouseDelta.x, io.MouseDelta.y, rect.y1 - rect.y0);
   if (s.dragged_target >= 0 && ui.mouse_drag) {  // scripted drags end themselves
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-      const Eigen::Vector3d anchor = s.doc.state.targets[s.dragged_target].position;
-      s.drag_to(drag_on_view_plane(camera, rect, mouse.x, mouse.y, anchor));
+      if (ui.gizmo < 0) {
+        const Eigen::Vector3d anchor = s.doc.state.targets[s.dragged_target].position;
+        s.drag_to(drag_on_view_plane(camera, rect, mouse.x, mouse.y, anchor));
+      } else if (ui.gizmo < 3) {
+        s.drag_orientation_to(turn_by_ring(camera, rect, ui.grab_start, ui.gizmo, Eigen::Vector2d(ui.grab_x, ui.grab_y),
+                                           Eigen::Vector2d(mouse.x, mouse.y)));
+      } else {
+        s.drag_pole_to(drag_on_view_plane(camera, rect, mouse.x, mouse.y, ui.grab_start.pole));
+      }
     } else {
       s.end_drag();
       ui.mouse_drag = false;
@@ -335,6 +365,30 @@ void ik_panel(Session& s, UiState& ui) {
     ImGui::Text("%s  gap %.4f", bone_label(s.doc, t.bone).c_str(), gap);
     ImGui::SameLine();
     if (ImGui::SmallButton("remove")) remove = static_cast<int>(i);
+    // Goals beyond the tip: each change is an undo step; a slider drag or a
+    // chain edit merges into one per target.
+    const std::string n = std::to_string(i);
+    bool oriented = t.oriented, poled = t.has_pole;
+    if (ImGui::Checkbox("orient", &oriented)) s.orient_target(static_cast<int>(i), oriented);
+    note(ui, "ik.orient." + n);
+    ImGui::SameLine();
+    if (ImGui::Checkbox("pole", &poled)) s.pole_target(static_cast<int>(i), poled);
+    note(ui, "ik.pole." + n);
+    ImGui::SameLine();
+    IkTarget goals = t;
+    ImGui::SetNextItemWidth(80);
+    if (ImGui::InputInt("chain", &goals.chain) && goals.chain >= 0)
+      s.execute(set_target_goals(static_cast<int>(i), goals, "Chain of IK target " + n));
+    note(ui, "ik.chain." + n);
+    float weights[2] = {static_cast<float>(t.position_weight), static_cast<float>(t.rotation_weight)};
+    ImGui::SetNextItemWidth(160);
+    if (ImGui::SliderFloat2("weights (position, rotation)", weights, 0.0f, 1.0f)) {
+      goals.position_weight = weights[0];
+      goals.rotation_weight = weights[1];
+      s.execute(set_target_goals(static_cast<int>(i), goals, "Weights of IK target " + n, "weights:" + n));
+    }
+    if (ImGui::IsItemDeactivatedAfterEdit()) s.history.end_gesture();
+    note(ui, "ik.weights." + n);
     ImGui::PopID();
   }
   if (remove >= 0) s.execute(remove_ik_target(remove));
@@ -732,6 +786,26 @@ void scene_overlays(const Session& s, gpu::SceneView& view) {
     const Eigen::Vector3d tip = s.tip(t.bone);
     if ((tip - t.position).norm() > 1e-3 * scale)  // unreachable (or not yet reached): a thin line to the tip
       view.lines.push_back({to_glm(tip), to_glm(t.position), glm::vec4(1, 0.4f, 0.4f, 1)});
+    // The dragged target as the gesture has it, the others as the document does.
+    const IkTarget& shown_goal = dragged ? s.drag_goal : t;
+    if (shown_goal.oriented) {  // rotation rings about the goal frame's x (red), y (green), z (blue)
+      const glm::vec4 ring_colours[3] = {{1, 0.3f, 0.3f, 1}, {0.3f, 1, 0.3f, 1}, {0.35f, 0.5f, 1, 1}};
+      for (int axis = 0; axis < 3; ++axis) {
+        const std::vector<Eigen::Vector3d> ring = ring_points(shown_goal, axis, ring_radius(s.shown));
+        for (int k = 0; k < kRingSegments; ++k)
+          view.lines.push_back({to_glm(ring[k]), to_glm(ring[(k + 1) % kRingSegments]), ring_colours[axis]});
+      }
+    }
+    if (shown_goal.has_pole) {  // a violet marker, and a thin line to the joint it turns
+      gpu::Marker pole;
+      pole.position = to_glm(shown_goal.pole);
+      pole.radius = static_cast<float>(0.04 * scale);
+      pole.colour = glm::vec4(0.8f, 0.4f, 1, 1);
+      view.markers.push_back(pole);
+      Eigen::Vector3d root, middle;
+      s.chain_joints(shown_goal, root, middle);
+      view.lines.push_back({to_glm(shown_goal.pole), to_glm(middle), pole.colour});
+    }
   }
   // Limit arcs of the selected bone, in its parent's frame at the joint:
   // bend sweeps Rz over [min, max] at the current second twist, the second

@@ -19,7 +19,8 @@ const std::map<std::string, std::pair<int, int>>& verbs() {
       {"key-selected", {0, 0}}, {"key-all", {0, 0}}, {"key-ik", {0, 0}}, {"select-key", {2, 3}},
       {"clear-keys", {0, 0}}, {"delete-keys", {0, 0}}, {"move-keys", {1, 1}}, {"interpolation", {2, 2}},
       {"clip-length", {1, 1}}, {"copy-pose", {0, 0}}, {"paste-pose", {0, 0}}, {"add-target", {1, 1}},
-      {"remove-target", {1, 1}}, {"pin-target", {2, 2}}, {"drag-target", {4, 5}}, {"solver", {1, 2}},
+      {"remove-target", {1, 1}}, {"pin-target", {2, 2}}, {"orient-target", {2, 2}},
+      {"pole-target", {2, 2}}, {"chain-target", {2, 2}}, {"weight-target", {3, 3}}, {"drag-target", {4, 5}}, {"solver", {1, 2}},
       {"undo", {0, 0}}, {"redo", {0, 0}}, {"save", {1, 1}}, {"open", {1, 1}}, {"camera", {3, 3}},
       {"frame-all", {0, 0}}, {"frame-selected", {0, 0}}, {"display", {2, 2}}, {"clip", {1, 1}},
       {"add-clip", {1, 2}}, {"rename-clip", {2, 2}}, {"duplicate-clip", {2, 2}}, {"delete-clip", {1, 1}},
@@ -77,7 +78,7 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
                            step.verb == "export" || step.verb == "clip" || (step.verb == "add-clip" && i == 0) ||
                            ((step.verb == "rename-clip" || step.verb == "duplicate-clip") && i == 1) ||
                            (step.verb == "interpolation" && i == 1) || step.verb == "display" ||
-                           (step.verb == "solver" && i == 0) || (step.verb == "pin-target" && i == 1) ||
+                           (step.verb == "solver" && i == 0) || ((step.verb == "pin-target" || step.verb == "orient-target" || step.verb == "pole-target") && i == 1) ||
                            (step.verb == "select-key" && i == 2);
       if (!textual) number(step, i, file);
       if (step.verb == "select-key" && i == 2 && a != "add")
@@ -95,7 +96,10 @@ void ScriptRunner::frame(Session& s, const ScriptHost& host) {
     s.drag_to(drag_from_ + f * (drag_to_ - drag_from_));
     return;
   }
-  if (s.dragged_target >= 0) s.end_drag();  // the frame after the last drag step
+  if (scripted_drag_) {  // the frame after the last drag step
+    s.end_drag();
+    scripted_drag_ = false;
+  }
   if (wait_ > 0) {
     --wait_;
     return;
@@ -158,11 +162,24 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
   else if (v == "add-target") s.add_target_at_tip(idx(0));
   else if (v == "remove-target") s.execute(remove_ik_target(idx(0)));
   else if (v == "pin-target") s.execute(set_target_pinned(idx(0), on_off(st, 1, file_)));
+  else if (v == "orient-target") s.orient_target(idx(0), on_off(st, 1, file_));
+  else if (v == "pole-target") s.pole_target(idx(0), on_off(st, 1, file_));
+  else if (v == "chain-target" || v == "weight-target") {
+    const int target = idx(0);
+    if (target < 0 || target >= static_cast<int>(s.doc.state.targets.size()))
+      throw Error(file_, "line " + std::to_string(st.line), "no IK target " + std::to_string(target));
+    IkTarget goals = s.doc.state.targets[target];
+    if (v == "chain-target") goals.chain = idx(1);
+    else goals.position_weight = num(1), goals.rotation_weight = num(2);
+    s.execute(set_target_goals(target, goals, (v == "chain-target" ? "Chain of IK target " : "Weights of IK target ") +
+                                                  std::to_string(target)));
+  }
   else if (v == "drag-target") {
     const int target = idx(0);
     if (target < 0 || target >= static_cast<int>(s.doc.state.targets.size()))
       throw Error(file_, "line " + std::to_string(st.line), "no IK target " + std::to_string(target));
     s.begin_drag(target);
+    scripted_drag_ = true;
     drag_from_ = s.doc.state.targets[target].position;
     drag_to_ = vec(1);
     drag_frames_total_ = drag_frames_left_ = st.args.size() == 5 ? std::max(1, idx(4)) : 10;

@@ -13,6 +13,8 @@
 //   interpolation BONE catmull-rom|linear|step | clip-length S
 //   copy-pose | paste-pose
 //   add-target BONE | remove-target I | pin-target I on|off
+//   orient-target I on|off  (the goal frame: the bone's current one)
+//   pole-target I on|off | chain-target I N | weight-target I P R
 //   drag-target I x y z [FRAMES]  drags target I to (x, y, z) over FRAMES
 //                                 frames (default 10), IK solving each frame
 //   solver NAME [ITERATIONS]
@@ -64,6 +66,7 @@ class ScriptRunner {
   std::size_t next_ = 0;
   int wait_ = 0;
   int drag_frames_left_ = 0, drag_frames_total_ = 0;
+  bool scripted_drag_ = false;  // a drag-target of this script is in progress (a mouse drag is not its to end)
   Eigen::Vector3d drag_from_ = Eigen::Vector3d::Zero(), drag_to_ = Eigen::Vector3d::Zero();
 };
 

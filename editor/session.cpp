@@ -1,6 +1,7 @@
 #include "editor/session.h"
 
 #include <algorithm>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdlib>
 #include <set>
@@ -79,29 +80,51 @@ void Session::animate(double dt) {
 
 void Session::solve_ik() {
   if (dragged_target < 0 || dragged_target >= static_cast<int>(doc.state.targets.size())) return;
-  std::vector<int> effectors;
-  std::vector<Eigen::Vector3d> goals;
-  for (std::size_t i = 0; i < doc.state.targets.size(); ++i) {
-    const IkTarget& target = doc.state.targets[i];
-    if (static_cast<int>(i) == dragged_target) {
-      effectors.push_back(target.bone);
-      goals.push_back(drag_position);
-    } else if (target.pinned) {
-      effectors.push_back(target.bone);
-      goals.push_back(target.position);
-    }
-  }
+  // The dragged target as the gesture has it, and every pinned one.
+  std::vector<IkTarget> targets;
+  for (std::size_t i = 0; i < doc.state.targets.size(); ++i)
+    if (static_cast<int>(i) == dragged_target)
+      targets.push_back(drag_goal);
+    else if (doc.state.targets[i].pinned)
+      targets.push_back(doc.state.targets[i]);
+  const Eigen::Index k = static_cast<Eigen::Index>(targets.size());
   IkJob job;
   job.skeleton = &shown;
-  job.effectors.resize(static_cast<int>(effectors.size()));
-  job.targets.resize(3 * static_cast<int>(effectors.size()));
-  for (std::size_t i = 0; i < effectors.size(); ++i) {
-    job.effectors[static_cast<int>(i)] = effectors[i];
-    job.targets.segment<3>(3 * static_cast<int>(i)) = goals[i];
+  job.effectors.resize(k);
+  job.targets.resize(3 * k);
+  // Goals beyond positions only when some target has them: plain targets
+  // give the plain job, exactly as before they existed.
+  bool weighted = false, chained = false;
+  for (const IkTarget& t : targets) {
+    weighted |= t.position_weight != 1.0 || (t.oriented && t.rotation_weight != 1.0);
+    chained |= t.chain != 0;
+  }
+  if (weighted) job.weights.resize(2 * k);
+  if (chained) job.chain_lengths.resize(k);
+  for (Eigen::Index e = 0; e < k; ++e) {
+    const IkTarget& t = targets[e];
+    job.effectors(e) = t.bone;
+    job.targets.segment<3>(3 * e) = t.position;
+    if (t.oriented) {
+      job.oriented.conservativeResize(job.oriented.size() + 1);
+      job.oriented(job.oriented.size() - 1) = static_cast<int>(e);
+      job.orientations.conservativeResize(job.orientations.size() + 4);
+      job.orientations.tail<4>() = t.orientation;
+    }
+    if (t.has_pole) {
+      job.poled.conservativeResize(job.poled.size() + 1);
+      job.poled(job.poled.size() - 1) = static_cast<int>(e);
+      job.poles.conservativeResize(job.poles.size() + 3);
+      job.poles.tail<3>() = t.pole;
+    }
+    if (weighted) job.weights.segment<2>(2 * e) = Eigen::Vector2d(t.position_weight, t.rotation_weight);
+    if (chained) job.chain_lengths(e) = t.chain;
   }
   job.solver = doc.ik_solver;
   job.max_iterations = doc.ik_iterations;
-  std::vector<Command> steps = {move_ik_target(dragged_target, drag_position)};
+  const std::string merge = "drag:" + std::to_string(dragged_target);
+  std::vector<Command> steps = {move_ik_target(dragged_target, drag_goal.position),
+                                set_target_goals(dragged_target, drag_goal, "IK target goals")};
   try {
     job.Run();
     ik_objective = job.objective;
@@ -111,7 +134,8 @@ void Session::solve_ik() {
     std::vector<Eigen::Vector3d> angles;
     for (std::size_t b = 0; b < shown.size(); ++b) {
       const Eigen::Vector3d a = job.angles.segment<3>(3 * static_cast<int>(b));
-      if (a != shown[b].xzx) {
+      if (a != shown[b].xzx || drag_moved_bones.count(static_cast<int>(b))) {
+        drag_moved_bones.insert(static_cast<int>(b));
         bones.push_back(static_cast<int>(b));
         angles.push_back(a);
       }
@@ -122,7 +146,7 @@ void Session::solve_ik() {
     end_drag();
     return;
   }
-  execute(combine("Drag IK target " + std::to_string(dragged_target), "drag:" + std::to_string(dragged_target), steps));
+  execute(combine("Drag IK target " + std::to_string(dragged_target), merge, steps));
 }
 
 void Session::forward() {
@@ -236,16 +260,78 @@ void Session::begin_drag(int target) {
   if (target < 0 || target >= static_cast<int>(doc.state.targets.size())) return;
   history.end_gesture();
   dragged_target = target;
-  drag_position = doc.state.targets[target].position;
+  drag_goal = doc.state.targets[target];
+  drag_moved_bones.clear();
 }
 
 void Session::drag_to(const Eigen::Vector3d& position) {
-  if (dragged_target >= 0 && position.allFinite()) drag_position = position;
+  if (dragged_target >= 0 && position.allFinite()) drag_goal.position = position;
+}
+
+void Session::drag_orientation_to(const Eigen::Vector4d& orientation) {
+  if (dragged_target >= 0 && orientation.allFinite() && orientation.norm() > 0)
+    drag_goal.orientation = orientation.normalized();
+}
+
+void Session::drag_pole_to(const Eigen::Vector3d& pole) {
+  if (dragged_target >= 0 && pole.allFinite()) drag_goal.pole = pole;
 }
 
 void Session::end_drag() {
   dragged_target = -1;
   history.end_gesture();
+}
+
+void Session::orient_target(int target, bool on) {
+  if (target < 0 || target >= static_cast<int>(doc.state.targets.size())) return;
+  IkTarget goals = doc.state.targets[target];
+  goals.oriented = on;
+  if (on) goals.orientation = frame_orientation(goals.bone);
+  execute(set_target_goals(target, goals, std::string(on ? "Orient" : "Unorient") + " IK target " + std::to_string(target)));
+}
+
+void Session::pole_target(int target, bool on) {
+  if (target < 0 || target >= static_cast<int>(doc.state.targets.size())) return;
+  IkTarget goals = doc.state.targets[target];
+  goals.has_pole = on;
+  if (on) {
+    // Away from the root–tip line through the middle joint, one longest bone out.
+    std::vector<int> chain;
+    for (int b = goals.bone; b >= 0 && (goals.chain == 0 || static_cast<int>(chain.size()) < goals.chain);
+         b = shown[b].parent)
+      chain.push_back(b);
+    if (chain.size() < 2) {
+      report("A pole needs a chain of at least 2 bones (the target's chain length is " +
+             std::to_string(chain.size()) + ").");
+      return;
+    }
+    Eigen::Vector3d root, middle;
+    chain_joints(goals, root, middle);
+    const Eigen::Vector3d end = tip(goals.bone);
+    const Eigen::Vector3d u = (end - root).normalized();
+    Eigen::Vector3d out = (middle - root) - u * u.dot(middle - root);
+    if (out.norm() < 1e-9) out = u.unitOrthogonal();
+    double scale = 0;
+    for (const Bone& b : shown) scale = std::max(scale, b.length);
+    goals.pole = middle + out.normalized() * std::max(scale, 1e-6);
+  }
+  execute(set_target_goals(target, goals, std::string(on ? "Add pole to" : "Remove pole from") + " IK target " +
+                                              std::to_string(target)));
+}
+
+void Session::chain_joints(const IkTarget& target, Eigen::Vector3d& root, Eigen::Vector3d& middle) const {
+  std::vector<int> chain;  // bottom-up, as IkJob counts it
+  for (int b = target.bone; b >= 0 && (target.chain == 0 || static_cast<int>(chain.size()) < target.chain);
+       b = shown[b].parent)
+    chain.push_back(b);
+  const int n = static_cast<int>(chain.size());
+  root = tail(chain.back());
+  middle = tail(chain[n - 1 - n / 2]);
+}
+
+Eigen::Vector4d Session::frame_orientation(int bone) const {
+  const Eigen::Quaterniond q((T[bone] * shown[bone].rest_T).linear());
+  return Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
 }
 
 std::vector<int> Session::ik_chain_bones() const {

@@ -9,6 +9,7 @@
 //   solve_ik()    while a target is dragged: IkJob from the shown pose
 //   forward()     forward kinematics of the shown pose
 #include <Eigen/Core>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,11 @@ class Session {
 
   // IK drag in progress.
   int dragged_target = -1;
-  Eigen::Vector3d drag_position = Eigen::Vector3d::Zero();
+  IkTarget drag_goal;  // the dragged target as the gesture has moved it so far (position, frame, pole)
+  // Bones the drag's IK has moved in any frame of the gesture: each frame's
+  // command replaces the last one on the state before the gesture, so it must
+  // carry all of them, not only those that moved this frame.
+  std::set<int> drag_moved_bones;
   double ik_objective = 0;  // E at the last solve
   int ik_iterations = 0;
   bool ik_converged = false;
@@ -90,10 +95,22 @@ class Session {
   void add_target_at_tip(int bone);
   void begin_drag(int target);
   void drag_to(const Eigen::Vector3d& position);
+  void drag_orientation_to(const Eigen::Vector4d& orientation);  // a rotation ring's drag (w, x, y, z)
+  void drag_pole_to(const Eigen::Vector3d& pole);                // a pole marker's drag
   void end_drag();
+  // A target's orientation goal on (at its bone's current frame) or off, and
+  // its pole on (beside the chain's middle joint, on the side it bends to) or
+  // off: undo steps, as every other target edit (set_target_goals).
+  void orient_target(int target, bool on);
+  void pole_target(int target, bool on);
   // Keys the bones that the targets' chains move, at the playhead.
   void key_ik_pose();
   std::vector<int> ik_chain_bones() const;
+  // The top joint of a target's chain and the joint of its middle bone (the one
+  // its pole turns), as IkJob picks them, and a bone's frame rotation
+  // T_b · rest_T_b as w, x, y, z (valid after forward()).
+  void chain_joints(const IkTarget& target, Eigen::Vector3d& root, Eigen::Vector3d& middle) const;
+  Eigen::Vector4d frame_orientation(int bone) const;
 
   // Camera.
   void frame_selected();

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "editor/camera.h"
+#include "editor/target_gizmo.h"
 #include "kinema/document/document_file.h"
 
 namespace kinema::editor {
@@ -71,8 +72,36 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
     Eigen::Vector2d px(-1, -1);
     project_to_pixel(d.camera, rect, t.position, px);
     const Eigen::Vector3d tip = s.tip(t.bone);
-    targets.push_back({{"bone", t.bone}, {"position", vec(t.position)}, {"tip", vec(tip)},
-                       {"gap", (tip - t.position).norm()}, {"pinned", t.pinned}, {"pixel", {px.x(), px.y()}}});
+    json target = {{"bone", t.bone}, {"position", vec(t.position)}, {"tip", vec(tip)},
+                   {"gap", (tip - t.position).norm()}, {"pinned", t.pinned}, {"pixel", {px.x(), px.y()}},
+                   {"chain", t.chain}, {"weights", {t.position_weight, t.rotation_weight}},
+                   {"orientation", nullptr}, {"pole", nullptr}};
+    if (t.oriented) {
+      target["orientation"] = {t.orientation(0), t.orientation(1), t.orientation(2), t.orientation(3)};
+      const Eigen::Vector4d frame = s.frame_orientation(t.bone);
+      target["frame"] = {frame(0), frame(1), frame(2), frame(3)};  // the bone's, to compare
+      json grabs = json::array();
+      for (int axis = 0; axis < 3; ++axis) {
+        Eigen::Vector2d grab(-1, -1);
+        ring_grab_pixel(d.camera, rect, t, axis, ring_radius(s.shown), grab);
+        grabs.push_back({grab.x(), grab.y()});
+      }
+      target["ring_pixels"] = grabs;
+    }
+    if (t.has_pole) {
+      Eigen::Vector2d pole_px(-1, -1);
+      project_to_pixel(d.camera, rect, t.pole, pole_px);
+      target["pole"] = vec(t.pole);
+      target["pole_pixel"] = {pole_px.x(), pole_px.y()};
+      Eigen::Vector3d root, middle;
+      s.chain_joints(t, root, middle);
+      Eigen::Vector2d root_px(-1, -1);
+      project_to_pixel(d.camera, rect, root, root_px);
+      target["root_joint"] = vec(root);
+      target["root_pixel"] = {root_px.x(), root_px.y()};
+      target["middle_joint"] = vec(middle);
+    }
+    targets.push_back(target);
   }
   root["targets"] = targets;
   root["ik"] = {{"objective", s.ik_objective}, {"iterations", s.ik_iterations}, {"converged", s.ik_converged},

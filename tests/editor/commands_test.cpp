@@ -283,3 +283,61 @@ TEST(ClipCommands, SwitchingClipsDropsThePoseOverridesOfTheOldOne) {
   history.execute(doc.state, add_clip("other", 1.0));
   EXPECT_FALSE(doc.state.posed[0]);
 }
+
+namespace {
+
+IkTarget goals_with_everything() {
+  IkTarget goals;
+  goals.oriented = true;
+  goals.orientation = Eigen::Vector4d(0.5, 0.5, -0.5, 0.5);
+  goals.has_pole = true;
+  goals.pole = Eigen::Vector3d(1, 2, 3);
+  goals.chain = 2;
+  goals.position_weight = 0.5;
+  goals.rotation_weight = 0.25;
+  return goals;
+}
+
+}  // namespace
+
+TEST(Commands, SetTargetGoalsIsOneUndoStepAndKeepsThePosition) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, add_ik_target(2, Eigen::Vector3d(2.5, 0.5, 0)));
+  const DocumentState before = doc.state;
+  history.execute(doc.state, set_target_goals(0, goals_with_everything(), "goals"));
+  const IkTarget& t = doc.state.targets[0];
+  EXPECT_EQ(t.bone, 2);
+  EXPECT_EQ(t.position, Eigen::Vector3d(2.5, 0.5, 0));
+  EXPECT_TRUE(t.oriented);
+  EXPECT_EQ(t.orientation, Eigen::Vector4d(0.5, 0.5, -0.5, 0.5));
+  EXPECT_TRUE(t.has_pole);
+  EXPECT_EQ(t.pole, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(t.chain, 2);
+  EXPECT_EQ(t.position_weight, 0.5);
+  EXPECT_EQ(t.rotation_weight, 0.25);
+  EXPECT_EQ(history.undo_depth(), 2u);
+  history.undo(doc.state);
+  EXPECT_EQ(doc.state, before);
+}
+
+TEST(Commands, SetTargetGoalsRejectsBadGoals) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, add_ik_target(2, Eigen::Vector3d(2.5, 0.5, 0)));
+  const DocumentState before = doc.state;
+  IkTarget goals = goals_with_everything();
+  goals.orientation = Eigen::Vector4d(1, 1, 0, 0);
+  EXPECT_THROW(history.execute(doc.state, set_target_goals(0, goals, "goals")), Error);
+  goals = goals_with_everything();
+  goals.chain = 4;  // bone 2 has 3 bones up to its root
+  EXPECT_THROW(history.execute(doc.state, set_target_goals(0, goals, "goals")), Error);
+  goals = goals_with_everything();
+  goals.rotation_weight = -1;
+  EXPECT_THROW(history.execute(doc.state, set_target_goals(0, goals, "goals")), Error);
+  goals = goals_with_everything();
+  goals.pole.x() = NAN;
+  EXPECT_THROW(history.execute(doc.state, set_target_goals(0, goals, "goals")), Error);
+  EXPECT_THROW(history.execute(doc.state, set_target_goals(1, goals_with_everything(), "goals")), Error);
+  EXPECT_EQ(doc.state, before);
+}

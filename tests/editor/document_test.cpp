@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "editor/commands.h"
 #include "kinema/document/document_file.h"
@@ -206,4 +207,75 @@ TEST(DocumentFile, ACourseRigSavedAndReopenedIsTheSameDocument) {
   EXPECT_EQ(back.state, doc.state);
   EXPECT_EQ(back.path, path);
   EXPECT_FALSE(back.state.clip().tracks.empty());  // the rig's fk_animation became editable keys
+}
+
+namespace {
+
+// The chain document with a target on bone 2 that has every goal.
+Document document_with_target_goals() {
+  Document doc = chain_document();
+  History h;
+  h.execute(doc.state, add_ik_target(2, Eigen::Vector3d(2.1, 0.3, -1e-9)));
+  IkTarget goals;
+  goals.oriented = true;
+  goals.orientation = Eigen::Vector4d(std::sqrt(0.5), 0, std::sqrt(0.5), 0);
+  goals.has_pole = true;
+  goals.pole = Eigen::Vector3d(1.0 / 3.0, 2, -1);
+  goals.chain = 2;
+  goals.position_weight = 0.75;
+  goals.rotation_weight = 0.1;
+  h.execute(doc.state, set_target_goals(0, goals, "goals"));
+  return doc;
+}
+
+// Its text with one member of the target replaced.
+std::string with_target_member(const char* key, const nlohmann::json& value) {
+  nlohmann::json root = nlohmann::json::parse(document_to_json(document_with_target_goals(), "doc.kinema"));
+  root["ik_targets"][0][key] = value;
+  return root.dump();
+}
+
+}  // namespace
+
+TEST(DocumentFile, TargetGoalsSurviveSavingAndReading) {
+  const Document doc = document_with_target_goals();
+  Document back = chain_document();
+  document_from_json(document_to_json(doc, "doc.kinema"), "doc.kinema", back);
+  EXPECT_EQ(back.state, doc.state);
+  ASSERT_EQ(back.state.targets.size(), 1u);
+  EXPECT_TRUE(back.state.targets[0].oriented);
+  EXPECT_EQ(back.state.targets[0].pole, Eigen::Vector3d(1.0 / 3.0, 2, -1));
+  EXPECT_EQ(back.state.targets[0].chain, 2);
+  EXPECT_EQ(back.state.targets[0].rotation_weight, 0.1);
+}
+
+TEST(DocumentFile, ATargetWrittenBeforeGoalsExistedReadsAsAPlainTarget) {
+  // A document of the previous writer: ik_targets entries with bone, position
+  // and pinned only.
+  nlohmann::json root = nlohmann::json::parse(document_to_json(document_with_target_goals(), "doc.kinema"));
+  for (auto& t : root["ik_targets"])
+    for (const char* key : {"orientation", "pole", "chain", "weights"}) t.erase(key);
+  Document back = chain_document();
+  document_from_json(root.dump(), "doc.kinema", back);
+  ASSERT_EQ(back.state.targets.size(), 1u);
+  const IkTarget& t = back.state.targets[0];
+  EXPECT_EQ(t.bone, 2);
+  EXPECT_EQ(t.position, Eigen::Vector3d(2.1, 0.3, -1e-9));
+  EXPECT_FALSE(t.oriented);
+  EXPECT_FALSE(t.has_pole);
+  EXPECT_EQ(t.chain, 0);
+  EXPECT_EQ(t.position_weight, 1.0);
+  EXPECT_EQ(t.rotation_weight, 1.0);
+}
+
+TEST(DocumentFile, RejectsANonUnitTargetOrientation) {
+  expect_rejected(with_target_member("orientation", {0.5, 0.5, 0.5, 0.6}), "ik_targets[0].orientation");
+}
+
+TEST(DocumentFile, RejectsATargetChainLongerThanTheWayToTheRoot) {
+  expect_rejected(with_target_member("chain", 4), "ik_targets[0].chain");
+}
+
+TEST(DocumentFile, RejectsANegativeTargetWeight) {
+  expect_rejected(with_target_member("weights", {1.0, -0.5}), "ik_targets[0].weights");
 }

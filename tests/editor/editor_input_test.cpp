@@ -1,6 +1,10 @@
 // The real editor under real X input (editor_harness.h): scrubbing, IK drags
-// and limits typed into the panel, each checked against the engine.
+// (a target, a rotation ring, a pole) and limits typed into the panel, each
+// checked against the engine.
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
 
 #include "editor_harness.h"
 #include "kinema/offline/load_model.h"
@@ -106,5 +110,100 @@ TEST(EditorWindow, ResizingTheWindowRecreatesTheSwapchainAtTheNewSize) {
   editor.wait_frames(4);
   s = editor.state();
   EXPECT_EQ(s["window"]["width"], 1280.0);
+  expect_clean_exit(editor);
+}
+
+namespace {
+
+Eigen::Vector3d vec3(const nlohmann::json& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+Eigen::Quaterniond quat(const nlohmann::json& wxyz) {
+  return Eigen::Quaterniond(wxyz[0].get<double>(), wxyz[1].get<double>(), wxyz[2].get<double>(),
+                            wxyz[3].get<double>());
+}
+
+double degrees_between(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return a.angularDistance(b) * 180.0 / M_PI;
+}
+
+}  // namespace
+
+TEST(EditorWindow, DraggingARotationRingTurnsTheBonesFrameAboutThatAxis) {
+  // The robot arm's last bone twists freely about its own axis, the x ring of
+  // a goal frame taken from the bone: a turn on that ring is reachable exactly.
+  REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
+  const std::string dir = kinema_test::scratch_dir("editor_ring_drag");
+  const std::string script = dir + "/setup.txt";
+  std::ofstream(script) << "select 6\nadd-target 6\norient-target 0 on\nwait-frames 1\n";
+  START_EDITOR(editor, rig, dir, {"--script", script});
+  editor.wait_frames(3);
+  nlohmann::json s = editor.state();
+  ASSERT_EQ(s["targets"].size(), 1u) << s["messages"].dump();
+  const auto& before = s["targets"][0];
+  ASSERT_TRUE(before["orientation"].is_array());
+  const Eigen::Quaterniond start = quat(before["orientation"]);
+  const Eigen::Vector2d centre(before["pixel"][0], before["pixel"][1]);
+  const Eigen::Vector2d grab(before["ring_pixels"][0][0], before["ring_pixels"][0][1]);
+  // Sweep 50° around the target's pixel.
+  const Eigen::Vector2d to = centre + Eigen::Rotation2Dd(50.0 * M_PI / 180.0) * (grab - centre);
+  const int undo_before = s["undo_depth"];
+  editor.drag(grab.x(), grab.y(), to.x(), to.y(), 8);
+  editor.wait_frames(2);
+  s = editor.state();
+  const auto& after = s["targets"][0];
+  const Eigen::Quaterniond goal = quat(after["orientation"]);
+  EXPECT_NEAR(degrees_between(start, goal), 50.0, 2.0) << "the goal frame turned by the swept angle (to a pixel)";
+  // About the ring's axis: the start frame's x, which the turn keeps.
+  EXPECT_LT(((goal * Eigen::Vector3d::UnitX()) - (start * Eigen::Vector3d::UnitX())).norm(), 1e-6);
+  EXPECT_LT(degrees_between(goal, quat(after["frame"])), 0.01) << "the bone's frame follows the goal";
+  EXPECT_LT(after["gap"].get<double>(), 1e-6) << "and its tip stays on the target";
+  EXPECT_EQ(s["undo_depth"], undo_before + 1) << "the ring drag is one undo step";
+  expect_clean_exit(editor);
+}
+
+TEST(EditorWindow, DraggingAPoleSwingsTheLimbToThePolesSide) {
+  // RiggedSimple: two free joints. Bend the lower bone so that the limb has a
+  // bend plane, pin its tip with a target, give it a pole (placed on the side
+  // the limb bends to), then drag the pole halfway to the root–tip line on
+  // screen: it turns about that line, and the elbow follows it round.
+  REQUIRE_SHARED_ASSET(rig, "gltf/RiggedSimple/RiggedSimple.gltf");
+  const std::string dir = kinema_test::scratch_dir("editor_pole_drag");
+  const std::string script = dir + "/setup.txt";
+  std::ofstream(script) << "set-angles 1 0 60 0\nwait-frames 1\nselect 1\nadd-target 1\npole-target 0 on\nwait-frames 1\n";
+  START_EDITOR(editor, rig, dir, {"--script", script});
+  editor.wait_frames(3);
+  nlohmann::json s = editor.state();
+  ASSERT_EQ(s["targets"].size(), 1u) << s["messages"].dump();
+  const nlohmann::json before = s["targets"][0];
+  ASSERT_TRUE(before["pole"].is_array()) << s["messages"].dump();
+  const Eigen::Vector2d pole_px(before["pole_pixel"][0], before["pole_pixel"][1]);
+  const Eigen::Vector2d root_px(before["root_pixel"][0], before["root_pixel"][1]);
+  const Eigen::Vector2d tip_px(before["pixel"][0], before["pixel"][1]);
+  // Halfway from the pole's pixel to the root–tip line.
+  const Eigen::Vector2d line = (tip_px - root_px).normalized();
+  const Eigen::Vector2d offset = pole_px - root_px;
+  const Eigen::Vector2d to = pole_px - 0.5 * (offset - line * line.dot(offset));
+  ASSERT_GT((to - pole_px).norm(), 20.0) << "the pole must be off the line on screen";
+  const int undo_before = s["undo_depth"];
+  editor.drag(pole_px.x(), pole_px.y(), to.x(), to.y(), 10);
+  editor.wait_frames(2);
+  s = editor.state();
+  const nlohmann::json after = s["targets"][0];
+  const Eigen::Vector3d pole = vec3(after["pole"]), root = vec3(after["root_joint"]),
+                        middle = vec3(after["middle_joint"]), tip = vec3(after["tip"]);
+  EXPECT_GT((pole - vec3(before["pole"])).norm(), 1e-3) << "the pole moved";
+  EXPECT_LT(after["gap"].get<double>(), 1e-4) << "the tip stays on its target";
+  // Seen along the root–tip line: the middle joint towards the pole, and turned
+  // from where it was.
+  const Eigen::Vector3d u = (tip - root).normalized();
+  auto across = [&](const Eigen::Vector3d& v) { return Eigen::Vector3d(v - u * u.dot(v)); };
+  auto degrees = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+    return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+  };
+  const Eigen::Vector3d m = across(middle - root);
+  EXPECT_LT(degrees(m, across(pole - root)), 1.0)
+      << "middle joint within 1 degree of the plane of root, target and pole, on its side";
+  EXPECT_GT(degrees(m, across(vec3(before["middle_joint"]) - root)), 5.0) << "the limb swung";
+  EXPECT_EQ(s["undo_depth"], undo_before + 1) << "the pole drag is one undo step";
   expect_clean_exit(editor);
 }

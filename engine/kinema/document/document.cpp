@@ -36,6 +36,13 @@ bool same_clip(const DocumentClip& a, const DocumentClip& b) {
   return true;
 }
 
+bool same_target(const IkTarget& a, const IkTarget& b) {
+  return a.bone == b.bone && same(a.position, b.position) && a.pinned == b.pinned && a.oriented == b.oriented &&
+         (a.orientation.array() == b.orientation.array()).all() && a.has_pole == b.has_pole &&
+         same(a.pole, b.pole) && a.chain == b.chain && a.position_weight == b.position_weight &&
+         a.rotation_weight == b.rotation_weight;
+}
+
 constexpr double kDegrees = M_PI / 180.0;
 
 }  // namespace
@@ -49,9 +56,7 @@ bool operator==(const DocumentState& a, const DocumentState& b) {
   for (std::size_t i = 0; i < a.clips.size(); ++i)
     if (!same_clip(a.clips[i], b.clips[i])) return false;
   for (std::size_t i = 0; i < a.targets.size(); ++i)
-    if (a.targets[i].bone != b.targets[i].bone || !same(a.targets[i].position, b.targets[i].position) ||
-        a.targets[i].pinned != b.targets[i].pinned)
-      return false;
+    if (!same_target(a.targets[i], b.targets[i])) return false;
   return true;
 }
 

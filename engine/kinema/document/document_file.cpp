@@ -92,6 +92,40 @@ class Reader {
   std::string file_;
 };
 
+// A target's optional goals (documents written before them have none of
+// these members, and read as a plain tip target): orientation (null or a unit
+// quaternion w, x, y, z), pole (null or a point), chain (0: every ancestor, or
+// at most the bones from the target's bone up to its root), weights
+// ([position, rotation], finite and not negative).
+void read_target_goals(const json& target, const std::string& at, const Skeleton& skeleton, const Reader& r,
+                       IkTarget& t) {
+  if (target.contains("orientation") && !target["orientation"].is_null()) {
+    const json& q = target["orientation"];
+    if (!q.is_array() || q.size() != 4) r.fail(at + ".orientation", "must be null or a list of 4 numbers");
+    for (int i = 0; i < 4; ++i) t.orientation(i) = r.number(q[i], at + ".orientation[" + std::to_string(i) + "]");
+    if (std::abs(t.orientation.norm() - 1.0) > 1e-4) r.fail(at + ".orientation", "must be a unit quaternion");
+    t.oriented = true;
+  }
+  if (target.contains("pole") && !target["pole"].is_null()) {
+    t.pole = r.vector(target["pole"], at + ".pole");
+    t.has_pole = true;
+  }
+  if (target.contains("chain")) {
+    t.chain = r.integer(target["chain"], at + ".chain");
+    int depth = 0;
+    for (int b = t.bone; b >= 0; b = skeleton[b].parent) ++depth;
+    if (t.chain < 0 || t.chain > depth)
+      r.fail(at + ".chain", "must be 0 (every ancestor) or at most " + std::to_string(depth) + " bones");
+  }
+  if (target.contains("weights")) {
+    const json& w = r.array(target["weights"], at + ".weights");
+    if (w.size() != 2) r.fail(at + ".weights", "must be [position, rotation]");
+    t.position_weight = r.number(w[0], at + ".weights[0]");
+    t.rotation_weight = r.number(w[1], at + ".weights[1]");
+    if (t.position_weight < 0 || t.rotation_weight < 0) r.fail(at + ".weights", "must not be negative");
+  }
+}
+
 std::string rig_reference(const json& root, const Reader& r) {
   const json& rig = r.member(root, "rig", "");
   if (!rig.is_string() || rig.get<std::string>().empty()) r.fail("rig", "must name the rig file");
@@ -172,7 +206,15 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["clip"] = doc.state.current;
   json targets = json::array();
   for (const IkTarget& t : doc.state.targets)
-    targets.push_back({{"bone", t.bone}, {"position", vec(t.position)}, {"pinned", t.pinned}});
+    targets.push_back({{"bone", t.bone},
+                       {"position", vec(t.position)},
+                       {"pinned", t.pinned},
+                       {"orientation", t.oriented ? json::array({t.orientation(0), t.orientation(1), t.orientation(2),
+                                                                 t.orientation(3)})
+                                                  : json()},
+                       {"pole", t.has_pole ? vec(t.pole) : json()},
+                       {"chain", t.chain},
+                       {"weights", json::array({t.position_weight, t.rotation_weight})}});
   root["ik_targets"] = targets;
   root["camera"] = {{"target", vec(doc.camera.target)}, {"yaw", doc.camera.yaw}, {"pitch", doc.camera.pitch},
                     {"distance", doc.camera.distance}, {"fov", doc.camera.fov}};
@@ -283,6 +325,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
       if (other.bone == t.bone) r.fail(at + ".bone", "a second target on the same bone");
     t.position = r.vector(r.member(targets[i], "position", at), at + ".position");
     t.pinned = r.boolean(r.member(targets[i], "pinned", at), at + ".pinned");
+    read_target_goals(targets[i], at, rig, r, t);
     s.targets.push_back(t);
   }
 
