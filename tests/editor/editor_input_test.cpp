@@ -152,7 +152,12 @@ TEST(EditorWindow, DraggingARotationRingTurnsTheBonesFrameAboutThatAxis) {
   s = editor.state();
   const auto& after = s["targets"][0];
   const Eigen::Quaterniond goal = quat(after["orientation"]);
-  EXPECT_NEAR(degrees_between(start, goal), 50.0, 2.0) << "the goal frame turned by the swept angle (to a pixel)";
+  // The mouse presses and moves on whole pixels: the angle it swept around the target.
+  const Eigen::Vector2d pressed = grab.array().round(), released = to.array().round();
+  const Eigen::Vector2d a = pressed - centre, b = released - centre;
+  const double swept = std::abs(std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b))) * 180.0 / M_PI;
+  ASSERT_NEAR(swept, 50.0, 5.0);
+  EXPECT_NEAR(degrees_between(start, goal), swept, 0.1) << "the goal frame turned by the swept angle";
   // About the ring's axis: the start frame's x, which the turn keeps.
   EXPECT_LT(((goal * Eigen::Vector3d::UnitX()) - (start * Eigen::Vector3d::UnitX())).norm(), 1e-6);
   EXPECT_LT(degrees_between(goal, quat(after["frame"])), 0.01) << "the bone's frame follows the goal";
