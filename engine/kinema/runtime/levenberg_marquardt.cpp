@@ -3,42 +3,36 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
-#include "kinema/runtime/analytic_kinematics_jacobian.h"
+#include "kinema/runtime/ik_residual.h"
 
 namespace kinema {
 
 namespace {
 
+constexpr int kOrientedDraws = 2;
+
 // One damped Gauss–Newton descent from a start, with every buffer sized once
 // and reused by each restart.
 class Descent {
  public:
-  Descent(const Skeleton& skeleton, const Eigen::VectorXi& b, const Eigen::VectorXd& q,
-          const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
-      : skeleton_(skeleton), b_(b), q_(q), lo_(lo), hi_(hi), n_(lo.size()), rows_(q.size()),
-        work_(skeleton), x_(rows_), x_trial_(rows_), r_(rows_), g_(n_), delta_(n_),
-        trial_(n_), step_(n_), Jstep_(rows_), y_(rows_), J_(rows_, n_), J_trial_(rows_, n_),
-        small_system_(rows_, rows_), small_solver_(rows_) {
+  Descent(IkResidual& residual, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
+      : residual_(residual), lo_(lo), hi_(hi), n_(lo.size()), rows_(residual.rows()), r_(rows_),
+        r_trial_(rows_), g_(n_), delta_(n_), trial_(n_), step_(n_), Jstep_(rows_), y_(rows_),
+        J_(rows_, n_), J_trial_(rows_, n_), small_system_(rows_, rows_), small_solver_(rows_) {
     free_.reserve(n_);
   }
 
   double objective(const Eigen::VectorXd& a) {
-    tips_and_jacobian(skeleton_, a, b_, work_, x_trial_, nullptr);
-    return (x_trial_ - q_).squaredNorm();
+    residual_.evaluate(a, r_trial_, nullptr);
+    return r_trial_.squaredNorm();
   }
 
-  // Descends from a (admissible) for at most `budget` iterations. After each
-  // iteration, appends the best E seen by any descent so far (best_E, kept with
-  // its angles best_a) to history; returns the iterations taken. With
-  // stop_on_stall, also ends after 4 accepted steps in a row that each fail to
-  // cut E by 10%: Gauss–Newton converges fast to a goal it can reach, so slow
-  // progress means a minimum above zero, where a restart does better.
   int run(Eigen::VectorXd a, const int budget, const double stop_objective, const bool stop_on_stall,
           double& best_E, Eigen::VectorXd& best_a, std::vector<double>& history) {
-    tips_and_jacobian(skeleton_, a, b_, work_, x_, &J_);
-    r_ = x_ - q_;
+    residual_.evaluate(a, r_, &J_);
     double E = r_.squaredNorm();
     auto keep_best = [&]() {
       if (E < best_E) {
@@ -114,17 +108,16 @@ class Descent {
         break;
       }
 
-      tips_and_jacobian(skeleton_, trial_, b_, work_, x_trial_, &J_trial_);
-      const double E_trial = (x_trial_ - q_).squaredNorm();
+      residual_.evaluate(trial_, r_trial_, &J_trial_);
+      const double E_trial = r_trial_.squaredNorm();
       Jstep_.noalias() = J_ * step_;
       const double predicted = E - (r_ + Jstep_).squaredNorm();
       if (E_trial < E) {
         slow = E_trial > 0.9 * E ? slow + 1 : 0;
         const double rho = predicted > 0.0 ? (E - E_trial) / predicted : 1.0;
         a = trial_;
-        x_.swap(x_trial_);
+        r_.swap(r_trial_);
         J_.swap(J_trial_);
-        r_ = x_ - q_;
         E = E_trial;
         keep_best();
         lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
@@ -142,14 +135,11 @@ class Descent {
   }
 
  private:
-  const Skeleton& skeleton_;
-  const Eigen::VectorXi& b_;
-  const Eigen::VectorXd& q_;
+  IkResidual& residual_;
   const Eigen::VectorXd& lo_;
   const Eigen::VectorXd& hi_;
   const Eigen::Index n_, rows_;
-  KinematicsWorkspace work_;
-  Eigen::VectorXd x_, x_trial_, r_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
+  Eigen::VectorXd r_, r_trial_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
   Eigen::MatrixXd J_, J_trial_, J_free_, small_system_, large_system_;
   Eigen::LDLT<Eigen::MatrixXd> small_solver_, large_solver_;
   std::vector<Eigen::Index> free_;
@@ -157,8 +147,7 @@ class Descent {
 
 }  // namespace
 
-void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
-                         const Eigen::VectorXd& q, const int max_iters,
+void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const int max_iters,
                          const double stop_objective, Eigen::VectorXd& a,
                          LevenbergMarquardtReport& report) {
   const Eigen::Index n = 3 * static_cast<Eigen::Index>(skeleton.size());
@@ -168,8 +157,13 @@ void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
     hi.segment<3>(3 * i) = skeleton[i].xzx_max;
   }
   a = a.cwiseMax(lo).cwiseMin(hi);
+  // A held bone is one whose limits close on its start angles: no descent
+  // frees it and every restart draws it there.
+  for (size_t i = 0; i < goals.held.size(); ++i)
+    if (goals.held[i]) lo.segment<3>(3 * i) = hi.segment<3>(3 * i) = a.segment<3>(3 * i);
 
-  Descent descent(skeleton, b, q, lo, hi);
+  IkResidual residual(skeleton, goals, false);
+  Descent descent(residual, lo, hi);
   double best_E = descent.objective(a);
   Eigen::VectorXd best_a = a;
   report.objective_history.assign(1, best_E);
@@ -181,16 +175,32 @@ void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
   // Restarts take up to 3/4 of the budget; the rest polishes the best pose
   // without the stall test, for goals that are out of reach, where the best is
   // a minimum above zero.
-  Eigen::VectorXd start = a;
+  Eigen::VectorXd start = a, candidate(n);
+  // Orientation goals over-determine chains with few joints (6 rows on the
+  // robot arm's 5 angles), where stalls under the limits are common: each
+  // restart starts from the lower-E of kOrientedDraws = 2 draws, which costs a
+  // residual evaluation, not an iteration (robot arm, 6-DoF, 3 × 1000 goals:
+  // 98.8–99.2% reached with one draw, 99.6–100% with two; more draws crowd the
+  // starts into the basins of low local minima: 97–98% on the lamp with 4 or
+  // 8). Position goals keep one draw, and with it the results they always had.
+  const int draws = goals.oriented.empty() ? 1 : kOrientedDraws;
   const int restart_budget = max_iters - max_iters / 4;
   while (report.iterations < restart_budget && best_E > stop_objective) {
     ++report.starts;
     report.iterations += descent.run(start, restart_budget - report.iterations, stop_objective,
                                      true, best_E, best_a, report.objective_history);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      const double low = std::max(lo(i), -180.0), high = std::min(hi(i), 180.0);
-      // A range entirely beyond ±180° gets its point nearest 0.
-      start(i) = low <= high ? low + (high - low) * unit(rng) : std::clamp(0.0, lo(i), hi(i));
+    double start_E = std::numeric_limits<double>::infinity();
+    for (int draw = 0; draw < draws; ++draw) {
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double low = std::max(lo(i), -180.0), high = std::min(hi(i), 180.0);
+        // A range entirely beyond ±180° gets its point nearest 0.
+        candidate(i) = low <= high ? low + (high - low) * unit(rng) : std::clamp(0.0, lo(i), hi(i));
+      }
+      const double E = draws == 1 ? 0.0 : descent.objective(candidate);
+      if (E < start_E) {
+        start_E = E;
+        start = candidate;
+      }
     }
   }
   if (report.iterations < max_iters && best_E > stop_objective) {
@@ -198,6 +208,30 @@ void levenberg_marquardt(const Skeleton& skeleton, const Eigen::VectorXi& b,
     start = best_a;
     report.iterations += descent.run(start, max_iters - report.iterations, stop_objective, false,
                                      best_E, best_a, report.objective_history);
+  }
+
+  // Poles: half of what is left descends on the primary rows plus the pole
+  // rows at a small weight, from the best pose; the rest polishes that pose on
+  // the primary rows alone. The result replaces the best pose only when its E
+  // is no higher than the best's (or within stop_objective), so a pole never
+  // costs the primary goals accuracy.
+  const int left = max_iters - report.iterations;
+  if (!goals.poles.empty() && left >= 2) {
+    IkResidual with_poles(skeleton, goals, true);
+    Descent secondary(with_poles, lo, hi);
+    Eigen::VectorXd candidate = best_a;
+    double candidate_E = secondary.objective(candidate);
+    std::vector<double> unused;
+    int used = secondary.run(best_a, left / 2, stop_objective, false, candidate_E, candidate, unused);
+    Eigen::VectorXd polished = candidate;
+    double polished_E = descent.objective(polished);
+    used += descent.run(candidate, left - used, stop_objective, false, polished_E, polished, unused);
+    if (polished_E <= std::max(best_E, stop_objective)) {
+      best_E = polished_E;
+      best_a = polished;
+    }
+    report.iterations += used;
+    report.objective_history.insert(report.objective_history.end(), used, best_E);
   }
   a = best_a;
   report.objective = best_E;
