@@ -1,92 +1,11 @@
 #include "editor/script.h"
 
-#include <map>
-#include <sstream>
+#include <algorithm>
 
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/ik_job.h"
 
 namespace kinema::editor {
-
-namespace {
-
-// verb -> (least, most) argument count
-const std::map<std::string, std::pair<int, int>>& verbs() {
-  static const std::map<std::string, std::pair<int, int>> table = {
-      {"wait-frames", {1, 1}}, {"scrub", {1, 1}}, {"step", {1, 1}}, {"play", {0, 0}}, {"pause", {0, 0}},
-      {"jump-start", {0, 0}}, {"jump-end", {0, 0}}, {"select", {1, 1}}, {"set-angles", {4, 4}},
-      {"set-limits", {7, 7}}, {"lock", {2, 2}}, {"free", {2, 2}}, {"reset-bone", {1, 1}}, {"reset-pose", {0, 0}},
-      {"key-selected", {0, 0}}, {"key-all", {0, 0}}, {"key-ik", {0, 0}}, {"select-key", {2, 3}},
-      {"clear-keys", {0, 0}}, {"delete-keys", {0, 0}}, {"move-keys", {1, 1}}, {"interpolation", {2, 2}},
-      {"clip-length", {1, 1}}, {"copy-pose", {0, 0}}, {"paste-pose", {0, 0}}, {"add-target", {1, 1}},
-      {"remove-target", {1, 1}}, {"pin-target", {2, 2}}, {"drag-target", {4, 5}}, {"solver", {1, 2}},
-      {"undo", {0, 0}}, {"redo", {0, 0}}, {"save", {1, 1}}, {"open", {1, 1}}, {"camera", {3, 3}},
-      {"frame-all", {0, 0}}, {"frame-selected", {0, 0}}, {"display", {2, 2}}, {"clip", {1, 1}},
-      {"add-clip", {1, 2}}, {"rename-clip", {2, 2}}, {"duplicate-clip", {2, 2}}, {"delete-clip", {1, 1}},
-      {"bake", {0, 0}}, {"export", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}};
-  return table;
-}
-
-double number(const ScriptStep& step, std::size_t i, const std::string& file) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(step.args.at(i), &used);
-    if (used == step.args[i].size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  throw Error(file, "line " + std::to_string(step.line), "\"" + step.args.at(i) + "\" is not a number");
-}
-
-int integer(const ScriptStep& step, std::size_t i, const std::string& file) {
-  const double v = number(step, i, file);
-  if (v != std::floor(v) || std::abs(v) > 1e9)
-    throw Error(file, "line " + std::to_string(step.line), "\"" + step.args[i] + "\" is not an integer");
-  return static_cast<int>(v);
-}
-
-bool on_off(const ScriptStep& step, std::size_t i, const std::string& file) {
-  if (step.args.at(i) == "on") return true;
-  if (step.args.at(i) == "off") return false;
-  throw Error(file, "line " + std::to_string(step.line), "expected on or off, not \"" + step.args[i] + "\"");
-}
-
-}  // namespace
-
-std::vector<ScriptStep> parse_script(const std::string& text, const std::string& file) {
-  std::vector<ScriptStep> steps;
-  std::istringstream lines(text);
-  std::string line;
-  for (int number_of_line = 1; std::getline(lines, line); ++number_of_line) {
-    std::istringstream words(line);
-    ScriptStep step;
-    step.line = number_of_line;
-    if (!(words >> step.verb) || step.verb[0] == '#') continue;
-    for (std::string w; words >> w;) step.args.push_back(w);
-    const auto it = verbs().find(step.verb);
-    if (it == verbs().end()) throw Error(file, "line " + std::to_string(number_of_line), "unknown action \"" + step.verb + "\"");
-    const int n = static_cast<int>(step.args.size());
-    if (n < it->second.first || n > it->second.second)
-      throw Error(file, "line " + std::to_string(number_of_line),
-                  "\"" + step.verb + "\" takes " + std::to_string(it->second.first) +
-                      (it->second.second != it->second.first ? " to " + std::to_string(it->second.second) : "") +
-                      " arguments, not " + std::to_string(n));
-    // Numbers are checked now so a typo fails before the window opens.
-    for (std::size_t i = 0; i < step.args.size(); ++i) {
-      const std::string& a = step.args[i];
-      const bool textual = step.verb == "save" || step.verb == "open" || step.verb == "screenshot" ||
-                           step.verb == "export" || step.verb == "clip" || (step.verb == "add-clip" && i == 0) ||
-                           ((step.verb == "rename-clip" || step.verb == "duplicate-clip") && i == 1) ||
-                           (step.verb == "interpolation" && i == 1) || step.verb == "display" ||
-                           (step.verb == "solver" && i == 0) || (step.verb == "pin-target" && i == 1) ||
-                           (step.verb == "select-key" && i == 2);
-      if (!textual) number(step, i, file);
-      if (step.verb == "select-key" && i == 2 && a != "add")
-        throw Error(file, "line " + std::to_string(number_of_line), "the third argument of select-key is \"add\"");
-    }
-    steps.push_back(std::move(step));
-  }
-  return steps;
-}
 
 void ScriptRunner::frame(Session& s, const ScriptHost& host) {
   if (drag_frames_left_ > 0) {
@@ -114,8 +33,8 @@ void ScriptRunner::frame(Session& s, const ScriptHost& host) {
 
 void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host) {
   const std::string& v = st.verb;
-  auto num = [&](std::size_t i) { return number(st, i, file_); };
-  auto idx = [&](std::size_t i) { return integer(st, i, file_); };
+  auto num = [&](std::size_t i) { return script_number(st, i, file_); };
+  auto idx = [&](std::size_t i) { return script_integer(st, i, file_); };
   auto vec = [&](std::size_t i) { return Eigen::Vector3d(num(i), num(i + 1), num(i + 2)); };
   if (v == "wait-frames") wait_ = std::max(0, idx(0));
   else if (v == "scrub") s.scrub(num(0));
@@ -157,7 +76,7 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
   else if (v == "paste-pose") s.paste_pose();
   else if (v == "add-target") s.add_target_at_tip(idx(0));
   else if (v == "remove-target") s.execute(remove_ik_target(idx(0)));
-  else if (v == "pin-target") s.execute(set_target_pinned(idx(0), on_off(st, 1, file_)));
+  else if (v == "pin-target") s.execute(set_target_pinned(idx(0), script_on_off(st, 1, file_)));
   else if (v == "drag-target") {
     const int target = idx(0);
     if (target < 0 || target >= static_cast<int>(s.doc.state.targets.size()))
@@ -180,7 +99,7 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
   } else if (v == "frame-all") s.frame_all();
   else if (v == "frame-selected") s.frame_selected();
   else if (v == "display") {
-    const bool on = on_off(st, 1, file_);
+    const bool on = script_on_off(st, 1, file_);
     Display& d = s.doc.display;
     const std::string& what = st.args[0];
     if (what == "mesh") d.mesh = on;

@@ -30,17 +30,10 @@
 #include <string>
 #include <vector>
 
+#include "editor/script_parse.h"
 #include "editor/session.h"
 
 namespace kinema::editor {
-
-struct ScriptStep {
-  int line = 0;
-  std::string verb;
-  std::vector<std::string> args;
-};
-
-std::vector<ScriptStep> parse_script(const std::string& text, const std::string& file);
 
 struct ScriptHost {
   std::function<void(const std::string&)> screenshot;
