@@ -6,7 +6,7 @@ KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libgtest-dev libbenchmark-dev xvfb xauth)
-KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs)
+KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs clang libclang-rt-14-dev)
 # The Khronos glTF-Validator, from the npm registry, for the export tests.
 KINEMA_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds Kinema (Release) and runs every test; then
-# builds the tests with AddressSanitizer + UndefinedBehaviorSanitizer and runs
-# them again. Editor tests get a real window on Xvfb; Vulkan tests run on
-# lavapipe with the validation layer on.
+# fuzzes each reader for a few seconds; then builds the tests with
+# AddressSanitizer + UndefinedBehaviorSanitizer and runs them again. Editor
+# tests get a real window on Xvfb; Vulkan tests run on lavapipe with the
+# validation layer on.
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 kinema_install "${KINEMA_PACKAGES[@]}" "${KINEMA_TEST_PACKAGES[@]}"
 kinema_install_gltf_validator
@@ -13,6 +14,13 @@ cd "$KINEMA_ROOT"
 kinema_build build
 echo "== tests (Release)"
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 300
+
+# A few seconds of every fuzz target (docs/fuzzing.md); the kept findings are
+# replayed by ctest above, in both builds.
+if [ "${KINEMA_SKIP_FUZZ:-0}" != 1 ]; then
+  echo "== fuzz (5 s per target)"
+  "$KINEMA_ROOT/scripts/fuzz.sh" 5
+fi
 
 if [ "${KINEMA_SKIP_SANITIZERS:-0}" != 1 ]; then
   kinema_build build-sanitize -DKINEMA_SANITIZE=ON -DKINEMA_BUILD_BENCH=OFF

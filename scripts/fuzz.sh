@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/, clang with ASan + UBSan, in build-fuzz)
+# and runs each for SECONDS (default 60), one after another, niced. Findings
+# count as: a crash or sanitizer report, an input taking over 1 s (-timeout=1),
+# or one allocating over 1 GiB (-rss_limit_mb=1024, -malloc_limit_mb=1024).
+#
+#   scripts/fuzz.sh [SECONDS] [TARGET...]   fuzz (all targets unless named)
+#   scripts/fuzz.sh --replay [TARGET...]    only replay the kept inputs
+#
+# Each target's corpus grows in build-fuzz/corpus/<target>, seeded at run time
+# from fuzz/seeds/<target>, tests/data/fuzz/<target>, the default scene and
+# ../shared/assets (third-party files are copied there, never committed). A
+# finding lands in build-fuzz/findings/<target>/; once the reader is fixed,
+# keep it in tests/data/fuzz/<target>/. Each run's last status line (execs,
+# cov, ft) goes to build-fuzz/findings/summary.txt.
+source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
+cd "$KINEMA_ROOT"
+
+TARGETS_ALL=(ply dmat course_json gltf kinema_document script arguments)
+replay=0
+seconds=60
+if [ "${1:-}" = "--replay" ]; then replay=1; shift
+elif [[ "${1:-}" =~ ^[0-9]+$ ]]; then seconds="$1"; shift
+fi
+targets=("$@")
+[ ${#targets[@]} -gt 0 ] || targets=("${TARGETS_ALL[@]}")
+
+BUILD=build-fuzz
+cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DKINEMA_FUZZ=ON \
+  -DKINEMA_BUILD_EDITOR=OFF -DKINEMA_BUILD_BENCH=OFF -DBUILD_TESTING=OFF >/dev/null
+cmake --build "$BUILD" -j"$(nproc)" --target "${targets[@]/#/fuzz_}"
+
+SHARED="$KINEMA_ROOT/../shared/assets"
+seed() {  # seed TARGET: the files that start its corpus
+  case "$1" in
+    ply) ls assets/default/*.ply "$SHARED"/course/*.ply ;;
+    dmat) ls assets/default/*.dmat "$SHARED"/course/*.dmat ;;
+    course_json) ls assets/default/*.json "$SHARED"/course/*.json ;;
+    gltf) find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \) ;;
+    *) ;;
+  esac 2>/dev/null || true
+}
+
+export ASAN_OPTIONS="detect_leaks=0:allocator_may_return_null=1"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+mkdir -p "$BUILD/findings"
+status=0
+for target in "${targets[@]}"; do
+  program="$BUILD/fuzz/fuzz_$target"
+  kept="tests/data/fuzz/$target"
+  if [ "$replay" = 1 ]; then
+    [ -d "$kept" ] || { echo "== $target: no kept inputs"; continue; }
+    echo "== $target: replaying $kept"
+    "$program" -rss_limit_mb=1024 -malloc_limit_mb=1024 -timeout=1 "$kept"/* || status=1
+    continue
+  fi
+  corpus="$BUILD/corpus/$target"
+  findings="$BUILD/findings/$target"
+  mkdir -p "$corpus" "$findings"
+  for file in $(seed "$target") fuzz/seeds/"$target"/* "$kept"/*; do
+    [ -f "$file" ] && cp -n "$file" "$corpus/" || true
+  done
+  echo "== $target: fuzzing for $seconds s"
+  log="$findings/last-run.log"
+  nice -n 10 "$program" -max_total_time="$seconds" -rss_limit_mb=1024 -malloc_limit_mb=1024 -timeout=1 \
+    -max_len=1048576 -artifact_prefix="$findings/" -print_final_stats=1 "$corpus" >"$log" 2>&1 || {
+    status=1
+    echo "== $target: FINDING (see $log)"
+    grep -m5 -E "ERROR|SUMMARY|Test unit written" "$log" || true
+  }
+  line="$(grep -E '^#[0-9]+' "$log" | tail -n1)"
+  echo "$(date -u +%FT%TZ) $target ${seconds}s: $line" | tee -a "$BUILD/findings/summary.txt"
+done
+exit "$status"
