@@ -6,6 +6,7 @@
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/json_limits.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
@@ -49,9 +50,13 @@ int chosen_clip(const Input& input, const Arguments& arguments) {
 Skeleton read_angles(const std::string& path, const Skeleton& skeleton) {
   nlohmann::json document;
   try {
-    document = nlohmann::json::parse(read_file(path, 64u << 20));
+    const std::string text = read_file(path, 64u << 20);
+    check_json_limits(path, text);
+    document = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw Error(path, "byte " + std::to_string(e.byte), "not valid JSON");
+  } catch (const nlohmann::json::exception& e) {  // a number too large for a double ("1e999")
+    throw Error(path, "", std::string("not valid JSON: ") + e.what());
   }
   if (!document.is_object() || !document.contains("angles") || !document["angles"].is_array())
     throw Error(path, "", "expected an object with an \"angles\" array");

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/json_limits.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 
@@ -101,10 +102,13 @@ std::string rig_reference(const json& root, const Reader& r) {
 }
 
 json parse(const std::string& text, const std::string& path) {
+  check_json_limits(path, text);
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
     throw Error(path, "byte " + std::to_string(e.byte), "not valid JSON");
+  } catch (const json::exception& e) {  // a number too large for a double ("1e999")
+    throw Error(path, "", std::string("not valid JSON: ") + e.what());
   }
 }
 

@@ -4,8 +4,10 @@
 #include <cstring>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/json_limits.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema {
@@ -93,6 +95,17 @@ void check_glb_layout(const std::string& path, const std::string& bytes) {
     throw Error(path, "GLB chunk 1", "BIN chunk runs past the end of the file (truncated?)");
 }
 
+// A .gltf is JSON text, its buffers (if embedded) in base64: capped like the
+// other JSON readers, so a file of one endless line is refused before it is
+// read. A .glb carries its buffers raw and may be as large as read_file allows.
+constexpr std::size_t kMaxGltfTextBytes = std::size_t(256) << 20;
+
+bool has_glb_magic(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[4] = {};
+  return in.read(magic, 4) && std::memcmp(magic, "glTF", 4) == 0;
+}
+
 std::string trimmed(std::string s) {
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
   return s;
@@ -101,9 +114,11 @@ std::string trimmed(std::string s) {
 }  // namespace
 
 tinygltf::Model parse_gltf_document(const std::string& path) {
-  const std::string bytes = read_file(path);
+  const std::string bytes = read_file(path, has_glb_magic(path) ? kMaxInputBytes : kMaxGltfTextBytes);
   const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
   if (binary) check_glb_layout(path, bytes);
+  // tinygltf copies "extras" and "extensions" recursively (json_limits.h).
+  check_json_limits(path, binary ? std::string_view(bytes).substr(20, word(bytes, 12)) : std::string_view(bytes));
 
   FileAccess access{path, "", ""};
   tinygltf::TinyGLTF parser;

@@ -2,7 +2,8 @@
 // Parses a glTF 2.0 file (.gltf or .glb, told apart by the GLB magic) with
 // tinygltf, safely for untrusted files:
 //   - the file and every external buffer or image go through read_file's size
-//     limit; external URIs go through resolve_relative, so an absolute path or
+//     limit (a .gltf, being JSON text, a lower one of 256 MiB; json_limits.h's
+//     depth and value bounds apply to its JSON, a .glb's JSON chunk too); external URIs go through resolve_relative, so an absolute path or
 //     one leaving the file's folder is an error (images too, though unused)
 //   - a .glb's header and chunk lengths are checked against the file size
 //     before tinygltf sees it

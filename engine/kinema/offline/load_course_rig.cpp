@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/json_limits.h"
 #include "kinema/offline/read_dmat.h"
 #include "kinema/offline/read_ply.h"
 #include "kinema/runtime/error.h"
@@ -37,6 +38,7 @@ std::string line_of(const std::string& text, std::size_t byte) {
 }
 
 json parse_json(const std::string& path, const std::string& text) {
+  check_json_limits(path, text);
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string_view>
 #include <vector>
 
@@ -82,6 +84,11 @@ std::vector<std::string> split_words(const std::string& line) {
   return words;
 }
 
+// A header is a few hundred bytes. One that has not ended within its first
+// MiB is refused, and read_ply checks that before reading the whole file
+// (up to kMaxInputBytes), so a file of one endless header line fails fast.
+constexpr std::size_t kMaxHeaderBytes = std::size_t(1) << 20;
+
 struct Header {
   Format format = Format::Ascii;
   std::vector<Element> elements;
@@ -95,6 +102,9 @@ Header parse_header(const std::string& path, const std::string& bytes) {
   for (int line_number = 1;; ++line_number) {
     const std::string place = "header line " + std::to_string(line_number);
     const std::size_t end = bytes.find('\n', offset);
+    if (end != std::string::npos ? end >= kMaxHeaderBytes : bytes.size() > kMaxHeaderBytes)
+      throw Error(path, place, "the header runs past its first " + std::to_string(kMaxHeaderBytes >> 20) +
+                                   " MiB without an end_header line");
     if (end == std::string::npos)
       throw Error(path, place, "the header ends without an end_header line (file truncated?)");
     std::string line = bytes.substr(offset, end - offset);
@@ -313,6 +323,14 @@ int find_property(const Element& element, const std::string& name) {
 }  // namespace
 
 void read_ply(const std::string& path, Eigen::MatrixXd& V, Eigen::MatrixXi& F) {
+  std::error_code ec;
+  std::ifstream in(path, std::ios::binary);
+  if (in && std::filesystem::is_regular_file(path, ec)) {  // read_file names any other failure
+    std::string head(kMaxHeaderBytes + 1, '\0');
+    in.read(head.data(), static_cast<std::streamsize>(head.size()));
+    head.resize(static_cast<std::size_t>(in.gcount()));
+    parse_header(path, head);
+  }
   parse_ply(path, read_file(path), V, F);
 }
 

@@ -12,7 +12,8 @@
 //      vertex_indices (or vertex_index); 0×3 when there is no face element
 // Throws kinema::Error naming the file and the place ("header line N",
 // "vertex K", "face K") on: a missing "ply" or format line, an unknown format
-// or type, a truncated header, more elements than the bytes left can hold
+// or type, a truncated header, a header not ended within its first MiB (read
+// before the rest of the file), more elements than the bytes left can hold
 // (checked before allocating), more than 1e9 of anything, truncated data,
 // non-numeric ascii tokens, non-finite coordinates, faces with fewer than 3
 // vertices and vertex indices out of range.
