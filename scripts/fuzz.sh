@@ -11,8 +11,8 @@
 # from fuzz/seeds/<target>, tests/data/fuzz/<target>, the default scene and
 # ../shared/assets (third-party files are copied there, never committed). A
 # finding lands in build-fuzz/findings/<target>/; once the reader is fixed,
-# keep it in tests/data/fuzz/<target>/. Each run's last status line (execs,
-# cov, ft) goes to build-fuzz/findings/summary.txt.
+# keep it in tests/data/fuzz/<target>/. Each target's executions and last
+# status line (cov, ft) go to build-fuzz/findings/summary.txt.
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cd "$KINEMA_ROOT"
 
@@ -57,18 +57,45 @@ for target in "${targets[@]}"; do
   corpus="$BUILD/corpus/$target"
   findings="$BUILD/findings/$target"
   mkdir -p "$corpus" "$findings"
+  rm -f "$findings"/run-*.log
   for file in $(seed "$target") fuzz/seeds/"$target"/* "$kept"/*; do
     [ -f "$file" ] && cp -n "$file" "$corpus/" || true
   done
   echo "== $target: fuzzing for $seconds s"
-  log="$findings/last-run.log"
-  nice -n 10 "$program" -max_total_time="$seconds" -rss_limit_mb=1024 -malloc_limit_mb=1024 -timeout=1 \
-    -max_len=1048576 -artifact_prefix="$findings/" -print_final_stats=1 "$corpus" >"$log" 2>&1 || {
+  # On a loaded machine a niced fuzzer can be descheduled past -timeout: a
+  # timeout whose input runs within the limit when replayed alone was the
+  # machine, not the reader. It is set aside in starved/ and fuzzing resumes
+  # for the time left; any other finding ends the target's run.
+  end=$((SECONDS + seconds))
+  run=0
+  while :; do
+    run=$((run + 1))
+    log="$findings/run-$run.log"
+    if nice -n 10 "$program" -max_total_time="$((end - SECONDS > 1 ? end - SECONDS : 1))" -rss_limit_mb=1024 \
+      -malloc_limit_mb=1024 -timeout=1 -max_len=1048576 -artifact_prefix="$findings/" -print_final_stats=1 \
+      "$corpus" >"$log" 2>&1; then
+      break
+    fi
+    timeout_input="$(grep -o "Test unit written to .*timeout-[0-9a-f]*" "$log" | sed 's/Test unit written to //' || true)"
+    if [ -n "$timeout_input" ] && "$program" -timeout=1 -rss_limit_mb=1024 "$timeout_input" >/dev/null 2>&1; then
+      mkdir -p "$findings/starved"
+      mv "$timeout_input" "$findings/starved/"
+      echo "== $target: a timeout that replays within 1 s alone (machine load), set aside; resuming"
+      [ $((end - SECONDS)) -gt 1 ] && continue
+      break
+    fi
     status=1
     echo "== $target: FINDING (see $log)"
     grep -m5 -E "ERROR|SUMMARY|Test unit written" "$log" || true
-  }
-  line="$(grep -E '^#[0-9]+' "$log" | tail -n1)"
-  echo "$(date -u +%FT%TZ) $target ${seconds}s: $line" | tee -a "$BUILD/findings/summary.txt"
+    break
+  done
+  execs=0
+  for each in "$findings"/run-*.log; do
+    n="$(grep -E '^stat::number_of_executed_units' "$each" | awk '{print $2}' || true)"
+    execs=$((execs + ${n:-0}))
+  done
+  line="$(grep -E '^#[0-9]+' "$log" | tail -n1 || true)"
+  echo "$(date -u +%FT%TZ) $target ${seconds}s, $execs executions in $run run(s); last: $line" |
+    tee -a "$BUILD/findings/summary.txt"
 done
 exit "$status"
