@@ -37,7 +37,11 @@ Transforms random_pose(const Skeleton& skeleton, std::mt19937& random) {
 
 class DenseWeights : public ::testing::Test {
  protected:
-  void SetUp() override { model = load_course_rig(rig.write(kinema_test::scratch_dir("dense_weights"))); }
+  // A folder per test: CTest runs this fixture's tests in parallel.
+  void SetUp() override {
+    const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    model = load_course_rig(rig.write(kinema_test::scratch_dir("dense_weights_" + name)));
+  }
   kinema_test::DenseRig rig;
   Model model;
 };
