@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ik_test_rigs.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/ik_job.h"
 
@@ -13,18 +14,9 @@ namespace {
 using kinema::IkJob;
 using kinema::Skeleton;
 
-Skeleton two_bones() {
-  Skeleton skeleton(2);
-  skeleton[0].length = 1.0;
-  skeleton[1].parent = 0;
-  skeleton[1].length = 1.0;
-  skeleton[1].rest_T.translation() = Eigen::Vector3d(1, 0, 0);
-  return skeleton;
-}
-
 class IkJobValidity : public ::testing::Test {
  protected:
-  IkJobValidity() : skeleton(two_bones()) {
+  IkJobValidity() : skeleton(kinema_test::two_unit_bones()) {
     job.skeleton = &skeleton;
     job.effectors = Eigen::VectorXi::Constant(1, 1);
     job.targets = Eigen::Vector3d(1, 1, 0);

@@ -147,19 +147,9 @@ TEST(IkResidual, PositionRowsWithUnitWeightsAreTipsMinusGoalsBitForBit) {
   EXPECT_EQ(J, J_tips);
 }
 
-// Two unit bones along +x from the origin, free.
-Skeleton straight_two_bones() {
-  Skeleton skeleton(2);
-  skeleton[0].length = 1.0;
-  skeleton[1].parent = 0;
-  skeleton[1].length = 1.0;
-  skeleton[1].rest_T.translation() = Eigen::Vector3d(1, 0, 0);
-  return skeleton;
-}
-
 TEST(IkJob, ReportsTheAngleOfAFrameToItsGoal) {
   // At rest bone 1's frame is the identity; a goal turned 30° about y is 30° away.
-  const Skeleton skeleton = straight_two_bones();
+  const Skeleton skeleton = kinema_test::two_unit_bones();
   IkJob job;
   job.skeleton = &skeleton;
   job.effectors = Eigen::VectorXi::Constant(1, 1);
@@ -176,7 +166,7 @@ TEST(IkJob, ReportsTheAngleOfAFrameToItsGoal) {
 TEST(IkJob, TurnsAFrameToAnOrientationOnlyGoal) {
   // Position weight 0: only the frame counts. Bone 1 pointing along +y needs
   // a 90° turn about z somewhere in the chain; the tip can be anywhere.
-  const Skeleton skeleton = straight_two_bones();
+  const Skeleton skeleton = kinema_test::two_unit_bones();
   const Eigen::Matrix3d goal = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   IkJob job;
   job.skeleton = &skeleton;
@@ -195,7 +185,7 @@ TEST(IkJob, TurnsAFrameToAnOrientationOnlyGoal) {
 TEST(IkJob, WeightsSettleTwoPullingGoalsAtTheirWeightedMean) {
   // Two goals on the same tip: w_a‖x − a‖² + w_b‖x − b‖² is least at
   // (w_a·a + w_b·b) / (w_a + w_b), here (3·a + b)/4, which the chain reaches.
-  const Skeleton skeleton = straight_two_bones();
+  const Skeleton skeleton = kinema_test::two_unit_bones();
   const Eigen::Vector3d a(0.4, 1.2, 0.2), b(1.6, -0.4, 0.6);
   IkJob job;
   job.skeleton = &skeleton;

@@ -11,6 +11,16 @@
 
 namespace kinema_test {
 
+// Two free unit bones along +x from the origin: bone 1's tail at (1, 0, 0).
+inline kinema::Skeleton two_unit_bones() {
+  kinema::Skeleton skeleton(2);
+  skeleton[0].length = 1.0;
+  skeleton[1].parent = 0;
+  skeleton[1].length = 1.0;
+  skeleton[1].rest_T.translation() = Eigen::Vector3d(1, 0, 0);
+  return skeleton;
+}
+
 // A rest rotation about a random unit axis by up to max_degrees.
 inline Eigen::Matrix3d random_rotation(std::mt19937& rng, double max_degrees) {
   std::normal_distribution<double> normal;
