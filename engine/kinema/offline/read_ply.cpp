@@ -207,47 +207,42 @@ class DataReader {
 
   // A list's length, or a vertex index: any integer type.
   std::int64_t integer(Type type, const Place& place) {
-    if (format_ == Format::Ascii) {
-      const std::string_view token = next_token(place);
-      std::int64_t value = 0;
-      const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-      if (ec != std::errc() || rest != token.data() + token.size())
-        throw Error(path_, place.text(), "\"" + std::string(token) + "\" is not an integer");
-      return value;
-    }
-    switch (type) {
-      case Type::Int8: return load<std::int8_t>(place);
-      case Type::UInt8: return load<std::uint8_t>(place);
-      case Type::Int16: return load<std::int16_t>(place);
-      case Type::UInt16: return load<std::uint16_t>(place);
-      case Type::Int32: return load<std::int32_t>(place);
-      case Type::UInt32: return load<std::uint32_t>(place);
-      case Type::Float32:
-      case Type::Float64: break;
-    }
-    throw Error(path_, place.text(), "a floating-point value where an integer is needed");
+    if (format_ == Format::Ascii) return token_value<std::int64_t>(place, "is not an integer");
+    if (type == Type::Float32 || type == Type::Float64)
+      throw Error(path_, place.text(), "a floating-point value where an integer is needed");
+    return binary_value<std::int64_t>(type, place);
   }
 
   double real(Type type, const Place& place) {
-    if (format_ == Format::Ascii) {
-      const std::string_view token = next_token(place);
-      double value = 0.0;
-      const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
-      if (ec != std::errc() || rest != token.data() + token.size())
-        throw Error(path_, place.text(), "\"" + std::string(token) + "\" is not a number");
-      return value;
-    }
+    if (format_ == Format::Ascii) return token_value<double>(place, "is not a number");
+    return binary_value<double>(type, place);
+  }
+
+  // The next ASCII token read whole as a T.
+  template <typename T>
+  T token_value(const Place& place, const char* problem) {
+    const std::string_view token = next_token(place);
+    T value{};
+    const auto [rest, ec] = std::from_chars(token.data(), token.data() + token.size(), value);
+    if (ec != std::errc() || rest != token.data() + token.size())
+      throw Error(path_, place.text(), "\"" + std::string(token) + "\" " + problem);
+    return value;
+  }
+
+  // The next binary value, stored as `type`, converted to T.
+  template <typename T>
+  T binary_value(Type type, const Place& place) {
     switch (type) {
-      case Type::Int8: return load<std::int8_t>(place);
-      case Type::UInt8: return load<std::uint8_t>(place);
-      case Type::Int16: return load<std::int16_t>(place);
-      case Type::UInt16: return load<std::uint16_t>(place);
-      case Type::Int32: return load<std::int32_t>(place);
-      case Type::UInt32: return load<std::uint32_t>(place);
-      case Type::Float32: return load<float>(place);
+      case Type::Int8: return static_cast<T>(load<std::int8_t>(place));
+      case Type::UInt8: return static_cast<T>(load<std::uint8_t>(place));
+      case Type::Int16: return static_cast<T>(load<std::int16_t>(place));
+      case Type::UInt16: return static_cast<T>(load<std::uint16_t>(place));
+      case Type::Int32: return static_cast<T>(load<std::int32_t>(place));
+      case Type::UInt32: return static_cast<T>(load<std::uint32_t>(place));
+      case Type::Float32: return static_cast<T>(load<float>(place));
       case Type::Float64: break;
     }
-    return load<double>(place);
+    return static_cast<T>(load<double>(place));
   }
 
   // Reads a list's length and checks that the bytes left can hold that many values.
