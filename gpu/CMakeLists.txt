@@ -5,4 +5,4 @@ add_library(kinema_gpu STATIC ${KINEMA_GPU_SOURCES})
 target_include_directories(kinema_gpu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kinema_gpu
   PUBLIC kinema_engine Vulkan::Vulkan glm::glm
-  PRIVATE kinema_shaders PkgConfig::STB)
+  PRIVATE kinema_shaders)

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <functional>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 
+#include "kinema/offline/encode_png.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
@@ -45,18 +47,21 @@ struct Buffer {
   json accessors = json::array();
 };
 
+// A buffer view of `size` bytes appended at a 4-byte boundary.
+int add_view(Buffer& buffer, const char* data, std::size_t size, int target) {
+  while (buffer.bin.size() % 4) buffer.bin.push_back('\0');
+  json view = {{"buffer", 0}, {"byteOffset", buffer.bin.size()}, {"byteLength", size}};
+  if (target) view["target"] = target;
+  buffer.bin.append(data, size);
+  buffer.views.push_back(view);
+  return static_cast<int>(buffer.views.size()) - 1;
+}
+
 template <typename T>
 int add_accessor(Buffer& buffer, const std::vector<T>& values, int component_type, const char* type,
                  std::size_t count, int target, const json& min = nullptr, const json& max = nullptr) {
-  while (buffer.bin.size() % 4) buffer.bin.push_back('\0');
-  json view = {{"buffer", 0}, {"byteOffset", buffer.bin.size()}, {"byteLength", values.size() * sizeof(T)}};
-  if (target) view["target"] = target;
-  buffer.bin.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-  buffer.views.push_back(view);
-  json accessor = {{"bufferView", buffer.views.size() - 1},
-                   {"componentType", component_type},
-                   {"count", count},
-                   {"type", type}};
+  const int view = add_view(buffer, reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T), target);
+  json accessor = {{"bufferView", view}, {"componentType", component_type}, {"count", count}, {"type", type}};
   if (!min.is_null()) {
     accessor["min"] = min;
     accessor["max"] = max;
@@ -337,6 +342,37 @@ std::size_t add_animation(const Model& model, int clip_index, double fps, const 
 // needs. Measures how far the clamp moves each touched vertex, by LBS, under
 // every probe pose: each bone bent by 90° alone (a bound over all poses would
 // be the compact_skin.h one; these are what a user does first).
+// glTF's sampler codes for a texture's modes, as load_gltf reads them.
+int wrap_code(TextureWrap wrap) {
+  switch (wrap) {
+    case TextureWrap::Repeat: return 10497;
+    case TextureWrap::MirroredRepeat: return 33648;
+    case TextureWrap::ClampToEdge: return 33071;
+  }
+  return 10497;
+}
+
+json sampler_json(const Texture& t) {
+  const bool nearest = t.min_filter == TextureFilter::Nearest;
+  int min_filter = nearest ? 9728 : 9729;  // NEAREST, LINEAR
+  if (t.mipmaps)  // NEAREST_MIPMAP_NEAREST 9984, LINEAR_MIPMAP_NEAREST 9985, NEAREST_MIPMAP_LINEAR 9986, LINEAR_MIPMAP_LINEAR 9987
+    min_filter = 9984 + (nearest ? 0 : 1) + (t.mipmap_filter == TextureFilter::Nearest ? 0 : 2);
+  return {{"magFilter", t.mag_filter == TextureFilter::Nearest ? 9728 : 9729},
+          {"minFilter", min_filter},
+          {"wrapS", wrap_code(t.wrap_s)},
+          {"wrapT", wrap_code(t.wrap_t)}};
+}
+
+json material_json(const Material& m) {
+  json pbr = {{"baseColorFactor", json::array({m.base_colour(0), m.base_colour(1), m.base_colour(2), m.base_colour(3)})},
+              {"metallicFactor", m.metallic},
+              {"roughnessFactor", m.roughness}};
+  if (m.base_colour_texture >= 0) pbr["baseColorTexture"] = {{"index", m.base_colour_texture}};
+  json material = {{"pbrMetallicRoughness", pbr}};
+  if (!m.name.empty()) material["name"] = m.name;
+  return material;
+}
+
 void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vector<float>& weights, int& stride,
                      WeightClamp& clamp) {
   const CompactSkin& skin = m.skin;
@@ -473,6 +509,32 @@ void GltfExportJob::Validate() const {
     for (int c = 0; c < 3; ++c)
       if (vertex_part[m.F(f, c)] != face_part[f])
         throw Error(file, "mesh", "triangle " + std::to_string(f) + " joins a rigid part to another part of the mesh");
+  if (m.UV.size() != 0 && (m.UV.rows() != vertices || m.UV.cols() != 2 || !m.UV.allFinite()))
+    throw Error(file, "mesh", "texture coordinates are not #V×2 finite numbers");
+  const int materials = static_cast<int>(m.materials.size()), textures = static_cast<int>(m.textures.size());
+  if (!m.face_material.empty() && m.face_material.size() != static_cast<std::size_t>(m.F.rows()))
+    throw Error(file, "mesh", "face materials for " + std::to_string(m.face_material.size()) + " triangles, the mesh has " +
+                                  std::to_string(m.F.rows()));
+  for (const int material : m.face_material)
+    if (material < -1 || material >= materials)
+      throw Error(file, "mesh", "a triangle names material " + std::to_string(material) + ", which does not exist");
+  for (int k = 0; k < materials; ++k) {
+    const Material& material = m.materials[k];
+    const std::string place = "materials[" + std::to_string(k) + "]";
+    const auto unit = [](double v) { return v >= 0.0 && v <= 1.0; };
+    if (!unit(material.base_colour.minCoeff()) || !unit(material.base_colour.maxCoeff()) || !unit(material.metallic) ||
+        !unit(material.roughness))
+      throw Error(file, place, "a base colour, metallic or roughness factor outside [0, 1]");
+    if (material.base_colour_texture < -1 || material.base_colour_texture >= textures)
+      throw Error(file, place, "names texture " + std::to_string(material.base_colour_texture) + ", which does not exist");
+    if (material.base_colour_texture >= 0 && m.UV.size() == 0)
+      throw Error(file, place, "has a base colour texture, but the mesh has no texture coordinates");
+  }
+  for (int k = 0; k < textures; ++k) {
+    const Texture& t = m.textures[k];
+    if (t.width < 1 || t.height < 1 || t.rgba.size() != std::size_t(t.width) * std::size_t(t.height) * 4)
+      throw Error(file, "textures[" + std::to_string(k) + "]", "its pixels do not match its size");
+  }
   if (!std::isfinite(fps) || fps < 1.0 || fps > 1000.0)
     throw Error(file, "fps", std::to_string(fps) + " samples per second, outside [1, 1000]");
   std::vector<char> chosen(m.clips.size(), 0);
@@ -514,12 +576,17 @@ void GltfExportJob::Run() {
   Eigen::MatrixXd N = m.N;
   if (N.size() == 0) per_vertex_normals(m.V, m.F, N);
 
-  // One primitive's positions, normals and triangles: the vertices and faces
-  // of one part (-1: the skinned mesh), mapped by `to_node` into the space of
-  // the node that carries it. Returns the model index of each vertex written.
-  auto add_primitive = [&](int part, const Eigen::Affine3d& to_node, json& attributes) {
+  // One mesh's geometry: the vertices and faces of one part (-1: the skinned
+  // mesh), mapped by `to_node` into the space of the node that carries it.
+  // Its triangles are grouped by material, one primitive each, all sharing the
+  // vertex attributes. Returns the model index of each vertex written.
+  struct FaceGroup {
+    int material;  // -1: none
+    int indices;   // the accessor of its triangles
+  };
+  auto add_geometry = [&](int part, const Eigen::Affine3d& to_node, json& attributes, std::vector<FaceGroup>& groups) {
     std::vector<int> local(vertices, -1), written;
-    std::vector<float> positions, normals;
+    std::vector<float> positions, normals, uvs;
     for (std::size_t j = 0; j < vertices; ++j) {
       if (vertex_part[j] != part) continue;
       local[j] = static_cast<int>(written.size());
@@ -531,16 +598,31 @@ void GltfExportJob::Run() {
           length > 0.0 ? Eigen::Vector3d(to_node.linear() * N.row(j).transpose() / length) : Eigen::Vector3d::UnitZ();
       for (int c = 0; c < 3; ++c) positions.push_back(static_cast<float>(p(c)));
       for (int c = 0; c < 3; ++c) normals.push_back(static_cast<float>(normal(c)));
+      if (m.UV.size() != 0) uvs.insert(uvs.end(), {static_cast<float>(m.UV(j, 0)), static_cast<float>(m.UV(j, 1))});
     }
-    std::vector<std::uint32_t> indices;
-    for (Eigen::Index f = 0; f < m.F.rows(); ++f)
-      if (face_part[f] == part)
-        for (int c = 0; c < 3; ++c) indices.push_back(static_cast<std::uint32_t>(local[m.F(f, c)]));
+    std::map<int, std::vector<std::uint32_t>> triangles;  // by material
+    for (Eigen::Index f = 0; f < m.F.rows(); ++f) {
+      if (face_part[f] != part) continue;
+      std::vector<std::uint32_t>& group = triangles[m.face_material.empty() ? -1 : m.face_material[f]];
+      for (int c = 0; c < 3; ++c) group.push_back(static_cast<std::uint32_t>(local[m.F(f, c)]));
+    }
+    if (triangles.empty()) triangles[-1];
     const auto [pmin, pmax] = bounds(positions, 3);
     attributes = {{"POSITION", add_accessor(buffer, positions, kFloat, "VEC3", written.size(), kArrayBuffer, pmin, pmax)},
                   {"NORMAL", add_accessor(buffer, normals, kFloat, "VEC3", written.size(), kArrayBuffer)}};
-    const int index_accessor = add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer);
-    return std::make_pair(written, index_accessor);
+    if (!uvs.empty()) attributes["TEXCOORD_0"] = add_accessor(buffer, uvs, kFloat, "VEC2", written.size(), kArrayBuffer);
+    for (const auto& [material, indices] : triangles)
+      groups.push_back({material, add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer)});
+    return written;
+  };
+  auto primitives_json = [](const json& attributes, const std::vector<FaceGroup>& groups) {
+    json primitives = json::array();
+    for (const FaceGroup& group : groups) {
+      json primitive = {{"attributes", attributes}, {"indices", group.indices}, {"mode", 4}};
+      if (group.material >= 0) primitive["material"] = group.material;
+      primitives.push_back(primitive);
+    }
+    return primitives;
   };
 
   // The skinned mesh, when any vertex is not in a rigid part.
@@ -556,7 +638,8 @@ void GltfExportJob::Run() {
   bool needs_root_joint = false;
   if (skinned) {
     json attributes;
-    const auto [written, index_accessor] = add_primitive(-1, Eigen::Affine3d::Identity(), attributes);
+    std::vector<FaceGroup> groups;
+    const std::vector<int> written = add_geometry(-1, Eigen::Affine3d::Identity(), attributes, groups);
     for (const int j : written)
       for (int k = 0; k < slots; ++k)
         needs_root_joint |= influence_bones[j * slots + k] == n && influence_weights[j * slots + k] > 0.0f;
@@ -572,8 +655,7 @@ void GltfExportJob::Run() {
       attributes["JOINTS" + suffix] = add_accessor(buffer, joints, kUnsignedShort, "VEC4", written.size(), kArrayBuffer);
       attributes["WEIGHTS" + suffix] = add_accessor(buffer, weights, kFloat, "VEC4", written.size(), kArrayBuffer);
     }
-    meshes.push_back({{"name", "mesh"},
-                      {"primitives", json::array({{{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}}})}});
+    meshes.push_back({{"name", "mesh"}, {"primitives", primitives_json(attributes, groups)}});
   }
   // Each rigid part on its bone's joint node, in that node's space (G_i = T_i ·
   // rest_T_i at rest is rest_T_i, so the points are rest_T_i⁻¹ · V).
@@ -581,10 +663,10 @@ void GltfExportJob::Run() {
   for (std::size_t k = 0; k < m.rigid_parts.size(); ++k) {
     const int bone = m.rigid_parts[k].bone;
     json attributes;
-    const int index_accessor = add_primitive(static_cast<int>(k), m.skeleton[bone].rest_T.inverse(), attributes).second;
+    std::vector<FaceGroup> groups;
+    add_geometry(static_cast<int>(k), m.skeleton[bone].rest_T.inverse(), attributes, groups);
     bone_mesh[bone] = static_cast<int>(meshes.size());
-    meshes.push_back({{"name", m.skeleton[bone].name},
-                      {"primitives", json::array({{{"attributes", attributes}, {"indices", index_accessor}, {"mode", 4}}})}});
+    meshes.push_back({{"name", m.skeleton[bone].name}, {"primitives", primitives_json(attributes, groups)}});
   }
 
   // Skin: IBM_i = rest_T_i⁻¹, column-major.
@@ -637,6 +719,18 @@ void GltfExportJob::Run() {
   std::size_t sample_count = 0;
   for (const int c : clips) sample_count += add_animation(m, c, fps, rest, buffer, animations);
 
+  // Materials, and each texture with its own sampler and its image as PNG
+  // (lossless, so the pixels come back exactly) in a buffer view.
+  json materials = json::array(), textures = json::array(), samplers = json::array(), images = json::array();
+  for (const Material& material : m.materials) materials.push_back(material_json(material));
+  for (std::size_t t = 0; t < m.textures.size(); ++t) {
+    const Texture& texture = m.textures[t];
+    const std::string png = encode_png(texture.width, texture.height, texture.rgba);
+    images.push_back({{"bufferView", add_view(buffer, png.data(), png.size(), 0)}, {"mimeType", "image/png"}});
+    samplers.push_back(sampler_json(texture));
+    textures.push_back({{"sampler", t}, {"source", t}});
+  }
+
   while (buffer.bin.size() % 4) buffer.bin.push_back('\0');
   json document = {
       {"asset", {{"version", "2.0"}, {"generator", "Kinema"}}},
@@ -649,6 +743,12 @@ void GltfExportJob::Run() {
       {"bufferViews", buffer.views},
   };
   if (!animations.empty()) document["animations"] = animations;
+  if (!materials.empty()) document["materials"] = materials;
+  if (!textures.empty()) {
+    document["textures"] = textures;
+    document["samplers"] = samplers;
+    document["images"] = images;
+  }
   json buffer_json = {{"byteLength", buffer.bin.size()}};
   if (!binary) buffer_json["uri"] = "data:application/octet-stream;base64," + base64(buffer.bin);
   document["buffers"] = json::array({buffer_json});

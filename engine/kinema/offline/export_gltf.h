@@ -25,6 +25,12 @@
 // none. On re-import the parts' vertices come first (in bone order), then the
 // skinned ones.
 //
+// Materials go back as they came: base colour factor, metallic and
+// roughness factors, and a base colour texture read through TEXCOORD_0 with
+// its sampler's wrap and filter modes; each mesh has one primitive per
+// material its triangles use. Textures are written as PNG (lossless, so the
+// decoded pixels come back exactly; a JPEG source grows).
+//
 // Kinema's own data, which glTF cannot express, goes in extras under
 // "kinema", where load_gltf reads it back: a joint's finite limits on its
 // node ({"limits": [{"axis": 0..2, "min": degrees, "max": degrees}]}, a free
@@ -66,6 +72,10 @@
 //     or face range outside the mesh or overlapping another part's, or with
 //     a vertex not weighted 1 to its bone; a triangle joining two parts (or a
 //     part and the skinned mesh)
+//   - UV neither empty nor #V×2 finite; face materials neither empty nor one
+//     per triangle, or naming a material that does not exist; a material
+//     factor outside [0, 1], a texture that does not exist, or a texture
+//     without UV; a texture whose pixels do not match its size
 //   - fps not finite or outside [1, 1000]
 //   - an IK target on no bone of the model, or at a position not finite
 //   - a clip index outside [0, #clips) or listed twice, or a length not finite or negative

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <tuple>
 #include <tiny_gltf.h>
 #include <unordered_map>
 #include <utility>
@@ -702,6 +703,12 @@ void read_materials(const std::string& file, const tinygltf::Model& gltf, Model&
       const double v = pbr.baseColorFactor[c];
       if (!(v >= 0.0 && v <= 1.0)) throw Error(file, place + ".baseColorFactor", "a component is outside [0, 1]");
       material.base_colour(c) = v;
+    }
+    for (const auto& [name, factor, out] : {std::tuple{"metallicFactor", pbr.metallicFactor, &material.metallic},
+                                            std::tuple{"roughnessFactor", pbr.roughnessFactor, &material.roughness}}) {
+      if (!(factor >= 0.0 && factor <= 1.0))
+        throw Error(file, place + "." + name, std::to_string(factor) + " is outside [0, 1]");
+      *out = factor;
     }
     const int t = pbr.baseColorTexture.index;
     if (t >= static_cast<int>(gltf.textures.size()))

@@ -27,6 +27,9 @@ struct Material {
   std::string name;
   Eigen::Vector4d base_colour = Eigen::Vector4d::Ones();  // linear RGBA factor
   int base_colour_texture = -1;                           // index into Model::textures, -1 for none
+  // glTF's metallic and roughness factors: drawn as base colour alone, but
+  // kept so that an export gives the material back as it came.
+  double metallic = 1.0, roughness = 1.0;
 };
 
 }  // namespace kinema

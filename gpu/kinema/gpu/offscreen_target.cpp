@@ -1,8 +1,7 @@
 #include "kinema/gpu/offscreen_target.h"
 
-#include <stb_image_write.h>
-
 #include "kinema/gpu/render_pass.h"
+#include "kinema/offline/encode_png.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
 
@@ -121,16 +120,7 @@ Image OffscreenTarget::read_back() const {
   return image;
 }
 
-std::string encode_png(const Image& image) {
-  std::string bytes;
-  auto append = [](void* context, void* data, int size) {
-    static_cast<std::string*>(context)->append(static_cast<const char*>(data), std::size_t(size));
-  };
-  if (!stbi_write_png_to_func(append, &bytes, int(image.width), int(image.height), 4, image.rgba.data(),
-                              int(image.width * 4)))
-    throw Error("png", "", "the image could not be encoded");
-  return bytes;
-}
+std::string encode_png(const Image& image) { return kinema::encode_png(int(image.width), int(image.height), image.rgba); }
 
 void write_png(const std::string& path, const Image& image) { write_file_atomically(path, encode_png(image)); }
 
