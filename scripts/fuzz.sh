@@ -41,6 +41,14 @@ seed() {  # seed TARGET: the files that start its corpus
   esac 2>/dev/null || true
 }
 
+# "fast" when the command, replaying one input, succeeds within 1 s of CPU
+# time (user + system): on a loaded machine its wall time says nothing.
+cpu_seconds() {
+  local TIMEFORMAT="%3U %3S" took
+  took="$({ time "$@" >/dev/null 2>&1; } 2>&1)" || { echo failed; return; }
+  awk -v t="$took" 'BEGIN { split(t, a, " "); print (a[1] + a[2] < 1.0) ? "fast" : "slow" }'
+}
+
 export ASAN_OPTIONS="detect_leaks=0:allocator_may_return_null=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 mkdir -p "$BUILD/findings"
@@ -63,7 +71,7 @@ for target in "${targets[@]}"; do
   done
   echo "== $target: fuzzing for $seconds s"
   # On a loaded machine a niced fuzzer can be descheduled past -timeout: a
-  # timeout whose input runs within the limit when replayed alone was the
+  # timeout whose input replays alone within 1 s of CPU time was the
   # machine, not the reader. It is set aside in starved/ and fuzzing resumes
   # for the time left; any other finding ends the target's run.
   end=$((SECONDS + seconds))
@@ -77,7 +85,7 @@ for target in "${targets[@]}"; do
       break
     fi
     timeout_input="$(grep -o "Test unit written to .*timeout-[0-9a-f]*" "$log" | sed 's/Test unit written to //' || true)"
-    if [ -n "$timeout_input" ] && "$program" -timeout=1 -rss_limit_mb=1024 "$timeout_input" >/dev/null 2>&1; then
+    if [ -n "$timeout_input" ] && [ "$(cpu_seconds "$program" -rss_limit_mb=1024 "$timeout_input")" = fast ]; then
       mkdir -p "$findings/starved"
       mv "$timeout_input" "$findings/starved/"
       echo "== $target: a timeout that replays within 1 s alone (machine load), set aside; resuming"
