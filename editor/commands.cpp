@@ -352,6 +352,22 @@ Command set_interpolation(int bone, Interpolation interpolation) {
           }};
 }
 
+Command set_key_values(const std::vector<KeyValue>& values, const std::string& label, const std::string& merge_key) {
+  return {label, merge_key, [=](DocumentState& s) {
+            for (const KeyValue& v : values) {
+              check_key(s, v.point.key, label);
+              if (v.point.channel < 0 || v.point.channel > 2) reject(label, "the angle must be 0, 1 or 2");
+              if (!std::isfinite(v.value)) reject(label, "key values must be finite numbers");
+            }
+            for (const KeyValue& v : values) {
+              const Bone& bone = s.skeleton[v.point.key.bone];
+              const int c = v.point.channel;
+              for (Keyframe& k : track_of(s, v.point.key.bone)->keys)
+                if (k.first == v.point.key.time) k.second[c] = std::clamp(v.value, bone.xzx_min[c], bone.xzx_max[c]);
+            }
+          }};
+}
+
 Command set_clip_length(double seconds) {
   const std::string label = "Set clip length";
   return {label, "", [=](DocumentState& s) {

@@ -86,6 +86,15 @@ Command insert_keys(const std::vector<int>& bones, const std::vector<Eigen::Vect
 Command delete_keys(const std::vector<KeyRef>& keys);
 Command move_keys(const std::vector<KeyRef>& keys, double dt);  // merges while dragging
 Command set_interpolation(int bone, Interpolation interpolation);
+// Sets single angles of keys (the curve view's edits). Each value is clamped
+// into its bone's limits for that angle, as insert_keys clamps a key. Every
+// key must exist and every value be finite; a drag passes a merge key.
+struct KeyValue {
+  CurveKeyRef point;
+  double value = 0;  // degrees
+};
+Command set_key_values(const std::vector<KeyValue>& values, const std::string& label = "Set key values",
+                       const std::string& merge_key = "");
 Command set_clip_length(double seconds);
 // Replaces every track of the current clip by the given ones (a baked clip).
 Command replace_tracks(const std::vector<Track>& tracks, const std::string& label);

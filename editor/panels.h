@@ -20,6 +20,26 @@ struct Rect {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+// The curve view's axes and its gestures (curve_view.cpp). Time t and angle v
+// are at x = plot.x0 + (t − t0)/(t1 − t0)·(plot.x1 − plot.x0) and
+// y = plot.y1 − (v − v0)/(v1 − v0)·(plot.y1 − plot.y0).
+struct CurveViewState {
+  double t0 = 0, t1 = 1, v0 = -1, v1 = 1;
+  Rect plot;
+  int channel = -1;  // the one angle shown, or -1 for all three
+  int framed_bone = -1, framed_clip = -1;  // what t0..v1 were framed for; another reframes
+  bool hovered = false;  // Home frames the curves instead of the 3D view
+  // Gestures: a box selection, a key drag, a middle-button pan.
+  bool boxing = false, dragging = false;
+  float press_x = 0, press_y = 0;
+  double grab_time = 0;                   // the key under the mouse when the drag began
+  std::vector<KeyValue> drag_origin;      // the dragged angles and their values then
+  std::vector<KeyRef> drag_keys;          // their keys, each once
+  std::vector<KeyRef> origin_keys;        // the key selection then
+  std::vector<CurveKeyRef> origin_points; // and the curve selection
+  double applied_dt = 0, applied_dv = 0;  // the drag the history holds
+};
+
 struct UiState {
   // Gestures in progress.
   bool orbiting = false, panning = false, scrubbing = false;
@@ -43,6 +63,7 @@ struct UiState {
   // Timeline mapping: time t is at x = ruler_x0 + (t / length)·(ruler_x1 − ruler_x0).
   float ruler_x0 = 0, ruler_x1 = 1;
   std::map<int, float> row_y;  // bone -> centre y of its dope sheet row
+  CurveViewState curves;
   std::string device_name;
   std::size_t vertices = 0;
 };

@@ -32,7 +32,7 @@ void shortcuts(Session& s, UiState& ui) {
   if (pressed(GLFW_KEY_I)) shift ? s.key_all() : s.key_selected();
   if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_X)) s.delete_selected_keys();
   if (pressed(GLFW_KEY_F)) s.frame_selected();
-  if (pressed(GLFW_KEY_A) || pressed(GLFW_KEY_HOME)) s.frame_all();
+  if (pressed(GLFW_KEY_A) || (pressed(GLFW_KEY_HOME) && !ui.curves.hovered)) s.frame_all();  // Home over the curves frames them
   if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) s.step_frames(1);
   if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) s.step_frames(-1);
   if (pressed(GLFW_KEY_UP)) s.jump_to_end();

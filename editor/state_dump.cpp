@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "editor/camera.h"
+#include "editor/curve_selection.h"
 #include "editor/target_gizmo.h"
 #include "kinema/document/document_file.h"
 
@@ -125,6 +126,13 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   for (const auto& [bone, y] : ui.row_y) rows[std::to_string(bone)] = y;
   root["ui"] = {{"rects", rects}, {"ruler_x0", ui.ruler_x0}, {"ruler_x1", ui.ruler_x1},
                 {"timeline_length", timeline_length(d)}, {"rows", rows}, {"tip_pixels", tip_pixels}};
+  // The curve view's axes (panels.h: CurveViewState maps time and angle to pixels) and its selected points.
+  const CurveViewState& cv = ui.curves;
+  json points = json::array();
+  for (const CurveKeyRef& p : selected_curve_points(d, d.selected_bone, 7))
+    points.push_back({{"bone", p.key.bone}, {"time", p.key.time}, {"channel", p.channel}});
+  root["ui"]["curves"] = {{"plot", {cv.plot.x0, cv.plot.y0, cv.plot.x1, cv.plot.y1}}, {"t0", cv.t0}, {"t1", cv.t1},
+                          {"v0", cv.v0}, {"v1", cv.v1}, {"channel", cv.channel}, {"selected", points}};
   return root.dump(1) + "\n";
 }
 

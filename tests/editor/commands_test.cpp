@@ -341,3 +341,55 @@ TEST(Commands, SetTargetGoalsRejectsBadGoals) {
   EXPECT_THROW(history.execute(doc.state, set_target_goals(1, goals_with_everything(), "goals")), Error);
   EXPECT_EQ(doc.state, before);
 }
+
+TEST(KeyValueCommands, SetKeyValuesChangesOnlyTheNamedAnglesAndUndoesExactly) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, insert_keys({1}, {Eigen::Vector3d(1, 2, 3)}, 0.5));
+  const DocumentState before = doc.state;
+  history.execute(doc.state, set_key_values({{{{1, 0.5}, 1}, 40.0}, {{{1, 0.5}, 2}, -7.5}}));
+  EXPECT_EQ(doc.state.clip().tracks.at(0).keys.at(0).second, Eigen::Vector3d(1, 40, -7.5));
+  history.undo(doc.state);
+  EXPECT_EQ(doc.state, before);
+}
+
+TEST(KeyValueCommands, SetKeyValuesClampsIntoTheBonesLimitsForThatAngle) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, set_limits(1, Eigen::Vector3d(-10, -20, -30), Eigen::Vector3d(10, 20, 30)));
+  history.execute(doc.state, insert_keys({1}, {kZero}, 0.0));
+  history.execute(doc.state, set_key_values({{{{1, 0.0}, 0}, 50.0}, {{{1, 0.0}, 1}, -90.0}, {{{1, 0.0}, 2}, 12.0}}));
+  EXPECT_EQ(doc.state.clip().tracks.at(0).keys.at(0).second, Eigen::Vector3d(10, -20, 12));
+}
+
+TEST(KeyValueCommands, SetKeyValuesRejectsMissingKeysBadAnglesAndNonFiniteValues) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, insert_keys({1}, {kZero}, 0.5));
+  const DocumentState before = doc.state;
+  EXPECT_THROW(history.execute(doc.state, set_key_values({{{{1, 0.25}, 0}, 1.0}})), Error);  // no key there
+  EXPECT_THROW(history.execute(doc.state, set_key_values({{{{2, 0.5}, 0}, 1.0}})), Error);   // no track
+  EXPECT_THROW(history.execute(doc.state, set_key_values({{{{1, 0.5}, 3}, 1.0}})), Error);
+  EXPECT_THROW(history.execute(doc.state, set_key_values({{{{1, 0.5}, 0}, 5.0}, {{{1, 0.5}, 1}, NAN}})), Error);
+  EXPECT_EQ(doc.state, before);
+}
+
+TEST(KeyValueCommands, ADragThatRetimesAndRevaluesIsOneUndoStep) {
+  Document doc = chain_document();
+  History history;
+  history.execute(doc.state, insert_keys({0}, {Eigen::Vector3d(0, 10, 0)}, 0.2));
+  const DocumentState before = doc.state;
+  // Three frames of one drag, as the curve view issues them: each from the state before it.
+  for (int frame = 1; frame <= 3; ++frame) {
+    const double dt = 0.1 * frame, dv = 5.0 * frame;
+    history.execute(doc.state, combine("Drag", "curve-drag",
+                                       {move_keys({{0, 0.2}}, dt), set_key_values({{{{0, 0.2 + dt}, 1}, 10 + dv}})}));
+  }
+  history.end_gesture();
+  ASSERT_EQ(doc.state.clip().tracks.at(0).keys.size(), 1u);
+  EXPECT_DOUBLE_EQ(doc.state.clip().tracks[0].keys[0].first, 0.5);
+  EXPECT_EQ(doc.state.clip().tracks[0].keys[0].second[1], 25.0);
+  EXPECT_EQ(history.undo_depth(), 2u);
+  history.undo(doc.state);
+  EXPECT_EQ(doc.state, before);
+}

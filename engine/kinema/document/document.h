@@ -82,6 +82,13 @@ struct KeyRef {
   bool operator==(const KeyRef& o) const { return bone == o.bone && time == o.time; }
 };
 
+// One angle of one key: what the curve view selects (editor/curve_selection.h).
+struct CurveKeyRef {
+  KeyRef key;
+  int channel = 0;  // 0..2: twist 1, bend, twist 2
+  bool operator==(const CurveKeyRef& o) const { return key == o.key && channel == o.channel; }
+};
+
 struct Document {
   std::shared_ptr<const Model> rig;
   std::string path;        // the .kinema file, empty until first saved
@@ -95,6 +102,7 @@ struct Document {
   Display display;
   int selected_bone = -1;
   std::vector<KeyRef> selected_keys;
+  std::vector<CurveKeyRef> selected_curve_keys;  // narrows selected_keys to some angles
   std::string ik_solver = "lm";
   int ik_iterations = 20;
 };
