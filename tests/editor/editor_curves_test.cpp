@@ -1,0 +1,271 @@
+// The curve view under real X input (editor_harness.h): points are aimed at
+// through the axes the state dump reports (ui.curves), and every edit is read
+// back from the document in the dump.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "editor_harness.h"
+
+using kinema_test::Editor;
+using nlohmann::json;
+
+namespace {
+
+// The lamp's bend joint (bone 2, bend limits [-60, 120] degrees, twists locked
+// at 0) keyed at 0, 0.5 and 0.8 s with bends 30, 60 and 40.
+const char* const kSetup =
+    "select 2\nset-angles 2 0 30 0\nkey-selected\nscrub 0.5\nset-angles 2 0 60 0\nkey-selected\n"
+    "scrub 0.8\nset-angles 2 0 40 0\nkey-selected\nwait-frames 2\n";
+
+std::vector<std::string> setup_args(const std::string& dir) {
+  const std::string script = dir + "/setup.txt";
+  std::ofstream(script) << kSetup;
+  return {"--script", script};
+}
+
+const json& axes(const json& s) { return s["ui"]["curves"]; }
+
+// Pixel of time t and angle v in the curve view, rounded as the mouse lands.
+double curve_x(const json& s, double t) {
+  const json& c = axes(s);
+  const double x0 = c["plot"][0], x1 = c["plot"][2], t0 = c["t0"], t1 = c["t1"];
+  return std::round(x0 + (t - t0) / (t1 - t0) * (x1 - x0));
+}
+double curve_y(const json& s, double v) {
+  const json& c = axes(s);
+  const double y0 = c["plot"][1], y1 = c["plot"][3], v0 = c["v0"], v1 = c["v1"];
+  return std::round(y1 - (v - v0) / (v1 - v0) * (y1 - y0));
+}
+double seconds_per_pixel(const json& s) {
+  const json& c = axes(s);
+  return (c["t1"].get<double>() - c["t0"].get<double>()) / (c["plot"][2].get<double>() - c["plot"][0].get<double>());
+}
+double degrees_per_pixel(const json& s) {
+  const json& c = axes(s);
+  return (c["v1"].get<double>() - c["v0"].get<double>()) / (c["plot"][3].get<double>() - c["plot"][1].get<double>());
+}
+
+// Bone 2's keys as (time, bend) pairs.
+std::vector<std::pair<double, double>> bends(const json& s) {
+  std::vector<std::pair<double, double>> keys;
+  for (const json& track : s["document"]["clips"][s["document"]["clip"].get<int>()]["tracks"])
+    if (track["bone"] == 2)
+      for (const json& k : track["keys"]) keys.push_back({k["t"].get<double>(), k["xzx"][1].get<double>()});
+  return keys;
+}
+
+// The selected curve points as (time, channel) pairs.
+std::vector<std::pair<double, int>> selected(const json& s) {
+  std::vector<std::pair<double, int>> points;
+  for (const json& p : axes(s)["selected"]) points.push_back({p["time"].get<double>(), p["channel"].get<int>()});
+  return points;
+}
+
+void show_bend_only(const Editor& editor) {
+  double x, y;
+  ASSERT_TRUE(editor.centre("curves.channel.1", x, y));
+  editor.click(x, y);
+  ASSERT_EQ(axes(editor.state())["channel"], 1);
+}
+
+bool on_a_frame(double t) { return std::abs(t * 30 - std::round(t * 30)) < 1e-6; }
+
+}  // namespace
+
+TEST(EditorCurves, DraggingAKeyChangesItsValueAndRetimesItToAFrameInOneUndoStep) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_drag");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  json s = editor.state();
+  ASSERT_EQ(bends(s).size(), 3u) << s["document"].dump();
+  const json tracks_before = s["document"]["clips"];
+  const long depth_before = s["undo_depth"];
+
+  // Clicking the middle key's bend selects that one point (and its key for the dope sheet).
+  const double x = curve_x(s, 0.5), y = curve_y(s, 60);
+  editor.click(x, y);
+  s = editor.state();
+  ASSERT_EQ(selected(s), (std::vector<std::pair<double, int>>{{0.5, 1}}));
+  ASSERT_EQ(s["selected_keys"].size(), 1u);
+  EXPECT_EQ(s["selected_keys"][0]["time"], 0.5);
+
+  // 40 px up and 37 px right (2.6 frames): the bend rises by 40 px of angle, the key lands on a frame.
+  editor.drag(x, y, x + 37, y - 40);
+  s = editor.state();
+  const auto keys = bends(s);
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_NEAR(keys[1].second, 60 + 40 * degrees_per_pixel(s), 1e-6);
+  EXPECT_TRUE(on_a_frame(keys[1].first)) << keys[1].first;
+  EXPECT_NEAR(keys[1].first, 0.5 + 37 * seconds_per_pixel(s), 0.5 / 30 + 1e-9);
+  EXPECT_NE(keys[1].first, 0.5);
+  EXPECT_EQ(keys[0], (std::pair<double, double>{0.0, 30.0}));
+  EXPECT_EQ(keys[2], (std::pair<double, double>{0.8, 40.0}));
+  for (const json& track : s["document"]["clips"][0]["tracks"])  // the locked twists did not move
+    for (const json& k : track["keys"]) EXPECT_EQ(k["xzx"][0], 0.0);
+  // The selection followed the key.
+  ASSERT_EQ(selected(s).size(), 1u);
+  EXPECT_EQ(selected(s)[0].first, keys[1].first);
+
+  // The whole drag is one undo step.
+  EXPECT_EQ(s["undo_depth"].get<long>(), depth_before + 1);
+  editor.key("ctrl+z");
+  s = editor.state();
+  EXPECT_EQ(s["document"]["clips"], tracks_before);
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+  EXPECT_EQ(editor.state()["validation_messages"], 0) << editor.log();
+}
+
+TEST(EditorCurves, CtrlDragRetimesFreelyBetweenFrames) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_ctrl");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  json s = editor.state();
+  const double x = curve_x(s, 0.5), y = curve_y(s, 60);
+  editor.click(x, y);
+  editor.xdotool("keydown ctrl");
+  editor.drag(x, y, x + 37, y);
+  editor.xdotool("keyup ctrl");
+  editor.wait_frames(2);
+  s = editor.state();
+  const auto keys = bends(s);
+  ASSERT_EQ(keys.size(), 3u);
+  EXPECT_NEAR(keys[1].first, 0.5 + 37 * seconds_per_pixel(s), 1e-6);
+  EXPECT_FALSE(on_a_frame(keys[1].first)) << keys[1].first;
+  EXPECT_EQ(keys[1].second, 60.0);  // no vertical motion: the value stays exact
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+}
+
+TEST(EditorCurves, DraggingPastAJointLimitStopsTheValueAtTheLimit) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_limit");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  json s = editor.state();
+  const double x = curve_x(s, 0.5), y = curve_y(s, 60);
+  ASSERT_GT(y - 400, 0);
+  ASSERT_GT(60 + 400 * degrees_per_pixel(s), 120);  // the mouse goes well past the bend's maximum
+  editor.click(x, y);
+  editor.drag(x, y, x, y - 400, 10);
+  s = editor.state();
+  EXPECT_EQ(bends(s).at(1), (std::pair<double, double>{0.5, 120.0}));
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+}
+
+TEST(EditorCurves, BoxSelectionReplacesAndShiftClickAddsOrRemovesPoints) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_select");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  json s = editor.state();
+  // All three angles shown: a box over the first two bends takes those two points only.
+  const json& plot = axes(s)["plot"];
+  editor.drag(plot[0].get<double>() + 2, plot[1].get<double>() + 2, curve_x(s, 0.6), curve_y(s, 20));
+  s = editor.state();
+  EXPECT_EQ(selected(s), (std::vector<std::pair<double, int>>{{0.0, 1}, {0.5, 1}}));
+  EXPECT_EQ(s["selected_keys"].size(), 2u);
+
+  // Shift+click adds the last bend; Shift+click on the first takes it away again.
+  editor.xdotool("keydown shift");
+  editor.click(curve_x(s, 0.8), curve_y(s, 40));
+  s = editor.state();
+  EXPECT_EQ(selected(s), (std::vector<std::pair<double, int>>{{0.0, 1}, {0.5, 1}, {0.8, 1}}));
+  editor.click(curve_x(s, 0.0), curve_y(s, 30));
+  editor.xdotool("keyup shift");
+  editor.wait_frames(2);
+  s = editor.state();
+  EXPECT_EQ(selected(s), (std::vector<std::pair<double, int>>{{0.5, 1}, {0.8, 1}}));
+  EXPECT_EQ(s["selected_keys"].size(), 2u);
+
+  // A Shift box adds; a plain click on empty space clears.
+  show_bend_only(editor);
+  s = editor.state();
+  editor.xdotool("keydown shift");
+  editor.drag(curve_x(s, -0.02), curve_y(s, 35), curve_x(s, 0.1), curve_y(s, 25));
+  editor.xdotool("keyup shift");
+  editor.wait_frames(2);
+  s = editor.state();
+  EXPECT_EQ(selected(s).size(), 3u);
+  editor.click(curve_x(s, 0.3), curve_y(s, 58));
+  s = editor.state();
+  EXPECT_TRUE(selected(s).empty());
+  EXPECT_TRUE(s["selected_keys"].empty());
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+}
+
+TEST(EditorCurves, ATypedValueSetsTheSelectedKeyAndIsClampedToTheLimit) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_typed");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  json s = editor.state();
+  editor.click(curve_x(s, 0.5), curve_y(s, 60));
+  double x, y;
+  ASSERT_TRUE(editor.centre("curves.value", x, y));
+  auto type_value = [&](const std::string& text) {
+    editor.click(x, y);
+    editor.key("ctrl+a");
+    editor.type(text);
+    editor.key("Return");
+  };
+  type_value("47.25");
+  s = editor.state();
+  EXPECT_EQ(bends(s).at(1), (std::pair<double, double>{0.5, 47.25}));
+  type_value("200");
+  s = editor.state();
+  EXPECT_EQ(bends(s).at(1), (std::pair<double, double>{0.5, 120.0}));
+  EXPECT_EQ(bends(s).at(0).second, 30.0);
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+}
+
+TEST(EditorCurves, WheelZoomsEachAxisMiddleDragPansAndHomeFramesTheCurvesNotTheView) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_view");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  const json framed = axes(editor.state());
+  auto span = [](const json& c, const char* a, const char* b) { return c[b].get<double>() - c[a].get<double>(); };
+  double x, y;
+  ASSERT_TRUE(editor.centre("curves.plot", x, y));
+  editor.move(x, y);
+  editor.xdotool("click 4");  // wheel up: zoom in on time
+  editor.wait_frames(3);
+  json c = axes(editor.state());
+  EXPECT_LT(span(c, "t0", "t1"), span(framed, "t0", "t1"));
+  EXPECT_EQ(span(c, "v0", "v1"), span(framed, "v0", "v1"));
+  editor.xdotool("keydown ctrl");
+  editor.wait_frames(2);
+  editor.xdotool("click 4");  // Ctrl+wheel: zoom in on the angles
+  editor.wait_frames(3);
+  editor.xdotool("keyup ctrl");
+  editor.wait_frames(2);
+  const json zoomed = axes(editor.state());
+  EXPECT_LT(span(zoomed, "v0", "v1"), span(framed, "v0", "v1"));
+  EXPECT_EQ(span(zoomed, "t0", "t1"), span(c, "t0", "t1"));
+
+  // Middle-drag 50 px left and 20 px up: the curves follow the hand, so later
+  // times and lower angles come into view.
+  editor.xdotool("mousedown 2");
+  editor.wait_frames(2);
+  for (int i = 1; i <= 5; ++i) editor.move(x - 10 * i, y - 4 * i);
+  editor.xdotool("mouseup 2");
+  editor.wait_frames(2);
+  c = axes(editor.state());
+  EXPECT_NEAR(c["t0"].get<double>() - zoomed["t0"].get<double>(), 50 * seconds_per_pixel(editor.state()), 1e-9);
+  EXPECT_NEAR(c["v0"].get<double>() - zoomed["v0"].get<double>(), -20 * degrees_per_pixel(editor.state()), 1e-9);
+
+  // Zoom the 3D view, then Home over the curves: the curves are framed again, the camera stays.
+  editor.key("KP_Add");
+  const json camera = editor.state()["document"]["camera"];
+  editor.move(x, y);
+  editor.key("Home");
+  const json s = editor.state();
+  EXPECT_EQ(axes(s)["t0"], framed["t0"]);
+  EXPECT_EQ(axes(s)["t1"], framed["t1"]);
+  EXPECT_EQ(axes(s)["v0"], framed["v0"]);
+  EXPECT_EQ(axes(s)["v1"], framed["v1"]);
+  EXPECT_EQ(s["document"]["camera"], camera);
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+}
