@@ -48,6 +48,7 @@ set(KINEMA_SHARED_ASSETS "${CMAKE_SOURCE_DIR}/../shared/assets" CACHE PATH "Thir
 add_subdirectory(engine)
 add_subdirectory(shaders)
 add_subdirectory(gpu)
+add_subdirectory(video)
 if(KINEMA_BUILD_EDITOR)
   add_subdirectory(editor)
 endif()

@@ -5,7 +5,8 @@ set -euo pipefail
 KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libgtest-dev libbenchmark-dev xvfb xauth)
+  libgtest-dev libbenchmark-dev xvfb xauth
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev)
 # liborocos-kdl-dev: Orocos KDL, the peer IK solvers in bench/ik_kdl_bench.cpp (optional to CMake);
 # clang and libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh)
 KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs liborocos-kdl-dev clang libclang-rt-14-dev)

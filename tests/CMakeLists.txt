@@ -33,14 +33,16 @@ function(kinema_add_tests folder)
 endfunction()
 
 kinema_add_tests(engine LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json)
+# The video encoder on made-up frames (no GPU); video_probe.h reads files back through FFmpeg.
+kinema_add_tests(video LIBRARIES kinema_video PkgConfig::FFMPEG)
 if(TARGET kinema_gpu)
   kinema_add_tests(gpu LIBRARIES kinema_engine kinema_gpu PROPERTIES LABELS gpu)
 endif()
 if(TARGET kinema_editor_lib)
   # Editor tests share one X display and its input focus, so they run one at a time.
-  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PROPERTIES LABELS editor RESOURCE_LOCK x_display)
+  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PkgConfig::FFMPEG PROPERTIES LABELS editor RESOURCE_LOCK x_display)
 endif()
-kinema_add_tests(cli LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json PROPERTIES LABELS cli)
+kinema_add_tests(cli LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json PkgConfig::FFMPEG PROPERTIES LABELS cli)
 
 # Installing: the installed binary from another folder, and a consumer of the
 # installed CMake package (tests/install/install_test.cmake).
