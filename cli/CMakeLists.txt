@@ -1,6 +1,6 @@
 file(GLOB KINEMA_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(kinema ${KINEMA_CLI_SOURCES})
-target_link_libraries(kinema PRIVATE kinema_engine kinema_document kinema_gpu nlohmann_json::nlohmann_json)
+target_link_libraries(kinema PRIVATE kinema_engine kinema_document kinema_gpu kinema_playblast nlohmann_json::nlohmann_json)
 if(TARGET kinema_editor_lib)
   target_link_libraries(kinema PRIVATE kinema_editor_lib)
   target_compile_definitions(kinema PRIVATE KINEMA_HAVE_EDITOR)

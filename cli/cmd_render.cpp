@@ -1,26 +1,26 @@
 // kinema render FILE [--time T] [--clip K] [--angles A.json] [--size WxH] [--skinning lbs|dqs]
 //                    [--yaw D] [--pitch D] [--distance D] [--weights] [--clay] [--wireframe]
-//                    [--no-bones] [--no-grid] (--out F.png | --frames N --out DIR/)
-#include <cstdio>
-#include <filesystem>
+//                    [--no-bones] [--no-grid] (--out F.png | [--frames N] [--fps F] --out X.mp4|X.gif|DIR/)
 #include <iostream>
 
 #include "command.h"
 #include "common.h"
+#include "kinema/document/document.h"
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/model_renderer.h"
 #include "kinema/runtime/error.h"
-#include "kinema/runtime/pose_at.h"
+#include "kinema/video/playblast.h"
+#include "kinema/video/progress_bar.h"
+#include "kinema/video/video_writer.h"
 
 namespace kinema::cli {
 namespace {
 
 constexpr int kMaxSide = 8192;
-constexpr int kMaxFrames = 100000;
 
 int run_render(const std::vector<std::string>& args) {
   std::set<std::string> with_value = kPoseOptions;
-  with_value.insert({"--size", "--skinning", "--yaw", "--pitch", "--distance", "--frames", "--out"});
+  with_value.insert({"--size", "--skinning", "--yaw", "--pitch", "--distance", "--frames", "--fps", "--out"});
   const Arguments arguments =
       parse_arguments(args, with_value, {"--weights", "--clay", "--wireframe", "--no-bones", "--no-grid"});
   const std::string input = single_input(arguments);
@@ -42,21 +42,28 @@ int run_render(const std::vector<std::string>& args) {
   options.wireframe = arguments.has("--wireframe");
   options.show_bones = !arguments.has("--no-bones");
   options.show_grid = !arguments.has("--no-grid");
-  const bool animation = arguments.has("--frames");
-  const int frames = arguments.integer("--frames", 1);
+  const bool video = video::video_format(output).has_value();
+  const bool animation = arguments.has("--frames") || video;
   if (animation) {
-    if (frames < 1 || frames > kMaxFrames) throw UsageError("--frames must be 1 to " + std::to_string(kMaxFrames));
+    if (arguments.has("--frames")) {
+      const int frames = arguments.integer("--frames", 1);
+      if (frames < 1 || frames > video::kMaxPlayblastFrames)
+        throw UsageError("--frames must be 1 to " + std::to_string(video::kMaxPlayblastFrames));
+    }
     if (arguments.has("--time") || arguments.has("--angles"))
       throw UsageError("--frames spans the whole clip; it cannot be combined with --time or --angles");
+  } else if (arguments.has("--fps")) {
+    throw UsageError("--fps is the rate of a video (--out X.mp4 or X.gif)");
   }
+  const double fps = arguments.number("--fps", kFrameRate);
+  if (!(fps > 0.0 && fps <= 1000.0)) throw UsageError("--fps must lie in (0, 1000]");
 
   const Input loaded = load_input(input);
   const Model& model = loaded.model;
   gpu::Context context;
   std::cerr << "kinema: rendering on " << context.device_name() << "\n";
-  gpu::ModelRenderer renderer(context, model, std::uint32_t(width), std::uint32_t(height));
-
   if (!animation) {
+    gpu::ModelRenderer renderer(context, model, std::uint32_t(width), std::uint32_t(height));
     const Pose pose = pose_from_arguments(loaded, arguments);
     options.framed = renderer.skinned_box(pose.skeleton, pose.T, options.method);
     gpu::write_png(output, renderer.render(pose.skeleton, pose.T, options));
@@ -67,38 +74,21 @@ int run_render(const std::vector<std::string>& args) {
   const int clip = chosen_clip(loaded, arguments);
   if (clip < 0) throw Error(input, "--frames", "the file has no animation clip to render frames of");
   const Clip& chosen = model.clips[clip];
-  std::vector<Skeleton> posed(frames);
-  std::vector<Transforms> T(frames);
-  for (int k = 0; k < frames; ++k) {
-    const double t = chosen.start() + (frames > 1 ? chosen.duration() * k / (frames - 1) : 0.0);
-    pose_at(model, clip, t, posed[k], T[k]);
-    // One camera for the whole clip: frame everything any frame shows.
-    const gpu::Box box = renderer.skinned_box(posed[k], T[k], options.method);
-    if (k == 0) options.framed = box;
-    options.framed.extend(box);
-  }
-  std::error_code error;
-  std::filesystem::create_directories(output, error);
-  if (!std::filesystem::is_directory(output)) throw Error(output, "--out", "not a folder and cannot be created");
-  char name[32];
-  for (int k = 0; k < frames; ++k) {
-    std::snprintf(name, sizeof name, "frame_%04d.png", k);
-    gpu::write_png((std::filesystem::path(output) / name).string(), renderer.render(posed[k], T[k], options));
-    std::cerr << "\rframe " << (k + 1) << "/" << frames << std::flush;
-  }
-  std::snprintf(name, sizeof name, "frame_%04d.png", frames - 1);
-  std::cerr << "\nwrote " << frames << " frames to " << output << " (frame_0000.png .. " << name << ", " << width
-            << "x" << height << ")\n";
+  const int frames = arguments.integer("--frames", video::frames_at(chosen.duration(), fps));
+  const std::string wrote = video::playblast(context, model, clip, chosen.start(), chosen.end(), frames, fps,
+                                             std::uint32_t(width), std::uint32_t(height), options, output,
+                                             [](int done, int total) { video::progress_bar(std::cerr, done, total); });
+  std::cerr << "wrote " << wrote << "\n";
   return 0;
 }
 
 }  // namespace
 
-KINEMA_COMMAND("render", "render the posed model and skeleton to PNG (headless Vulkan)",
+KINEMA_COMMAND("render", "render the posed model and skeleton to PNG, or a clip to MP4 or GIF (headless Vulkan)",
                "usage: kinema render FILE [--time T] [--clip K] [--angles A.json] [--size WxH]\n"
                "                     [--skinning lbs|dqs] [--yaw D] [--pitch D] [--distance D]\n"
                "                     [--weights] [--clay] [--wireframe] [--no-bones] [--no-grid] --out F.png\n"
-               "       kinema render FILE --frames N [--clip K] [options] --out DIR/\n\n"
+               "       kinema render FILE [--frames N] [--fps F] [--clip K] [options] --out X.mp4|X.gif|DIR/\n\n"
                "Skins the mesh in the Vulkan compute shader and draws it lit in its materials'\n"
                "base colours and textures (glTF; clay grey where there are none), with the skeleton\n"
                "as pointed bones and a ground grid, without a window. The device is named on\n"
@@ -117,8 +107,14 @@ KINEMA_COMMAND("render", "render the posed model and skeleton to PNG (headless V
                "  --no-bones      hide the skeleton\n"
                "  --no-grid       hide the ground grid\n"
                "  --frames N      N frames evenly over the clip, first to last key, into\n"
-               "                  DIR/frame_0000.png ...; one camera frames every frame\n"
-               "Each PNG is written whole (temporary file + rename) or not at all.\n",
+               "                  DIR/frame_0000.png ... or a video; one camera frames every frame.\n"
+               "                  A video's default: the clip's frames at F, duration * F + 1\n"
+               "  --fps F         a video's frame rate (default 30, the editor's timeline rate)\n"
+               "  --out X.mp4     H.264 (libx264; MPEG-4 Part 2 where FFmpeg lacks it), yuv420p:\n"
+               "                  even sides\n"
+               "  --out X.gif     GIF, one palette from the first frame, looping\n"
+               "A progress bar goes to stderr. Each PNG and each video is written whole\n"
+               "(temporary file + rename) or not at all.\n",
                run_render);
 
 }  // namespace kinema::cli

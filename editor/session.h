@@ -18,7 +18,6 @@
 
 namespace kinema::editor {
 
-constexpr double kFrameRate = 30.0;   // timeline frames per second (stepping, snapping)
 constexpr double kExportRate = 60.0;  // glTF samples per second at least, as `kinema export` defaults
 
 struct FrameTimings {

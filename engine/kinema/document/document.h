@@ -33,6 +33,8 @@
 
 namespace kinema {
 
+constexpr double kFrameRate = 30.0;  // timeline frames per second (stepping, snapping, playblasts)
+
 struct DocumentClip {
   std::string name;
   double length = 1.0;        // seconds, > 0; keys lie in [0, length]
