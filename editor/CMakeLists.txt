@@ -5,7 +5,8 @@ file(GLOB KINEMA_EDITOR_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.
 add_library(kinema_editor_lib STATIC ${KINEMA_EDITOR_SOURCES})
 target_include_directories(kinema_editor_lib PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(kinema_editor_lib
-  PUBLIC kinema_engine kinema_document kinema_gpu glfw PkgConfig::IMGUI nlohmann_json::nlohmann_json)
+  PUBLIC kinema_engine kinema_document kinema_gpu glfw PkgConfig::IMGUI nlohmann_json::nlohmann_json
+  PRIVATE kinema_playblast)
 # The backends' headers sit in a subfolder that imgui.pc does not name.
 foreach(dir ${IMGUI_INCLUDE_DIRS})
   if(EXISTS ${dir}/backends)

@@ -16,6 +16,7 @@
 #include "editor/camera.h"
 #include "kinema/document/document_file.h"
 #include "editor/panels.h"
+#include "editor/playblast.h"
 #include "editor/script.h"
 #include "editor/session.h"
 #include "editor/state_dump.h"
@@ -279,10 +280,15 @@ class EditorApp {
     ImGui_ImplVulkan_NewFrame();
     ImGui_ImplGlfw_NewFrame();
     ImGui::NewFrame();
-    script_.frame(session_, {[this](const std::string& path) { screenshot_path_ = path; }, [this] { quit_ = true; }});
     const float w = width(), h = height();
+    script_.frame(session_, {[this](const std::string& path) { screenshot_path_ = path; }, [this] { quit_ = true; },
+                             [this, w, h](const std::string& path) { playblast(session_, context_, view_rect(w, h), path); }});
     draw_panels(session_, ui_, w, h);
     rect_ = view_rect(w, h);
+    if (!ui_.playblast_path.empty()) {
+      playblast(session_, context_, rect_, ui_.playblast_path);
+      ui_.playblast_path.clear();
+    }
     ImGui::Render();
     if (session_.doc.rig != mesh_rig_) upload_mesh();  // a document was opened
     glfwSetWindowTitle(window_.window, window_title(session_).c_str());

@@ -14,6 +14,8 @@ void menu_bar(Session& s, UiState& ui) {
     if (ImGui::MenuItem("Save as...")) ui.save_prompt = true;
     if (ImGui::MenuItem("Export glTF...", "Ctrl+E")) ui.export_prompt = true;
     note(ui, "menu.file.export");
+    if (ImGui::MenuItem("Playblast...")) ui.playblast_prompt = true;
+    note(ui, "menu.file.playblast");
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) ui.quit_prompt = true;
     ImGui::EndMenu();
   }

@@ -30,7 +30,7 @@ double snap(double t);
 Eigen::Vector3d direction_of(const Eigen::Vector3d& xzx);
 glm::vec3 to_glm(const Eigen::Vector3d& v);
 
-enum class PathAction { Open, Save, Export };
+enum class PathAction { Open, Save, Export, Playblast };
 
 void shortcuts(Session& s, UiState& ui);
 void menu_bar(Session& s, UiState& ui);

@@ -34,6 +34,7 @@ void draw_panels(Session& s, UiState& ui, float width, float height) {
   path_prompt(s, ui, ui.open_prompt, PathAction::Open);
   path_prompt(s, ui, ui.save_prompt, PathAction::Save);
   path_prompt(s, ui, ui.export_prompt, PathAction::Export);
+  path_prompt(s, ui, ui.playblast_prompt, PathAction::Playblast);
   draw_quit_prompt(s, ui);
   messages(s);
   viewport(s, ui, width, height);

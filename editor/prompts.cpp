@@ -10,20 +10,21 @@
 namespace kinema::editor {
 
 // The path a prompt starts with: the document's own, or for an export the
-// document's (or the rig's) name with a .glb extension.
+// document's (or the rig's) name with a .glb extension (.mp4 for a playblast).
 std::string suggested_path(const Session& s, PathAction action) {
   if (action == PathAction::Open) return "";
   if (action == PathAction::Save) return s.doc.path;
   const std::string base = s.doc.path.empty() ? s.doc.rig->path : s.doc.path;
-  return std::filesystem::path(base).replace_extension(".glb").string();
+  return std::filesystem::path(base).replace_extension(action == PathAction::Playblast ? ".mp4" : ".glb").string();
 }
 
 void path_prompt(Session& s, UiState& ui, bool& open_flag, PathAction action) {
-  static const char* titles[] = {"Open", "Save as", "Export glTF"};
+  static const char* titles[] = {"Open", "Save as", "Export glTF", "Playblast"};
   static const char* questions[] = {"Open a document or a rig (.kinema, .json, .gltf, .glb):",
                                     "Save the document (.kinema) as:",
-                                    "Export every clip as glTF (.glb binary, or .gltf):"};
-  static const char* names[] = {"open.path", "save.path", "export.path"};
+                                    "Export every clip as glTF (.glb binary, or .gltf):",
+                                    "Play the clip into a video (.mp4, .gif) or a folder of PNGs:"};
+  static const char* names[] = {"open.path", "save.path", "export.path", "playblast.path"};
   const int a = static_cast<int>(action);
   if (open_flag) {
     ImGui::OpenPopup(titles[a]);
@@ -39,8 +40,13 @@ void path_prompt(Session& s, UiState& ui, bool& open_flag, PathAction action) {
   note(ui, names[a]);
   if (enter || ImGui::Button("OK")) {
     const std::string path = ui.path_buffer;
-    const bool done = action == PathAction::Open ? s.open(path) : action == PathAction::Save ? s.save(path) : s.export_gltf(path);
-    if (done) ImGui::CloseCurrentPopup();
+    if (action == PathAction::Playblast) {
+      ui.playblast_path = path;  // rendered on the device once the panels are drawn (editor_app)
+      ImGui::CloseCurrentPopup();
+    } else {
+      const bool done = action == PathAction::Open ? s.open(path) : action == PathAction::Save ? s.save(path) : s.export_gltf(path);
+      if (done) ImGui::CloseCurrentPopup();
+    }
   }
   ImGui::SameLine();
   if (ImGui::Button("Cancel") || ImGui::IsKeyPressed(GLFW_KEY_ESCAPE)) ImGui::CloseCurrentPopup();

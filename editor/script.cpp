@@ -140,6 +140,8 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
   else if (v == "export") s.export_gltf(st.args[0]);
   else if (v == "screenshot") {
     if (host.screenshot) host.screenshot(st.args[0]);
+  } else if (v == "playblast") {
+    if (host.playblast) host.playblast(st.args[0]);
   } else if (v == "quit") {
     if (host.quit) host.quit();
   }

@@ -26,6 +26,7 @@
 //   bake                          keys for every bone the clip's glTF motion moves
 //   export PATH                   glTF (.gltf or .glb), as `kinema export` writes it
 //   screenshot PATH               the next presented frame, as PNG
+//   playblast PATH                the clip as a video (.mp4, .gif) or PNGs (playblast.h)
 //   quit                          ends the session without asking
 // parse_script() checks every line first: a kinema::Error names the file and line.
 #include <functional>
@@ -40,6 +41,7 @@ namespace kinema::editor {
 struct ScriptHost {
   std::function<void(const std::string&)> screenshot;
   std::function<void()> quit;
+  std::function<void(const std::string&)> playblast;
 };
 
 class ScriptRunner {

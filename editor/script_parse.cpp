@@ -24,7 +24,8 @@ const std::map<std::string, std::pair<int, int>>& verbs() {
       {"undo", {0, 0}}, {"redo", {0, 0}}, {"save", {1, 1}}, {"open", {1, 1}}, {"camera", {3, 3}},
       {"frame-all", {0, 0}}, {"frame-selected", {0, 0}}, {"display", {2, 2}}, {"clip", {1, 1}},
       {"add-clip", {1, 2}}, {"rename-clip", {2, 2}}, {"duplicate-clip", {2, 2}}, {"delete-clip", {1, 1}},
-      {"bake", {0, 0}}, {"export", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}};
+      {"bake", {0, 0}}, {"export", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}},
+      {"playblast", {1, 1}}};
   return table;
 }
 
@@ -75,7 +76,7 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
     for (std::size_t i = 0; i < step.args.size(); ++i) {
       const std::string& a = step.args[i];
       const bool textual = step.verb == "save" || step.verb == "open" || step.verb == "screenshot" ||
-                           step.verb == "export" || step.verb == "clip" || (step.verb == "add-clip" && i == 0) ||
+                           step.verb == "export" || step.verb == "playblast" || step.verb == "clip" || (step.verb == "add-clip" && i == 0) ||
                            ((step.verb == "rename-clip" || step.verb == "duplicate-clip") && i == 1) ||
                            (step.verb == "interpolation" && i == 1) || step.verb == "display" ||
                            (step.verb == "solver" && i == 0) ||
