@@ -360,6 +360,12 @@ Command set_clip_length(double seconds) {
               if (!track.keys.empty() && track.keys.back().first > seconds)
                 reject(label, "bone " + std::to_string(track.bone) + " has a key at " +
                                   std::to_string(track.keys.back().first) + " s, after the new end");
+            if (s.clip().preview.on && s.clip().preview.end > seconds)
+              reject(label, "the preview range ends at " + std::to_string(s.clip().preview.end) +
+                                " s, after the new end");
+            for (const Marker& m : s.clip().markers)
+              if (m.time > seconds)
+                reject(label, "marker \"" + m.name + "\" lies at " + std::to_string(m.time) + " s, after the new end");
             s.clip().length = seconds;
           }};
 }
@@ -393,7 +399,7 @@ Command add_clip(const std::string& name, double length) {
   return {label, "", [=](DocumentState& s) {
             check_new_name(s, name, label);
             if (!std::isfinite(length) || length <= 0) reject(label, "the clip length must be a positive number of seconds");
-            s.clips.push_back({name, length, {}, -1});
+            s.clips.push_back({name, length, {}, -1, {}, {}});
             switch_to(s, static_cast<int>(s.clips.size()) - 1);
           }};
 }
@@ -435,6 +441,85 @@ Command choose_clip(int clip) {
   return {label, "", [=](DocumentState& s) {
             check_clip(s, clip, label);
             switch_to(s, clip);
+          }};
+}
+
+namespace {
+
+void check_marker(const DocumentState& s, int marker, const std::string& command) {
+  if (marker < 0 || marker >= static_cast<int>(s.clip().markers.size()))
+    reject(command, "marker " + std::to_string(marker) + " does not exist (the clip has " +
+                        std::to_string(s.clip().markers.size()) + ")");
+}
+
+void check_new_marker_name(const DocumentState& s, const std::string& name, const std::string& command) {
+  if (name.empty()) reject(command, "a marker needs a name");
+  for (const Marker& m : s.clip().markers)
+    if (m.name == name) reject(command, "a marker named \"" + name + "\" exists already");
+}
+
+}  // namespace
+
+Command set_preview_range(double start, double end, const std::string& merge_key) {
+  const std::string label = "Set preview range";
+  return {label, merge_key, [=](DocumentState& s) {
+            check_time(s, start, label);
+            check_time(s, end, label);
+            if (start >= end) reject(label, "the range must start before it ends");
+            s.clip().preview = {true, start, end};
+          }};
+}
+
+Command clear_preview_range() {
+  return {"Clear preview range", "", [](DocumentState& s) { s.clip().preview = {}; }};
+}
+
+Command add_marker(const std::string& name, double time) {
+  const std::string label = "Add marker \"" + name + "\"";
+  return {label, "", [=](DocumentState& s) {
+            check_new_marker_name(s, name, label);
+            check_time(s, time, label);
+            s.clip().markers.push_back({name, time});
+          }};
+}
+
+Command rename_marker(int marker, const std::string& name) {
+  const std::string label = "Rename marker " + std::to_string(marker) + " to \"" + name + "\"";
+  return {label, "", [=](DocumentState& s) {
+            check_marker(s, marker, label);
+            if (s.clip().markers[marker].name == name) return;
+            check_new_marker_name(s, name, label);
+            s.clip().markers[marker].name = name;
+          }};
+}
+
+Command move_marker(int marker, double time, const std::string& merge_key) {
+  const std::string label = "Move marker " + std::to_string(marker);
+  return {label, merge_key, [=](DocumentState& s) {
+            check_marker(s, marker, label);
+            check_time(s, time, label);
+            s.clip().markers[marker].time = time;
+          }};
+}
+
+Command delete_marker(int marker) {
+  const std::string label = "Delete marker " + std::to_string(marker);
+  return {label, "", [=](DocumentState& s) {
+            check_marker(s, marker, label);
+            s.clip().markers.erase(s.clip().markers.begin() + marker);
+          }};
+}
+
+Command autokeyed(const Command& pose_edit, const std::vector<int>& bones, double time) {
+  const std::string label = pose_edit.label + " (autokey)";
+  return {label, pose_edit.merge_key, [=](DocumentState& s) {
+            pose_edit.apply(s);
+            std::vector<Eigen::Vector3d> angles;
+            for (int b : bones) {
+              check_bone(s, b, label);
+              angles.push_back(s.skeleton[b].xzx);
+            }
+            insert_keys(bones, angles, time, label).apply(s);
           }};
 }
 

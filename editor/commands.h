@@ -99,6 +99,22 @@ Command duplicate_clip(int clip, const std::string& name);  // the copy follows 
 Command delete_clip(int clip);
 Command choose_clip(int clip);
 
+// The current clip's timeline: its preview range and markers, times in
+// [0, its length]. A range starts before it ends; marker names are unique
+// within the clip and not empty. Dragging a range or a marker passes a merge
+// key, so that one drag is one step.
+Command set_preview_range(double start, double end, const std::string& merge_key = "");
+Command clear_preview_range();
+Command add_marker(const std::string& name, double time);
+Command rename_marker(int marker, const std::string& name);
+Command move_marker(int marker, double time, const std::string& merge_key = "");
+Command delete_marker(int marker);
+
+// Autokey: a pose edit followed by keys of `bones` at the angles it gave them,
+// at `time`, as one command with the edit's merge key (one undo step, a
+// slider drag included).
+Command autokeyed(const Command& pose_edit, const std::vector<int>& bones, double time);
+
 // Several commands as one undo step, applied in order (a target drag moves the
 // target and poses the bones IK solved for).
 Command combine(const std::string& label, const std::string& merge_key, const std::vector<Command>& commands);

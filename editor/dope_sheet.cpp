@@ -19,26 +19,28 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
   const float x0 = origin.x + kNamesWidth, x1 = origin.x + width - 8;
   ui.ruler_x0 = x0;
   ui.ruler_x1 = x1;
-  auto time_to_x = [&](double t) { return static_cast<float>(x0 + (t / length) * (x1 - x0)); };
-  auto x_to_time = [&](float x) { return std::clamp((x - x0) / (x1 - x0) * length, 0.0, length); };
+  const TimeAxis axis{x0, x1, length};
 
   // Ruler with frame ticks and the playhead; dragging on it scrubs.
   draw->AddRectFilled(ImVec2(x0, origin.y), ImVec2(x1, origin.y + kRulerHeight), IM_COL32(50, 50, 58, 255));
   const double step = length > 20 ? 1.0 : length > 4 ? 0.5 : length > 1 ? 0.1 : 1.0 / kFrameRate;
   for (double t = 0; t <= length + 1e-9; t += step) {
-    const float x = time_to_x(t);
+    const float x = axis.x(t);
     draw->AddLine(ImVec2(x, origin.y + kRulerHeight * 0.5f), ImVec2(x, origin.y + kRulerHeight), IM_COL32(150, 150, 150, 255));
   }
   char label[32];
   std::snprintf(label, sizeof label, "%.2f s", length);
   draw->AddText(ImVec2(x1 - 50, origin.y + 2), IM_COL32(200, 200, 200, 255), label);
+  ruler_markers(s, ui, axis, origin.y);
   ImGui::SetCursorScreenPos(ImVec2(x0, origin.y));
   ImGui::InvisibleButton("ruler", ImVec2(std::max(1.0f, x1 - x0), kRulerHeight));
   note(ui, "timeline.ruler");
-  if (ImGui::IsItemActive()) {
+  if (ruler_preview_drag(s, ui, axis)) {
+    ui.scrubbing = false;
+  } else if (ImGui::IsItemActive()) {
     ui.scrubbing = true;
     d.playing = false;
-    s.scrub(x_to_time(ImGui::GetIO().MousePos.x));
+    s.scrub(axis.time(ImGui::GetIO().MousePos.x));
   } else {
     ui.scrubbing = false;
   }
@@ -59,7 +61,7 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
     const Track* track = find_track(d.state, bone);
     if (!track) continue;
     for (const Keyframe& key : track->keys) {
-      const float x = time_to_x(key.first);
+      const float x = axis.x(key.first);
       const bool selected = std::count(d.selected_keys.begin(), d.selected_keys.end(), KeyRef{bone, key.first}) > 0;
       const float r = 5.0f;
       draw->AddQuadFilled(ImVec2(x, cy - r), ImVec2(x + r, cy), ImVec2(x, cy + r), ImVec2(x - r, cy),
@@ -111,7 +113,8 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
       s.history.end_gesture();
     }
   }
-  const float px = time_to_x(d.time);
+  draw_timeline_overlays(s, axis, origin.y, y);
+  const float px = axis.x(d.time);
   draw->AddLine(ImVec2(px, origin.y), ImVec2(px, y), IM_COL32(255, 80, 80, 255), 2.0f);
   ImGui::SetCursorScreenPos(ImVec2(origin.x, y));
   ImGui::Dummy(ImVec2(1, 1));

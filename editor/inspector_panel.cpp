@@ -57,11 +57,11 @@ void pose_panel(Session& s, UiState& ui) {
     angles[a] = v;
     ImGui::PopID();
   }
-  if (changed) s.execute(set_angles(b, angles));
+  if (changed) s.edit_pose(set_angles(b, angles), {b});
   if (released) s.history.end_gesture();
-  if (ImGui::Button("Reset bone")) s.execute(reset_bone(b));
+  if (ImGui::Button("Reset bone")) s.edit_pose(reset_bone(b), {b});
   ImGui::SameLine();
-  if (ImGui::Button("Reset pose")) s.execute(reset_pose());
+  if (ImGui::Button("Reset pose")) s.edit_pose(reset_pose(), s.every_bone());
   ImGui::SameLine();
   if (ImGui::Button("Revert to keys")) s.execute(revert_to_keys());
 }

@@ -45,4 +45,21 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size);
 void curve_view(Session& s, UiState& ui, ImVec2 size);
 void status_bar(Session& s, UiState& ui, float width, float height);
 
+// The dope sheet's time axis: time t at x = x0 + (t / length)·(x1 − x0).
+struct TimeAxis {
+  float x0 = 0, x1 = 1;
+  double length = 1;
+  float x(double t) const;
+  double time(float x) const;  // clamped into [0, length]
+};
+// The timeline's habits (timeline_tools.cpp): the transport's autokey and
+// preview fields; the markers on the ruler whose top is at `top` (before the
+// ruler's own button, so that they get the mouse); a Ctrl-drag on the ruler
+// (its button the last item) setting the preview range, true while it does;
+// the preview shading and marker lines over the rows from top to bottom.
+void timeline_tools(Session& s, UiState& ui);
+void ruler_markers(Session& s, UiState& ui, const TimeAxis& axis, float top);
+bool ruler_preview_drag(Session& s, UiState& ui, const TimeAxis& axis);
+void draw_timeline_overlays(const Session& s, const TimeAxis& axis, float top, float bottom);
+
 }  // namespace kinema::editor

@@ -31,6 +31,12 @@ struct UiState {
   float key_drag_origin_x = 0;
   double key_drag_applied = 0;  // the shift the history holds for this drag
   std::vector<KeyRef> key_drag_origin;  // the selection when the drag began
+  // The timeline's habits: a Ctrl-drag on the ruler sets the preview range
+  // from where it began; a marker being dragged, renamed or deleted.
+  bool setting_preview = false, rename_marker_next = false;
+  double preview_anchor = 0;
+  int dragged_marker = -1, renamed_marker = -1;
+  char marker_name[256] = {0};
   // Prompts.
   bool open_prompt = false, save_prompt = false, export_prompt = false, quit_prompt = false;
   char path_buffer[1024] = {0};

@@ -47,7 +47,7 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
   else if (v == "jump-start") s.jump_to_start();
   else if (v == "jump-end") s.jump_to_end();
   else if (v == "select") s.doc.selected_bone = idx(0) < static_cast<int>(s.doc.state.skeleton.size()) ? idx(0) : -1;
-  else if (v == "set-angles") s.execute(set_angles(idx(0), vec(1)));
+  else if (v == "set-angles") s.edit_pose(set_angles(idx(0), vec(1)), {idx(0)});
   else if (v == "set-limits") s.execute(set_limits(idx(0), vec(1), vec(4)));
   else if (v == "lock") {
     const int b = idx(0), a = idx(1);
@@ -55,8 +55,8 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
       throw Error(file_, "line " + std::to_string(st.line), "no such bone or axis");
     s.execute(lock_angle(b, a, s.shown[b].xzx[a]));
   } else if (v == "free") s.execute(free_angle(idx(0), idx(1)));
-  else if (v == "reset-bone") s.execute(reset_bone(idx(0)));
-  else if (v == "reset-pose") s.execute(reset_pose());
+  else if (v == "reset-bone") s.edit_pose(reset_bone(idx(0)), {idx(0)});
+  else if (v == "reset-pose") s.edit_pose(reset_pose(), s.every_bone());
   else if (v == "key-selected") s.key_selected();
   else if (v == "key-all") s.key_all();
   else if (v == "key-ik") s.key_ik_pose();
@@ -142,7 +142,19 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     if (host.screenshot) host.screenshot(st.args[0]);
   } else if (v == "quit") {
     if (host.quit) host.quit();
-  }
+  } else if (v == "next-key" || v == "prev-key") s.jump_to_key(v == "next-key" ? 1 : -1);
+  else if (v == "preview-range") s.execute(set_preview_range(num(0), num(1)));
+  else if (v == "clear-preview") s.execute(clear_preview_range());
+  else if (v == "add-marker") {
+    if (st.args.empty()) s.add_marker_at_playhead();
+    else s.execute(add_marker(st.args[0], s.doc.time));
+  } else if (v == "rename-marker" || v == "move-marker" || v == "delete-marker") {
+    const int m = s.marker_index(st.args[0]);
+    if (m < 0) throw Error(file_, "line " + std::to_string(st.line), "the clip has no marker \"" + st.args[0] + "\"");
+    if (v == "rename-marker") s.execute(rename_marker(m, st.args[1]));
+    else if (v == "move-marker") s.execute(move_marker(m, num(1)));
+    else s.execute(delete_marker(m));
+  } else if (v == "autokey") s.doc.autokey = script_on_off(st, 0, file_);
 }
 
 }  // namespace kinema::editor

@@ -27,6 +27,11 @@
 //   export PATH                   glTF (.gltf or .glb), as `kinema export` writes it
 //   screenshot PATH               the next presented frame, as PNG
 //   quit                          ends the session without asking
+//   next-key | prev-key           the playhead to the next / previous key (Session::jump_to_key)
+//   preview-range START END | clear-preview   the current clip's preview range
+//   add-marker [NAME]             at the playhead (unnamed: F_<frame>)
+//   rename-marker NAME NEW | move-marker NAME T | delete-marker NAME
+//   autokey on|off                pose edits key their bones at the playhead
 // parse_script() checks every line first: a kinema::Error names the file and line.
 #include <functional>
 #include <string>

@@ -24,7 +24,11 @@ const std::map<std::string, std::pair<int, int>>& verbs() {
       {"undo", {0, 0}}, {"redo", {0, 0}}, {"save", {1, 1}}, {"open", {1, 1}}, {"camera", {3, 3}},
       {"frame-all", {0, 0}}, {"frame-selected", {0, 0}}, {"display", {2, 2}}, {"clip", {1, 1}},
       {"add-clip", {1, 2}}, {"rename-clip", {2, 2}}, {"duplicate-clip", {2, 2}}, {"delete-clip", {1, 1}},
-      {"bake", {0, 0}}, {"export", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}}};
+      {"bake", {0, 0}}, {"export", {1, 1}}, {"screenshot", {1, 1}}, {"quit", {0, 0}},
+      // The timeline's habits.
+      {"next-key", {0, 0}}, {"prev-key", {0, 0}}, {"preview-range", {2, 2}}, {"clear-preview", {0, 0}},
+      {"add-marker", {0, 1}}, {"rename-marker", {2, 2}}, {"move-marker", {2, 2}}, {"delete-marker", {1, 1}},
+      {"autokey", {1, 1}}};
   return table;
 }
 
@@ -80,7 +84,9 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
                            (step.verb == "interpolation" && i == 1) || step.verb == "display" ||
                            (step.verb == "solver" && i == 0) ||
                            ((step.verb == "pin-target" || step.verb == "orient-target" || step.verb == "pole-target") && i == 1) ||
-                           (step.verb == "select-key" && i == 2);
+                           (step.verb == "select-key" && i == 2) || step.verb == "add-marker" ||
+                           step.verb == "rename-marker" || step.verb == "delete-marker" ||
+                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey";
       if (!textual) script_number(step, i, file);
       if (step.verb == "select-key" && i == 2 && a != "add")
         throw Error(file, "line " + std::to_string(number_of_line), "the third argument of select-key is \"add\"");

@@ -146,7 +146,8 @@ void Session::solve_ik() {
     end_drag();
     return;
   }
-  execute(combine("Drag IK target " + std::to_string(dragged_target), merge, steps));
+  const std::vector<int> posed(drag_moved_bones.begin(), drag_moved_bones.end());
+  edit_pose(combine("Drag IK target " + std::to_string(dragged_target), merge, steps), posed);
 }
 
 void Session::forward() {
@@ -175,8 +176,49 @@ void Session::scrub(double t) {
 }
 
 void Session::toggle_play() {
-  if (!doc.playing && !doc.loop && doc.time >= timeline_length(doc)) doc.time = 0;
+  double start = 0, end = 0;
+  playback_range(doc, start, end);
+  // Play starts inside the range: from its start when the playhead is outside it or stopped at its end.
+  if (!doc.playing && (doc.time < start || doc.time > end || (!doc.loop && doc.time >= end))) doc.time = start;
   doc.playing = !doc.playing;
+}
+
+void Session::jump_to_start() {
+  double start = 0, end = 0;
+  playback_range(doc, start, end);
+  scrub(start);
+}
+
+void Session::jump_to_end() {
+  double start = 0, end = 0;
+  playback_range(doc, start, end);
+  scrub(end);
+}
+
+bool Session::jump_to_key(int direction) {
+  const Track* selected = doc.selected_bone >= 0 ? find_track(doc.state, doc.selected_bone) : nullptr;
+  std::vector<const Track*> tracks;
+  if (selected)
+    tracks.push_back(selected);
+  else
+    for (const Track& track : doc.state.clip().tracks) tracks.push_back(&track);
+  // Keys closer than a thousandth of a frame count as the playhead's own.
+  const double tolerance = 1e-3 / kFrameRate;
+  bool found = false;
+  double best = 0;
+  for (const Track* track : tracks)
+    for (const Keyframe& key : track->keys) {
+      const double t = key.first;
+      const bool ahead = direction > 0 ? t > doc.time + tolerance : t < doc.time - tolerance;
+      if (ahead && (!found || (direction > 0 ? t < best : t > best))) {
+        best = t;
+        found = true;
+      }
+    }
+  if (!found) return false;
+  doc.playing = false;
+  scrub(best);
+  return true;
 }
 
 void Session::step_frames(int frames) {
@@ -203,10 +245,12 @@ void Session::key_selected() {
     key_all();
 }
 
-void Session::key_all() {
+void Session::key_all() { key_bones(every_bone()); }
+
+std::vector<int> Session::every_bone() const {
   std::vector<int> bones(doc.state.skeleton.size());
   for (std::size_t i = 0; i < bones.size(); ++i) bones[i] = static_cast<int>(i);
-  key_bones(bones);
+  return bones;
 }
 
 void Session::delete_selected_keys() {
@@ -245,7 +289,25 @@ void Session::paste_pose() {
     report("Nothing copied yet: Ctrl+C copies the pose of the selection.");
     return;
   }
-  execute(set_bones_angles(clipboard_bones, clipboard_angles, "Paste pose"));
+  edit_pose(set_bones_angles(clipboard_bones, clipboard_angles, "Paste pose"), clipboard_bones);
+}
+
+bool Session::edit_pose(const Command& edit, const std::vector<int>& bones) {
+  return execute(doc.autokey && !bones.empty() ? autokeyed(edit, bones, doc.time) : edit);
+}
+
+void Session::add_marker_at_playhead() {
+  const std::string frame = "F_" + std::to_string(std::lround(doc.time * kFrameRate));
+  std::string name = frame;
+  for (int n = 2; marker_index(name) >= 0; ++n) name = frame + "." + std::to_string(n);
+  execute(add_marker(name, doc.time));
+}
+
+int Session::marker_index(const std::string& name) const {
+  const std::vector<Marker>& markers = doc.state.clip().markers;
+  for (std::size_t i = 0; i < markers.size(); ++i)
+    if (markers[i].name == name) return static_cast<int>(i);
+  return -1;
 }
 
 void Session::add_target_at_tip(int bone) {

@@ -78,18 +78,33 @@ class Session {
   void scrub(double t);  // clamps into the timeline
   void toggle_play();
   void step_frames(int frames);
-  void jump_to_start() { scrub(0); }
-  void jump_to_end() { scrub(timeline_length(doc)); }
+  // To the start or end of the playback range (the preview range when on), as Blender's Shift+Left / Shift+Right.
+  void jump_to_start();
+  void jump_to_end();
+  // To the nearest key time after (direction +1) or before (-1) the playhead:
+  // the selected bone's keys when it has any, else every track's. False,
+  // with the playhead left where it was, when there is none.
+  bool jump_to_key(int direction);
 
   // Keys.
   void key_bones(const std::vector<int>& bones);
   void key_selected();  // the selected bone, or every bone when none is
   void key_all();
+  std::vector<int> every_bone() const;  // 0 .. #bones - 1
   void delete_selected_keys();
   void select_key(const KeyRef& key, bool add);
   // The bones of the selected keys' tracks, at each one's shown angles.
   void copy_pose();
   void paste_pose();
+
+  // A pose edit of `bones` (sliders, resets, paste, an IK drag's result):
+  // with autokey on, it keys them at the playhead in the same undo step.
+  bool edit_pose(const Command& edit, const std::vector<int>& bones);
+
+  // Markers of the current clip. A new one lies at the playhead, named after
+  // its frame as Blender names them ("F_12", "F_12.2" when that is taken).
+  void add_marker_at_playhead();
+  int marker_index(const std::string& name) const;  // -1 for none
 
   // IK.
   void add_target_at_tip(int bone);

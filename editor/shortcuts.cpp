@@ -33,10 +33,16 @@ void shortcuts(Session& s, UiState& ui) {
   if (pressed(GLFW_KEY_DELETE) || pressed(GLFW_KEY_X)) s.delete_selected_keys();
   if (pressed(GLFW_KEY_F)) s.frame_selected();
   if (pressed(GLFW_KEY_A) || pressed(GLFW_KEY_HOME)) s.frame_all();
-  if (ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) s.step_frames(1);
-  if (ImGui::IsKeyPressed(GLFW_KEY_LEFT)) s.step_frames(-1);
-  if (pressed(GLFW_KEY_UP)) s.jump_to_end();
-  if (pressed(GLFW_KEY_DOWN)) s.jump_to_start();
+  // Blender's timeline keys: Left / Right step a frame, Shift jumps to the
+  // playback range's ends; Up / Down jump to the next / previous key.
+  if (shift && pressed(GLFW_KEY_RIGHT)) s.jump_to_end();
+  if (shift && pressed(GLFW_KEY_LEFT)) s.jump_to_start();
+  if (!shift && ImGui::IsKeyPressed(GLFW_KEY_RIGHT)) s.step_frames(1);
+  if (!shift && ImGui::IsKeyPressed(GLFW_KEY_LEFT)) s.step_frames(-1);
+  if (pressed(GLFW_KEY_UP)) s.jump_to_key(1);
+  if (pressed(GLFW_KEY_DOWN)) s.jump_to_key(-1);
+  if (pressed(GLFW_KEY_M)) s.add_marker_at_playhead();
+  if (io.KeyAlt && pressed(GLFW_KEY_P) && s.doc.state.clip().preview.on) s.execute(clear_preview_range());
   // Keypad orbits and zooms, as the mouse does.
   if (ImGui::IsKeyDown(GLFW_KEY_KP_4)) orbit(s.doc.camera, -5, 0);
   if (ImGui::IsKeyDown(GLFW_KEY_KP_6)) orbit(s.doc.camera, 5, 0);

@@ -104,6 +104,7 @@ void timeline(Session& s, UiState& ui, float width, float height) {
   ImGui::SetNextWindowSize(ImVec2(width, kTimelineHeight), ImGuiCond_Always);
   ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
   transport(s, ui);
+  timeline_tools(s, ui);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   dope_sheet(s, ui, ImVec2(avail.x * 0.62f, avail.y));
   ImGui::SameLine();

@@ -45,7 +45,7 @@ std::string make_document_file(const std::string& dir) {
   reach.bone = 4;
   reach.interpolation = Interpolation::Linear;
   reach.keys = {{0.0, Eigen::Vector3d(0, -5, 0)}, {2.0, Eigen::Vector3d(0, 5, 0)}};
-  doc.state.clips.push_back({"reach", 2.0, {reach}, -1});
+  doc.state.clips.push_back({"reach", 2.0, {reach}, -1, {}, {}});
   doc.state.targets.push_back({6, Eigen::Vector3d(0.1, 0.2, 0.3), false});
   doc.time = 1.25;
   save_document(doc, dir + "/arm.kinema");

@@ -51,7 +51,7 @@ std::string fox_document(const std::string& dir) {
   wave.bone = 5;
   wave.interpolation = kinema::Interpolation::Step;
   wave.keys = {{0.5, Eigen::Vector3d(0, 20, 0)}, {2.0, Eigen::Vector3d(10, -20, 0)}};
-  doc.state.clips.push_back({"wave", 2.5, {wave}, -1});
+  doc.state.clips.push_back({"wave", 2.5, {wave}, -1, {}, {}});
   doc.state.skeleton[5].xzx_min = Eigen::Vector3d(-30, -40, -50);
   doc.state.skeleton[5].xzx_max = Eigen::Vector3d(30, 40, 50);
   doc.state.targets.push_back({6, Eigen::Vector3d(1, 2, 3), true});

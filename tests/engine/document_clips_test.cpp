@@ -162,7 +162,7 @@ TEST(DocumentFile, ClipsAndTheirSourcesSurviveSavingAndOpening) {
   REQUIRE_SHARED_ASSET(path, "gltf/Fox/Fox.glb");
   Document doc = open_document(path);
   doc.state.clips[1].tracks = bake_clip(doc, 1);
-  doc.state.clips.push_back({"wave", 2.5, {}, -1});
+  doc.state.clips.push_back({"wave", 2.5, {}, -1, {}, {}});
   Track wave;
   wave.bone = 5;
   wave.interpolation = Interpolation::Step;
@@ -305,7 +305,7 @@ TEST(ExportDocument, JointLimitsIkTargetsAndClipLengthsComeBackFromTheExtras) {
   doc.state.skeleton[3].xzx_max = Eigen::Vector3d(30, 45.5, std::numeric_limits<double>::infinity());
   doc.state.targets.push_back({6, Eigen::Vector3d(1.5, 20.25, -3), true});
   doc.state.targets.push_back({9, Eigen::Vector3d(-1, 0, 1e-3), false});
-  doc.state.clips.push_back({"hold", 4.25, {}, -1});
+  doc.state.clips.push_back({"hold", 4.25, {}, -1, {}, {}});
   export_gltf(document_model(doc), {0, 1, 2, 3}, 60.0, dir + "/fox.gltf");
   const Document back = open_document(dir + "/fox.gltf");
   for (std::size_t b = 0; b < doc.state.skeleton.size(); ++b) {

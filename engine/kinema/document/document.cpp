@@ -28,8 +28,18 @@ bool same_track(const Track& a, const Track& b) {
   return true;
 }
 
+bool same_markers(const std::vector<Marker>& a, const std::vector<Marker>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i].name != b[i].name || a[i].time != b[i].time) return false;
+  return true;
+}
+
 bool same_clip(const DocumentClip& a, const DocumentClip& b) {
   if (a.name != b.name || a.length != b.length || a.source != b.source || a.tracks.size() != b.tracks.size())
+    return false;
+  if (a.preview.on != b.preview.on || a.preview.start != b.preview.start || a.preview.end != b.preview.end ||
+      !same_markers(a.markers, b.markers))
     return false;
   for (std::size_t i = 0; i < a.tracks.size(); ++i)
     if (!same_track(a.tracks[i], b.tracks[i])) return false;
@@ -84,7 +94,7 @@ Document make_document(std::shared_ptr<const Model> rig) {
     if (clip.end() > 0) authored.length = clip.end();
     doc.state.clips.push_back(std::move(authored));
   }
-  if (doc.state.clips.empty()) doc.state.clips.push_back({"clip", 1.0, {}, -1});
+  if (doc.state.clips.empty()) doc.state.clips.push_back({"clip", 1.0, {}, -1, {}, {}});
   doc.state.targets = doc.rig->ik_targets;
   if (doc.rig->V.rows() > 0) {
     const Eigen::Vector3d lo = doc.rig->V.colwise().minCoeff(), hi = doc.rig->V.colwise().maxCoeff();
@@ -125,21 +135,31 @@ void shown_pose(const Document& doc, Skeleton& skeleton, Transforms& T) {
 
 double timeline_length(const Document& doc) { return doc.state.clip().length; }
 
+void playback_range(const Document& doc, double& start, double& end) {
+  const DocumentClip& clip = doc.state.clip();
+  start = clip.preview.on ? clip.preview.start : 0.0;
+  end = clip.preview.on ? clip.preview.end : clip.length;
+}
+
 double advance_playhead(const Document& doc, double dt, bool& still_playing) {
-  const double length = timeline_length(doc);
+  double start = 0, end = 0;
+  playback_range(doc, start, end);
+  const double span = end - start;
   double t = doc.time + dt * doc.speed;
   still_playing = true;
-  if (length <= 0) {
+  if (span <= 0) {
     still_playing = false;
-    return 0.0;
+    return start;
   }
+  // Set while playing, a range may leave the playhead outside: it enters where play enters it.
+  if (doc.time < start || doc.time > end) return doc.speed < 0 ? end : start;
   if (doc.loop) {
-    t = std::fmod(t, length);
-    if (t < 0) t += length;
+    t = start + std::fmod(t - start, span);
+    if (t < start) t += span;
     return t;
   }
-  if (t >= length || t <= 0) still_playing = false;
-  return std::clamp(t, 0.0, length);
+  if (t >= end || t <= start) still_playing = false;
+  return std::clamp(t, start, end);
 }
 
 }  // namespace kinema

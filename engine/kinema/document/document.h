@@ -33,11 +33,28 @@
 
 namespace kinema {
 
+// A named moment of a clip (a contact, a passing pose), drawn on the ruler.
+struct Marker {
+  std::string name;  // not empty, unique within its clip
+  double time = 0;   // seconds, in [0, clip length]
+};
+
+// The part of a clip that playback loops over while the animator works on it.
+struct PreviewRange {
+  bool on = false;
+  double start = 0, end = 0;  // when on: 0 <= start < end <= clip length
+};
+
 struct DocumentClip {
   std::string name;
   double length = 1.0;        // seconds, > 0; keys lie in [0, length]
   std::vector<Track> tracks;  // at most one track per bone, sorted by bone
   int source = -1;            // index of the rig's glTF clip whose motion it edits, or -1
+  // Per clip, not per document: each clip's range and markers belong to its
+  // motion (a walk's contacts are not a jump's), as Blender keeps pose
+  // markers with their action.
+  PreviewRange preview;
+  std::vector<Marker> markers;  // in the order they were added
 };
 
 struct DocumentState {
@@ -97,6 +114,7 @@ struct Document {
   std::vector<KeyRef> selected_keys;
   std::string ik_solver = "lm";
   int ik_iterations = 20;
+  bool autokey = false;    // every pose edit also keys its bones at the playhead
 };
 
 // A fresh document for a rig: rest pose, the rig's limits and saved IK
@@ -124,8 +142,14 @@ void animate_skeleton(const Document& doc, Skeleton& skeleton);
 void shown_pose(const Document& doc, Skeleton& skeleton, Transforms& T);
 
 // Playhead after advancing by dt seconds of wall time at doc.speed, looping
-// over [0, clip length] or stopping at its end.
+// over the playback range or stopping at its end (its start when playing
+// backwards). A playhead outside the range (one set while playing) goes to
+// the range's start (its end when playing backwards).
 double advance_playhead(const Document& doc, double dt, bool& still_playing);
+
+// The part of the current clip that playback covers: its preview range when
+// on, else [0, clip length].
+void playback_range(const Document& doc, double& start, double& end);
 
 // Length of the timeline: the current clip's length.
 double timeline_length(const Document& doc);

@@ -21,7 +21,7 @@ namespace {
 constexpr std::size_t kMaxDocumentBytes = std::size_t(256) << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Far beyond any hand-made document; they bound what a damaged or hostile file costs.
-constexpr std::size_t kMaxClips = 10000, kMaxKeys = 1000000;
+constexpr std::size_t kMaxClips = 10000, kMaxKeys = 1000000, kMaxMarkers = 10000;
 
 json vec(const Eigen::Vector3d& v) {
   json a = json::array();
@@ -179,6 +179,46 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
   std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
   return tracks;
 }
+
+// A clip's preview range and markers: optional members (documents saved
+// before they existed have neither), "preview": null or [start, end] and
+// "markers": [{"name", "t"}].
+void write_timeline(const DocumentClip& clip, json& entry) {
+  entry["preview"] = clip.preview.on ? json::array({clip.preview.start, clip.preview.end}) : json();
+  json markers = json::array();
+  for (const Marker& m : clip.markers) markers.push_back({{"name", m.name}, {"t", m.time}});
+  entry["markers"] = markers;
+}
+
+void read_timeline(const Reader& r, const json& entry, const std::string& at, DocumentClip& clip) {
+  const std::string range = "[0, " + std::to_string(clip.length) + "]";
+  if (entry.contains("preview") && !entry["preview"].is_null()) {
+    const json& p = entry["preview"];
+    if (!p.is_array() || p.size() != 2) r.fail(at + ".preview", "must be null or [start, end]");
+    clip.preview.on = true;
+    clip.preview.start = r.number(p[0], at + ".preview[0]");
+    clip.preview.end = r.number(p[1], at + ".preview[1]");
+    if (clip.preview.start < 0 || clip.preview.end > clip.length)
+      r.fail(at + ".preview", "lies outside the clip " + range);
+    if (clip.preview.start >= clip.preview.end) r.fail(at + ".preview", "must start before it ends");
+  }
+  if (!entry.contains("markers")) return;
+  const json& markers = r.array(entry["markers"], at + ".markers");
+  if (markers.size() > kMaxMarkers) r.fail(at + ".markers", "more than " + std::to_string(kMaxMarkers) + " markers");
+  for (std::size_t i = 0; i < markers.size(); ++i) {
+    const std::string mat = at + ".markers[" + std::to_string(i) + "]";
+    Marker m;
+    const json& name = r.member(markers[i], "name", mat);
+    if (!name.is_string() || name.get<std::string>().empty()) r.fail(mat + ".name", "must be a non-empty name");
+    m.name = name.get<std::string>();
+    for (const Marker& other : clip.markers)
+      if (other.name == m.name) r.fail(mat + ".name", "a second marker named \"" + m.name + "\"");
+    m.time = r.number(r.member(markers[i], "t", mat), mat + ".t");
+    if (m.time < 0 || m.time > clip.length) r.fail(mat + ".t", "lies outside the clip " + range);
+    clip.markers.push_back(std::move(m));
+  }
+}
+
 }  // namespace
 
 std::string document_to_json(const Document& doc, const std::string& path) {
@@ -204,7 +244,9 @@ std::string document_to_json(const Document& doc, const std::string& path) {
     }
     json source = nullptr;
     if (clip.source >= 0) source = {{"index", clip.source}, {"name", doc.rig->clips[clip.source].name}};
-    clips.push_back({{"name", clip.name}, {"length", clip.length}, {"source", source}, {"tracks", tracks}});
+    json entry = {{"name", clip.name}, {"length", clip.length}, {"source", source}, {"tracks", tracks}};
+    write_timeline(clip, entry);
+    clips.push_back(std::move(entry));
   }
   root["clips"] = clips;
   root["clip"] = doc.state.current;
@@ -225,7 +267,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["display"] = {{"mesh", doc.display.mesh}, {"wireframe", doc.display.wireframe}, {"bones", doc.display.bones},
                      {"weight_colours", doc.display.weight_colours}, {"materials", doc.display.materials},
                      {"skinning", skinning_method_name(doc.display.skinning)}};
-  root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}};
+  root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}, {"autokey", doc.autokey}};
   root["ik"] = {{"solver", doc.ik_solver}, {"iterations", doc.ik_iterations}};
   return root.dump(1) + "\n";
 }
@@ -311,6 +353,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
                                           " (was the rig changed?)");
       }
       clip.tracks = read_tracks(r, r.member(clips[c], "tracks", at), at + ".tracks", clip.length, rig.size());
+      read_timeline(r, clips[c], at, clip);
       s.clips.push_back(std::move(clip));
     }
     s.current = r.integer(r.member(root, "clip", ""), "clip");
@@ -358,6 +401,8 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   out.time = r.number(r.member(playback, "time", "playback"), "playback.time");
   out.loop = r.boolean(r.member(playback, "loop", "playback"), "playback.loop");
   out.speed = r.number(r.member(playback, "speed", "playback"), "playback.speed");
+  // Documents saved before autokey existed lack it: off.
+  out.autokey = playback.contains("autokey") && r.boolean(playback["autokey"], "playback.autokey");
 
   const json& ik = r.member(root, "ik", "");
   const json& solver = r.member(ik, "solver", "ik");
