@@ -29,7 +29,6 @@ void timeline_tools(Session& s, UiState& ui) {
   if (ImGui::IsItemHovered()) ImGui::SetTooltip("Every pose edit keys its bones at the playhead");
   ImGui::SameLine();
   // The range's ends: typing one sets the range, the other end kept (the clip's when there is no range yet).
-  const DocumentClip& clip = d.state.clip();
   double start = 0, end = 0;
   playback_range(d, start, end);
   ImGui::TextUnformatted("preview");
@@ -42,17 +41,19 @@ void timeline_tools(Session& s, UiState& ui) {
   const bool end_typed = ImGui::InputDouble("to", &end, 0, 0, "%.3f", ImGuiInputTextFlags_EnterReturnsTrue);
   note(ui, "timeline.preview.end");
   if (start_typed || end_typed) s.execute(set_preview_range(start, end));
-  if (clip.preview.on) {
+  if (d.state.clip().preview.on) {  // read after the edit, which replaces the state
     ImGui::SameLine();
-    if (ImGui::Button("clear##preview")) s.execute(clear_preview_range());
+    const bool clear = ImGui::Button("clear##preview");
     note(ui, "timeline.preview.clear");
+    if (clear) s.execute(clear_preview_range());
   }
   ImGui::SameLine();
-  ImGui::TextDisabled("%zu markers (M adds one at the playhead)", clip.markers.size());
+  ImGui::TextDisabled("%zu markers (M adds one at the playhead)", d.state.clip().markers.size());
 }
 
 void ruler_markers(Session& s, UiState& ui, const TimeAxis& axis, float top) {
-  const std::vector<Marker>& markers = s.doc.state.clip().markers;
+  // A copy: the edits below replace the state that a reference would point into.
+  const std::vector<Marker> markers = s.doc.state.clip().markers;
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const ImVec2 mouse = ImGui::GetIO().MousePos;
   for (std::size_t i = 0; i < markers.size(); ++i) {
