@@ -110,9 +110,12 @@ Clip engine_clip(const Document& doc, int k) {
 }
 
 void animate_skeleton(const Document& doc, Skeleton& skeleton) {
+  animate_skeleton_at(doc, engine_clip(doc, doc.state.current), doc.time, skeleton);
+}
+
+void animate_skeleton_at(const Document& doc, const Clip& clip, double t, Skeleton& skeleton) {
   skeleton = doc.state.skeleton;
-  const Clip clip = engine_clip(doc, doc.state.current);
-  apply_clip(clip, doc.time, skeleton);
+  apply_clip(clip, t, skeleton);
   // Bones the user posed since they were keyed show the user's angles.
   for (std::size_t i = 0; i < skeleton.size(); ++i)
     if (doc.state.posed[i]) skeleton[i].xzx = doc.state.skeleton[i].xzx;

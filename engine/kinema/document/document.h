@@ -67,6 +67,15 @@ struct Camera {
 // Points the camera at the centre of the box [lo, hi] from far enough to see all of it.
 void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera);
 
+// Ghosts of the mesh around the playhead (onion_skins.h picks their times).
+struct OnionSkins {
+  bool on = false;
+  int count = 2;          // ghosts before and as many after the playhead, 1..8
+  int step = 5;           // frames (or keys) from one ghost to the next, 1..100
+  bool by_keys = false;   // step over the clip's key times instead of frames
+  double opacity = 0.35;  // of each ghost, in (0, 1]
+};
+
 struct Display {
   bool mesh = true;
   bool wireframe = false;
@@ -74,6 +83,8 @@ struct Display {
   bool weight_colours = false;
   bool materials = true;  // the rig's base colours and textures (glTF); off: clay grey
   SkinningMethod skinning = SkinningMethod::Lbs;
+  bool motion_paths = false;  // the selected bone's tip over the clip (motion_paths.h)
+  OnionSkins onion;
 };
 
 struct KeyRef {
@@ -115,6 +126,10 @@ Clip engine_clip(const Document& doc, int k);
 // The animation step alone: the shown angles and motions at the playhead;
 // forward kinematics of `skeleton` then gives the shown pose.
 void animate_skeleton(const Document& doc, Skeleton& skeleton);
+
+// The same at any time t, with clip = engine_clip(doc, doc.state.current)
+// built once by a caller that samples many times (motion paths, onion skins).
+void animate_skeleton_at(const Document& doc, const Clip& clip, double t, Skeleton& skeleton);
 
 // The pose shown at the document's playhead (see the header comment).
 //

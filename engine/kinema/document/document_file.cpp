@@ -6,6 +6,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "kinema/document/onion_skins.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/json_limits.h"
 #include "kinema/offline/load_model.h"
@@ -179,6 +180,32 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
   std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
   return tracks;
 }
+// Motion paths and onion skins (issue 11): optional on read, absent = off
+// with the defaults, so version 2 files from before them still open.
+void write_animator_display(const Display& display, json& out) {
+  out["motion_paths"] = display.motion_paths;
+  const OnionSkins& o = display.onion;
+  out["onion_skins"] = {{"on", o.on}, {"count", o.count}, {"step", o.step},
+                        {"step_by", o.by_keys ? "keys" : "frames"}, {"opacity", o.opacity}};
+}
+
+void read_animator_display(const Reader& r, const json& display, Display& out) {
+  out.motion_paths = false;
+  out.onion = OnionSkins();
+  if (display.contains("motion_paths")) out.motion_paths = r.boolean(display["motion_paths"], "display.motion_paths");
+  if (!display.contains("onion_skins")) return;
+  const json& o = display["onion_skins"];
+  const std::string place = "display.onion_skins";
+  out.onion.on = r.boolean(r.member(o, "on", place), place + ".on");
+  out.onion.count = r.integer(r.member(o, "count", place), place + ".count");
+  out.onion.step = r.integer(r.member(o, "step", place), place + ".step");
+  const json& by = r.member(o, "step_by", place);
+  if (by != "frames" && by != "keys") r.fail(place + ".step_by", "must be \"frames\" or \"keys\"");
+  out.onion.by_keys = by == "keys";
+  out.onion.opacity = r.number(r.member(o, "opacity", place), place + ".opacity");
+  if (const std::string problem = onion_settings_problem(out.onion); !problem.empty()) r.fail(place, problem);
+}
+
 }  // namespace
 
 std::string document_to_json(const Document& doc, const std::string& path) {
@@ -225,6 +252,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["display"] = {{"mesh", doc.display.mesh}, {"wireframe", doc.display.wireframe}, {"bones", doc.display.bones},
                      {"weight_colours", doc.display.weight_colours}, {"materials", doc.display.materials},
                      {"skinning", skinning_method_name(doc.display.skinning)}};
+  write_animator_display(doc.display, root["display"]);
   root["playback"] = {{"time", doc.time}, {"loop", doc.loop}, {"speed", doc.speed}};
   root["ik"] = {{"solver", doc.ik_solver}, {"iterations", doc.ik_iterations}};
   return root.dump(1) + "\n";
@@ -353,6 +381,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   const json& skinning = r.member(display, "skinning", "display");
   if (!skinning.is_string() || !parse_skinning_method(skinning.get<std::string>(), out.display.skinning))
     r.fail("display.skinning", "must be \"lbs\" or \"dqs\"");
+  read_animator_display(r, display, out.display);
 
   const json& playback = r.member(root, "playback", "");
   out.time = r.number(r.member(playback, "time", "playback"), "playback.time");
