@@ -34,7 +34,7 @@ endfunction()
 
 kinema_add_tests(engine LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json)
 if(TARGET kinema_gpu)
-  kinema_add_tests(gpu LIBRARIES kinema_engine kinema_gpu PROPERTIES LABELS gpu)
+  kinema_add_tests(gpu LIBRARIES kinema_engine kinema_document kinema_gpu PROPERTIES LABELS gpu)
 endif()
 if(TARGET kinema_editor_lib)
   # Editor tests share one X display and its input focus, so they run one at a time.

@@ -46,6 +46,9 @@ struct PipelineShape {
   std::vector<VkFormat> formats;
   VkPrimitiveTopology topology;
   VkPolygonMode polygon_mode;
+  // Ghosts: the last binding is read per instance, colours blend by their
+  // alpha over what is drawn, and depth is tested but not written.
+  bool translucent = false;
 };
 
 Pipeline make_pipeline(VkDevice device, VkPipelineLayout layout, VkRenderPass render_pass, std::uint32_t subpass,
@@ -62,7 +65,8 @@ Pipeline make_pipeline(VkDevice device, VkPipelineLayout layout, VkRenderPass re
   std::vector<VkVertexInputBindingDescription> bindings;
   std::vector<VkVertexInputAttributeDescription> attributes;
   for (std::uint32_t b = 0; b < shape.strides.size(); ++b) {
-    bindings.push_back({b, shape.strides[b], VK_VERTEX_INPUT_RATE_VERTEX});
+    const bool per_instance = shape.translucent && b + 1 == shape.strides.size();
+    bindings.push_back({b, shape.strides[b], per_instance ? VK_VERTEX_INPUT_RATE_INSTANCE : VK_VERTEX_INPUT_RATE_VERTEX});
     attributes.push_back({b, b, shape.formats[b], 0});
   }
   VkPipelineVertexInputStateCreateInfo input{};
@@ -90,11 +94,20 @@ Pipeline make_pipeline(VkDevice device, VkPipelineLayout layout, VkRenderPass re
   VkPipelineDepthStencilStateCreateInfo depth{};
   depth.sType = VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO;
   depth.depthTestEnable = VK_TRUE;
-  depth.depthWriteEnable = VK_TRUE;
+  depth.depthWriteEnable = shape.translucent ? VK_FALSE : VK_TRUE;
   depth.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
   VkPipelineColorBlendAttachmentState blend_attachment{};
   blend_attachment.colorWriteMask =
       VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT | VK_COLOR_COMPONENT_A_BIT;
+  if (shape.translucent) {
+    blend_attachment.blendEnable = VK_TRUE;
+    blend_attachment.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+    blend_attachment.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blend_attachment.colorBlendOp = VK_BLEND_OP_ADD;
+    blend_attachment.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    blend_attachment.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blend_attachment.alphaBlendOp = VK_BLEND_OP_ADD;
+  }
   VkPipelineColorBlendStateCreateInfo blend{};
   blend.sType = VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO;
   blend.attachmentCount = 1;
@@ -282,6 +295,9 @@ SceneRenderer::SceneRenderer(const Context& context, VkRenderPass render_pass, s
   lines_ = make_pipeline(device, layout, render_pass, subpass, samples,
                          {line_vert_.get(), line_frag_.get(), {12, 16}, {vec3, vec4},
                           VK_PRIMITIVE_TOPOLOGY_LINE_LIST, VK_POLYGON_MODE_FILL});
+  ghost_ = make_pipeline(device, layout, render_pass, subpass, samples,
+                         {lit_vert_.get(), lit_frag_.get(), {12, 12, 16}, {vec3, vec3, vec4},
+                          VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_POLYGON_MODE_FILL, true});
   if (polygon_mode_line_)
     wire_ = make_pipeline(device, layout, render_pass, subpass, samples,
                           {line_vert_.get(), line_frag_.get(), {12, 16}, {vec3, vec4},
@@ -439,6 +455,18 @@ void SceneRenderer::prepare(std::uint32_t frame_index, const SceneView& view) {
   frame.weight_colours = view.weight_colours;
   frame.wireframe = view.wireframe;
   frame.materials = view.materials;
+  frame.ghost_positions.clear();
+  frame.ghost_normals.clear();
+  std::vector<glm::vec4> ghost_colours;
+  for (const Ghost& ghost : view.ghosts) {
+    if (!skinner_ || !ghost.skinner || ghost.skinner->vertex_count() != skinner_->vertex_count())
+      throw Error("scene renderer", "ghosts", "a ghost's skinner does not hold the mesh set_mesh gave");
+    frame.ghost_positions.push_back(ghost.skinner->positions_buffer());
+    frame.ghost_normals.push_back(ghost.skinner->normals_buffer());
+    ghost_colours.push_back(ghost.colour);
+  }
+  fit(context_, frame.ghost_colours, ghost_colours.size() * 16);
+  if (!ghost_colours.empty()) frame.ghost_colours.upload(ghost_colours.data(), ghost_colours.size() * 16, 0);
 
   Solids solids;
   if (view.show_bones && view.skeleton && view.T) add_bones(*view.skeleton, *view.T, view.selected_bone, solids);
@@ -520,6 +548,17 @@ void SceneRenderer::record(VkCommandBuffer cmd, std::uint32_t frame_index, VkExt
     vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, lines_.get());
     vkCmdBindVertexBuffers(cmd, 0, 2, line_buffers, line_offsets);
     vkCmdDraw(cmd, frame.grid_vertices, 1, 0, 0);
+  }
+  if (!frame.ghost_positions.empty()) {
+    // Instance g reads ghost g's colour; one draw per ghost, each from its own skinner.
+    vkCmdBindPipeline(cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ghost_.get());
+    vkCmdBindIndexBuffer(cmd, triangle_indices_.get(), 0, VK_INDEX_TYPE_UINT32);
+    for (std::size_t g = 0; g < frame.ghost_positions.size(); ++g) {
+      const VkBuffer buffers[3] = {frame.ghost_positions[g], frame.ghost_normals[g], frame.ghost_colours.get()};
+      const VkDeviceSize offsets[3] = {0, 0, 0};
+      vkCmdBindVertexBuffers(cmd, 0, 3, buffers, offsets);
+      vkCmdDrawIndexed(cmd, mesh_index_count_, 1, 0, 0, std::uint32_t(g));
+    }
   }
   if (frame.solid_vertices == 0 && frame.line_vertices == frame.grid_vertices) return;
   // The skeleton and overlays show through the mesh.

@@ -15,9 +15,12 @@
 //   record(cmd, frame, extent)     inside the caller's render pass (subpass
 //                                  `subpass`): sets viewport and scissor, draws
 // The render pass must have one colour attachment and a depth attachment.
-// Drawing order: mesh and grid, then the depth attachment is cleared and the
-// bones, markers and overlay lines are drawn over them (an X-ray skeleton, as
-// rig editors show it), still depth-tested among themselves.
+// Drawing order: mesh and grid, then the ghosts (onion skins: other skinners'
+// outputs of the same mesh, lit in one tint each, alpha-blended, depth-tested
+// against the mesh without writing depth, in the order given), then the depth
+// attachment is cleared and the bones, markers and overlay lines are drawn
+// over them (an X-ray skeleton, as rig editors show it), still depth-tested
+// among themselves.
 #include <vulkan/vulkan.h>
 
 #include <Eigen/Core>
@@ -47,6 +50,14 @@ struct Marker {
   glm::vec4 colour{1.0f};
 };
 
+// A ghost of the mesh: a skinner holding the same mesh as set_mesh's (its
+// own palette and outputs, dispatched by the caller before the pass), drawn
+// in one colour whose alpha is its opacity.
+struct Ghost {
+  const GpuSkinner* skinner = nullptr;
+  glm::vec4 colour{1.0f};
+};
+
 struct SceneView {
   Camera camera;
   bool show_mesh = true;
@@ -66,6 +77,7 @@ struct SceneView {
   glm::vec3 box_min{-1.0f}, box_max{1.0f};
   std::vector<LineSegment> lines;
   std::vector<Marker> markers;
+  std::vector<Ghost> ghosts;  // each skinner's vertex count must be set_mesh's
 };
 
 // The colour bone i gets in weight colouring (distinct hues, golden-ratio spaced).
@@ -103,7 +115,7 @@ class SceneRenderer {
   DescriptorSetLayout texture_set_layout_;  // one combined image sampler
   PipelineLayout textured_layout_;
   ShaderModule lit_vert_, lit_frag_, textured_vert_, textured_frag_, line_vert_, line_frag_;
-  Pipeline lit_, textured_, lines_, wire_;
+  Pipeline lit_, textured_, lines_, wire_, ghost_;
   const GpuSkinner* skinner_ = nullptr;
   std::uint32_t mesh_index_count_ = 0, edge_index_count_ = 0;
   Buffer triangle_indices_, edge_indices_, plain_colours_, weight_colours_, wire_colours_;
@@ -126,6 +138,8 @@ class SceneRenderer {
     std::uint32_t solid_vertices = 0;
     Buffer lines;   // grid then overlay segments: all positions, then colours
     std::uint32_t grid_vertices = 0, line_vertices = 0;
+    std::vector<VkBuffer> ghost_positions, ghost_normals;
+    Buffer ghost_colours;  // one colour per ghost, read per instance
   };
   std::vector<Frame> frames_;
 };
