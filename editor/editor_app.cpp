@@ -25,6 +25,7 @@
 #include "kinema/gpu/gpu_skinner.h"
 #include "kinema/gpu/offscreen_target.h"
 #include "kinema/gpu/scene_renderer.h"
+#include "editor/onion_skin_pass.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
 
@@ -189,6 +190,7 @@ class EditorApp {
         sync_{context_.allocate_command_buffer(), make_fence(context_.device()), make_semaphore(context_.device())},
         skinner_(context_),
         renderer_(context_, swapchain_.render_pass(), 0),
+        onion_(context_),
         imgui_(window_.window, context_, swapchain_) {
     glfwSetWindowUserPointer(window_.window, &ui_);
     glfwSetDropCallback(window_.window, [](GLFWwindow* w, int count, const char** paths) {
@@ -264,8 +266,9 @@ class EditorApp {
     mesh_rig_ = session_.doc.rig;
     ui_.vertices = static_cast<std::size_t>(rig.V.rows());
     has_mesh_ = rig.V.rows() > 0 && rig.skin.vertex_count() == static_cast<std::size_t>(rig.V.rows());
-    if (!has_mesh_) return;
     vkDeviceWaitIdle(context_.device());
+    onion_.set_mesh(has_mesh_ ? session_.doc.rig : nullptr);
+    if (!has_mesh_) return;
     skinner_.upload(rig.skin, rig.V, rig.N, rig.skeleton.size());
     renderer_.set_mesh(skinner_, rig.F, rig.skin);
     renderer_.set_materials(rig.UV, rig.face_material, rig.materials, rig.textures);
@@ -307,6 +310,7 @@ class EditorApp {
       captured_for_.clear();
     }
     if (has_mesh_) t.gpu_skinning_ms = skinner_.last_dispatch_ms();
+    t.ghost_skinning_ms = onion_.last_dispatch_ms();
     constexpr std::size_t kLogCap = 100000;
     if (session_.frame_log.size() < kLogCap) session_.frame_log.push_back(t);
     if (session_.dragged_target >= 0 && session_.drag_log.size() < kLogCap) session_.drag_log.push_back(t);
@@ -332,6 +336,7 @@ class EditorApp {
     view.box_max = glm::vec3(box_max_.x(), box_max_.y(), box_max_.z());
     scene_overlays(session_, view);
     view.show_mesh = view.show_mesh && has_mesh_;
+    onion_.prepare(session_, view);
     renderer_.prepare(0, view);
     t.upload_ms = ms_since(start);
 
@@ -352,6 +357,7 @@ class EditorApp {
     begin.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
     gpu::check(vkBeginCommandBuffer(cmd, &begin), "vkBeginCommandBuffer");
     if (has_mesh_) skinner_.record_dispatch(cmd);  // ends with the compute -> vertex barrier
+    onion_.record(cmd);
     VkClearValue clears[2]{};
     clears[0].color = {{0.13f, 0.14f, 0.16f, 1.0f}};
     clears[1].depthStencil = {1.0f, 0};
@@ -421,6 +427,7 @@ class EditorApp {
   FrameSync sync_;
   gpu::GpuSkinner skinner_;
   gpu::SceneRenderer renderer_;
+  OnionSkinPass onion_;
   ImGuiLayer imgui_;
   std::optional<gpu::Buffer> screenshot_buffer_;
   VkExtent2D screenshot_extent_{0, 0};

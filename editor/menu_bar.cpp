@@ -1,8 +1,28 @@
 // The main menu bar: File, Edit and View.
 #include "editor/panel_parts.h"
 
+#include "kinema/document/onion_skins.h"
+
 
 namespace kinema::editor {
+
+// Motion paths and onion skins (display settings, saved with the document, not undo steps).
+void animator_view_items(Display& d, UiState& ui) {
+  ImGui::Separator();
+  ImGui::MenuItem("Motion paths", nullptr, &d.motion_paths);
+  note(ui, "menu.view.motion_paths");
+  ImGui::MenuItem("Onion skins", nullptr, &d.onion.on);
+  note(ui, "menu.view.onion_skins");
+  if (ImGui::BeginMenu("Onion skin settings")) {
+    OnionSkins& o = d.onion;
+    ImGui::SliderInt("count", &o.count, 1, kMaxOnionCount, "%d each side", ImGuiSliderFlags_AlwaysClamp);
+    ImGui::SliderInt("step", &o.step, 1, 20, o.by_keys ? "%d keys" : "%d frames", ImGuiSliderFlags_AlwaysClamp);
+    ImGui::Checkbox("step over keys", &o.by_keys);
+    float opacity = static_cast<float>(o.opacity);
+    if (ImGui::SliderFloat("opacity", &opacity, 0.05f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp)) o.opacity = opacity;
+    ImGui::EndMenu();
+  }
+}
 
 void menu_bar(Session& s, UiState& ui) {
   if (!ImGui::BeginMainMenuBar()) return;
@@ -26,7 +46,9 @@ void menu_bar(Session& s, UiState& ui) {
     if (ImGui::MenuItem("Paste pose", "Ctrl+V")) s.paste_pose();
     ImGui::EndMenu();
   }
-  if (ImGui::BeginMenu("View")) {
+  const bool view_menu = ImGui::BeginMenu("View");
+  note(ui, "menu.view");
+  if (view_menu) {
     Display& d = s.doc.display;
     ImGui::MenuItem("Mesh", nullptr, &d.mesh);
     ImGui::MenuItem("Wireframe", nullptr, &d.wireframe);
@@ -35,6 +57,7 @@ void menu_bar(Session& s, UiState& ui) {
     ImGui::MenuItem("Weight colours", nullptr, &d.weight_colours);
     if (ImGui::MenuItem("Dual quaternion skinning", nullptr, d.skinning == SkinningMethod::Dqs))
       d.skinning = d.skinning == SkinningMethod::Dqs ? SkinningMethod::Lbs : SkinningMethod::Dqs;
+    animator_view_items(d, ui);
     ImGui::Separator();
     if (ImGui::MenuItem("Frame selected", "F")) s.frame_selected();
     if (ImGui::MenuItem("Frame all", "A / Home")) s.frame_all();

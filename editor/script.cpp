@@ -124,6 +124,8 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     else if (what == "weights") d.weight_colours = on;
     else if (what == "materials") d.materials = on;
     else if (what == "dqs") d.skinning = on ? SkinningMethod::Dqs : SkinningMethod::Lbs;
+    else if (what == "paths") d.motion_paths = on;
+    else if (what == "onion") d.onion.on = on;
     else throw Error(file_, "line " + std::to_string(st.line), "unknown display toggle \"" + what + "\"");
   } else if (v == "clip") {
     const int k = s.clip_index(st.args[0]);

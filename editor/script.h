@@ -20,7 +20,7 @@
 //   solver NAME [ITERATIONS]
 //   undo | redo | save PATH | open PATH
 //   camera YAW PITCH DISTANCE | frame-all | frame-selected
-//   display mesh|wireframe|bones|weights|materials|dqs on|off
+//   display mesh|wireframe|bones|weights|materials|dqs|paths|onion on|off
 //   clip K|NAME                   edit clip K (an index or a name)
 //   add-clip NAME [LENGTH] | rename-clip K NAME | duplicate-clip K NAME | delete-clip K
 //   bake                          keys for every bone the clip's glTF motion moves

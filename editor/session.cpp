@@ -10,6 +10,7 @@
 #include "editor/camera.h"
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
+#include "kinema/document/onion_skins.h"
 #include "kinema/offline/export_gltf.h"
 #include "editor/picking.h"
 #include "kinema/runtime/error.h"
@@ -152,6 +153,9 @@ void Session::solve_ik() {
 void Session::forward() {
   try {
     forward_kinematics(shown, T);
+    motion_paths.update(doc, motion_path_bones(doc));
+    ghosts.clear();
+    if (doc.display.onion.on) onion_ghosts(doc, kFrameRate, ghosts);
   } catch (const Error& e) {
     report(e.what());
   }

@@ -7,14 +7,18 @@
 // The frame steps, in order (the app times each one):
 //   animate(dt)   advance the playhead when playing, sample the keys
 //   solve_ik()    while a target is dragged: IkJob from the shown pose
-//   forward()     forward kinematics of the shown pose
+//   forward()     forward kinematics of the shown pose; the motion paths
+//                 (resampled only when their inputs changed) and the onion
+//                 skins' times
 #include <Eigen/Core>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "editor/commands.h"
+#include "editor/motion_path_cache.h"
 #include "kinema/document/document.h"
+#include "kinema/document/onion_skins.h"
 
 namespace kinema::editor {
 
@@ -24,6 +28,7 @@ constexpr double kExportRate = 60.0;  // glTF samples per second at least, as `k
 struct FrameTimings {
   double animation_ms = 0, ik_ms = 0, fk_ms = 0, upload_ms = 0;  // CPU, this frame
   double gpu_skinning_ms = -1;                                   // GPU timestamps, last completed
+  double ghost_skinning_ms = -1;  // the onion skins' dispatches, summed, when there are ghosts
   double frame_ms = 0, fps = 0;
 };
 
@@ -36,6 +41,8 @@ class Session {
   // Derived each frame by animate() / solve_ik() / forward().
   Skeleton shown;
   Transforms T;
+  MotionPathCache motion_paths;     // the Display::motion_paths of the selected bone
+  std::vector<OnionGhost> ghosts;   // onion skins' times, when Display::onion is on
 
   // IK drag in progress.
   int dragged_target = -1;

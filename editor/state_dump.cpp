@@ -39,6 +39,24 @@ json summary(const std::vector<FrameTimings>& log) {
           {"gpu_skinning_ms", median(gpu)}, {"frame_ms", median(frame)}};
 }
 
+// Each path's size, its keys and a few points with their pixels, and how often the paths were sampled.
+json motion_paths_dump(const Session& s, const ViewRect& rect) {
+  json paths = json::array();
+  for (const MotionPath& path : s.motion_paths.paths()) {
+    json keyed = json::array(), pixels = json::array();
+    for (std::size_t k = 0; k < path.keyed.size(); ++k)
+      if (path.keyed[k]) keyed.push_back(k);
+    for (const Eigen::Vector3d& p : path.points) {
+      Eigen::Vector2d px(-1, -1);
+      project_to_pixel(s.doc.camera, rect, p, px);
+      pixels.push_back({px.x(), px.y()});
+    }
+    paths.push_back({{"bone", path.bone}, {"points", path.points.size()}, {"keyed", keyed},
+                     {"first", vec(path.points.front())}, {"last", vec(path.points.back())}, {"pixels", pixels}});
+  }
+  return {{"paths", paths}, {"samplings", s.motion_paths.samplings()}};
+}
+
 }  // namespace
 
 std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& extras) {
@@ -109,8 +127,12 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   const FrameTimings& t = s.timings;
   root["timings"] = {{"animation_ms", t.animation_ms}, {"ik_ms", t.ik_ms}, {"fk_ms", t.fk_ms},
                      {"upload_ms", t.upload_ms}, {"gpu_skinning_ms", t.gpu_skinning_ms},
-                     {"frame_ms", t.frame_ms}, {"fps", t.fps}};
+                     {"ghost_skinning_ms", t.ghost_skinning_ms}, {"frame_ms", t.frame_ms}, {"fps", t.fps}};
   root["timing_medians"] = {{"all", summary(s.frame_log)}, {"dragging", summary(s.drag_log)}};
+  root["motion_paths"] = motion_paths_dump(s, rect);
+  json ghosts = json::array();
+  for (const OnionGhost& g : s.ghosts) ghosts.push_back({{"time", g.time}, {"after", g.after}, {"distance", g.distance}});
+  root["ghosts"] = ghosts;
   root["frames"] = extras.frames;
   root["device"] = ui.device_name;
   root["vertices"] = ui.vertices;

@@ -91,6 +91,21 @@ void viewport(Session& s, UiState& ui, float width, float height) {
   }
 }
 
+// Motion paths: each tip's polyline over the clip, a small dot at every
+// frame and a larger one at every key of the bone's own track.
+void motion_path_overlays(const std::vector<MotionPath>& paths, double scale, gpu::SceneView& view) {
+  const glm::vec4 line(0.95f, 0.85f, 0.55f, 1), dot(0.9f, 0.9f, 0.9f, 1), key(1, 0.55f, 0.15f, 1);
+  for (const MotionPath& path : paths)
+    for (std::size_t k = 0; k < path.points.size(); ++k) {
+      if (k > 0) view.lines.push_back({to_glm(path.points[k - 1]), to_glm(path.points[k]), line});
+      gpu::Marker marker;
+      marker.position = to_glm(path.points[k]);
+      marker.radius = static_cast<float>((path.keyed[k] ? 0.05 : 0.02) * scale);
+      marker.colour = path.keyed[k] ? key : dot;
+      view.markers.push_back(marker);
+    }
+}
+
 void scene_overlays(const Session& s, gpu::SceneView& view) {
   const Document& d = s.doc;
   view.show_mesh = d.display.mesh;
@@ -138,6 +153,7 @@ void scene_overlays(const Session& s, gpu::SceneView& view) {
       view.lines.push_back({to_glm(shown_goal.pole), to_glm(middle), pole.colour});
     }
   }
+  motion_path_overlays(s.motion_paths.paths(), scale, view);
   // Limit arcs of the selected bone, in its parent's frame at the joint:
   // bend sweeps Rz over [min, max] at the current second twist, the second
   // twist sweeps Rx around the bent direction, the first twist sweeps a spoke
