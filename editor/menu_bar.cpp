@@ -16,7 +16,7 @@ void animator_view_items(Display& d, UiState& ui) {
   if (ImGui::BeginMenu("Onion skin settings")) {
     OnionSkins& o = d.onion;
     ImGui::SliderInt("count", &o.count, 1, kMaxOnionCount, "%d each side", ImGuiSliderFlags_AlwaysClamp);
-    ImGui::SliderInt("step", &o.step, 1, 20, o.by_keys ? "%d keys" : "%d frames", ImGuiSliderFlags_AlwaysClamp);
+    ImGui::SliderInt("step", &o.step, 1, kMaxOnionStep, o.by_keys ? "%d keys" : "%d frames", ImGuiSliderFlags_AlwaysClamp);
     ImGui::Checkbox("step over keys", &o.by_keys);
     float opacity = static_cast<float>(o.opacity);
     if (ImGui::SliderFloat("opacity", &opacity, 0.05f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp)) o.opacity = opacity;
