@@ -36,7 +36,7 @@ kinema_add_tests(engine LIBRARIES kinema_engine kinema_document nlohmann_json::n
 # The video encoder on made-up frames (no GPU); video_probe.h reads files back through FFmpeg.
 kinema_add_tests(video LIBRARIES kinema_video PkgConfig::FFMPEG)
 if(TARGET kinema_gpu)
-  kinema_add_tests(gpu LIBRARIES kinema_engine kinema_gpu PROPERTIES LABELS gpu)
+  kinema_add_tests(gpu LIBRARIES kinema_engine kinema_document kinema_gpu PROPERTIES LABELS gpu)
 endif()
 if(TARGET kinema_editor_lib)
   # Editor tests share one X display and its input focus, so they run one at a time.
