@@ -7,8 +7,8 @@ KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-driv
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libgtest-dev libbenchmark-dev xvfb xauth)
 # liborocos-kdl-dev: Orocos KDL, the peer IK solvers in bench/ik_kdl_bench.cpp (optional to CMake);
-# clang and libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh)
-KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs liborocos-kdl-dev clang libclang-rt-14-dev)
+# clang and libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh); python3: the editor soak (scripts/soak.py)
+KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs liborocos-kdl-dev clang libclang-rt-14-dev python3)
 # The Khronos glTF-Validator, from the npm registry, for the export tests.
 KINEMA_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
 

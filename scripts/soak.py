@@ -39,8 +39,11 @@ import time
 # without an undo step. Everything else in the .kinema must come back exactly.
 VIEW_FIELDS = ("camera", "display", "playback", "ik")
 
-KEYS = ["space", "i", "shift+i", "Delete", "x", "Left", "Right", "Up", "Down", "ctrl+z", "ctrl+shift+z", "ctrl+y",
-        "ctrl+c", "ctrl+v", "f", "a", "Escape", "KP_4", "KP_8", "KP_Add", "KP_Subtract"]
+# Keys and how often each is pressed: the edits (keying, pasting, deleting) more
+# than the rest, so that each stretch leaves a history worth undoing.
+KEYS = {"i": 4, "shift+i": 3, "ctrl+v": 2, "Delete": 2, "x": 1, "ctrl+c": 2, "ctrl+z": 2, "ctrl+shift+z": 1,
+        "ctrl+y": 1, "space": 2, "Left": 2, "Right": 2, "Up": 1, "Down": 1, "f": 1, "a": 1, "Escape": 1, "KP_4": 1,
+        "KP_8": 1, "KP_Add": 1, "KP_Subtract": 1}
 # Widgets that are never clicked at random: the prompts are driven on purpose.
 UNCLICKED = ("menu.", "open.path", "save.path", "export.path", "quit.")
 FRAME_TIMEOUT_S = 120  # no new frame for this long: the editor is not answering
@@ -220,8 +223,10 @@ class Soak:
         self.warmup_s = warmup
         self.events = collections.Counter()
         self.messages = collections.Counter()
-        self.rss = []  # (seconds since start, KiB, rig)
+        self.rss = []  # (seconds since start, KiB, rig, warming up)
+        self.segment = 0
         self.undo_checks = 0
+        self.undone_steps = 0
         self.segments = collections.Counter()
         self.saves = 0
         self.editor = None
@@ -230,16 +235,17 @@ class Soak:
 
     def run(self):
         self.start = time.time()
+        with open(os.path.join(self.out, "rss.tsv"), "w") as f:
+            f.write("seconds\tVmRSS_KiB\trig\n")
         self.editor = Editor(self.binary, self.rigs[0], self.out, self.size)
         log(f"editor pid {self.editor.proc.pid}, window {self.editor.window}")
         try:
-            segment = 0
-            while self.elapsed() < self.total_s:
-                rig = self.rigs[segment % len(self.rigs)]
-                if segment > 0:
+            while self.segment == 0 or self.elapsed() < self.total_s - 10:  # no segment too short to edit in
+                rig = self.rigs[self.segment % len(self.rigs)]
+                if self.segment > 0:
                     self.open(rig)
                 self.soak_rig(rig)
-                segment += 1
+                self.segment += 1
             self.check_validation(self.editor.state())
             self.check_rss(final=True)
         finally:
@@ -266,13 +272,7 @@ class Soak:
 
     def undo_all_and_compare(self, rig, opened):
         e = self.editor
-        # No field being typed in, no popup, no button held.
-        for button in (1, 2, 3):
-            e.xdotool("mouseup", button)
-        e.key("Escape")
-        self.dismiss_messages(e.state())
-        s = e.state()
-        e.click(s["window"]["width"] / 2, s["window"]["height"] - 8)  # the status bar: nothing there
+        self.settle()
         s = e.state()
         presses = 0
         limit = 2 * s["undo_depth"] + 20
@@ -294,8 +294,21 @@ class Soak:
             raise Failure(f"{rig}: after {presses} undos the document differs from the one opened: {difference} "
                           f"(both in {self.out}/undo-first.json, undo-last.json)")
         self.undo_checks += 1
+        self.undone_steps += presses
         log(f"{self.elapsed():7.1f} s  {os.path.basename(rig)}: undo of {presses} steps gave back the opened "
             f"document; {sum(self.events.values())} events so far, RSS {e.rss_kib()} KiB")
+
+    def settle(self):
+        """No button held, no message, no popup, no field being typed in: the
+        state in which shortcuts reach the editor."""
+        e = self.editor
+        for button in (1, 2, 3):
+            e.xdotool("mouseup", button)
+        e.key("Escape")
+        self.dismiss_messages(e.state())
+        s = e.state()
+        e.click(s["window"]["width"] / 2, s["window"]["height"] - 8)  # the status bar: nothing to click there
+        self.dismiss_messages(e.state())
 
     # --- checks --------------------------------------------------------------
 
@@ -305,7 +318,9 @@ class Soak:
         self.dismiss_messages(s)
         now = self.elapsed()
         if not self.rss or now - self.rss[-1][0] >= 2.0:
-            self.rss.append((now, self.editor.rss_kib(), self.current_rig))
+            self.rss.append((now, self.editor.rss_kib(), self.current_rig, self.warming_up(now)))
+            with open(os.path.join(self.out, "rss.tsv"), "a") as f:  # to plot, or watch a long run
+                f.write(f"{now:.1f}\t{self.rss[-1][1]}\t{os.path.basename(self.current_rig)}\n")
             self.check_rss(final=False)
 
     def check_validation(self, s):
@@ -319,36 +334,39 @@ class Soak:
         if found:
             raise Failure(f"the editor's log has {len(found)} validation messages, the first: {found[0].strip()}")
 
+    def warming_up(self, t):
+        """The warm-up: the first `warmup` seconds and, when rigs take turns, the
+        first round of them (each rig settles allocations of its own)."""
+        return t <= self.warmup_s or (len(self.rigs) > 1 and self.segment < len(self.rigs))
+
     def baseline(self):
-        """The warm-up's largest RSS: the first `warmup` seconds and, until every
-        rig has been open once, longer (each rig settles its own allocations)."""
-        seen = set()
-        base = 0
-        for t, kib, rig in self.rss:
-            if t > self.warmup_s and len(seen) == len(set(self.rigs)):
-                return base
-            seen.add(rig)
-            base = max(base, kib)
-        return None  # still warming up
+        """The warm-up's largest RSS, once it is over (else None)."""
+        if not self.rss or self.rss[-1][3]:
+            return None
+        return max(kib for _, kib, _, warming in self.rss if warming)
 
     def check_rss(self, final):
         base = self.baseline()
         if base is None:
+            if final:
+                log("warning: the run ended inside its warm-up; memory was not checked")
             return
-        t, kib, _ = self.rss[-1]
+        t, kib, _, _ = self.rss[-1]
         if kib >= base * (1 + RSS_GROWTH_LIMIT):
             raise Failure(f"resident memory grew from {base} KiB (warm-up maximum) to {kib} KiB at {t:.0f} s: "
                           f"{100.0 * (kib - base) / base:.1f} % (limit {100 * RSS_GROWTH_LIMIT:.0f} %)")
-        if final and len(self.rss) >= 2 and self.rss[-1][0] <= self.warmup_s:
-            log("warning: the run ended inside its warm-up; memory was not checked")
 
     def dismiss_messages(self, s):
-        for _ in range(10):
+        for _ in range(2 * len(s["messages"]) + 5):
             if not s["messages"]:
                 return
-            self.messages[s["messages"][0][:90]] += 1
+            text, count = s["messages"][0], len(s["messages"])
             self.editor.key("Escape")
             s = self.editor.state()
+            if len(s["messages"]) < count:
+                self.messages[text[:90]] += 1
+        if not s["messages"]:
+            return
         raise Failure(f"a message will not go away: {s['messages'][0]}")
 
     # --- input ---------------------------------------------------------------
@@ -505,7 +523,7 @@ class Soak:
         self.events["type number"] += 1
 
     def press_key(self, s):
-        keys = self.rng.choice(KEYS)
+        keys = self.rng.choices(list(KEYS), weights=list(KEYS.values()))[0]
         x, y = self.point_in(s["view_rect"])
         self.editor.move(x, y)  # shortcuts act wherever the mouse is; the viewport is the usual place
         self.editor.key(keys)
@@ -549,6 +567,8 @@ class Soak:
         return False
 
     def save(self, s):
+        self.settle()
+        s = self.editor.state()
         before = time.time() - 1
         path = s["path"]
         if path:
@@ -563,6 +583,7 @@ class Soak:
         self.events["save"] += 1
 
     def export(self, s):
+        self.settle()
         before = time.time() - 1
         path = os.path.join(self.out, "soak-export" + self.rng.choice([".glb", ".gltf"]))
         if not self.prompt(s, "ctrl+e", "export.path", path):
@@ -574,10 +595,7 @@ class Soak:
     def open(self, rig):
         e = self.editor
         self.current_rig = rig
-        for button in (1, 2, 3):
-            e.xdotool("mouseup", button)
-        e.key("Escape")
-        self.dismiss_messages(e.state())
+        self.settle()
         if not self.prompt(e.state(), "ctrl+o", "open.path", rig):
             raise Failure("Ctrl+O showed no open prompt")
         for _ in range(20):
@@ -601,15 +619,17 @@ class Soak:
         for name, n in sorted(self.events.items()):
             print(f"    {n:6d}  {name}")
         if self.rss:
-            kib = [k for _, k, _ in self.rss]
+            kib = [k for _, k, _, _ in self.rss]
             base = self.baseline()
-            after = [k for t, k, _ in self.rss if t > self.warmup_s]
+            after = [k for _, k, _, warming in self.rss if not warming]
+            growth = f"{100.0 * (max(after) - base) / base:+.1f} %" if base and after else "n/a"
             print(f"  RSS KiB: first {kib[0]}, warm-up max {base if base is not None else 'n/a'}, "
-                  f"max after warm-up {max(after) if after else 'n/a'}, last {kib[-1]}, max {max(kib)} "
-                  f"({len(kib)} samples; warm-up {self.warmup_s:.0f} s and every rig once)")
+                  f"max after warm-up {max(after) if after else 'n/a'} ({growth}), last {kib[-1]} "
+                  f"({len(kib)} samples in {self.out}/rss.tsv; warm-up {self.warmup_s:.0f} s"
+                  + (", and the first round of rigs)" if len(self.rigs) > 1 else ")"))
         state = self.editor.state() if self.editor and os.path.exists(self.editor.dump) else {}
         print(f"  validation messages {state.get('validation_messages', 'n/a')}, undo checks passed "
-              f"{self.undo_checks}, saves {self.saves}")
+              f"{self.undo_checks} ({self.undone_steps} steps undone in all), saves {self.saves}")
         if self.messages:
             print("  editor messages (dismissed):")
             for text, n in self.messages.most_common():

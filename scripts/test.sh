@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds Kinema (Release) and runs every test; then
-# fuzzes each reader for a few seconds; then builds the tests with
+# drives the editor with random input for a minute; then fuzzes each reader for
+# a few seconds; then builds the tests with
 # AddressSanitizer + UndefinedBehaviorSanitizer and runs them again. Editor
 # tests get a real window on Xvfb; Vulkan tests run on lavapipe with the
 # validation layer on.
@@ -14,6 +15,13 @@ cd "$KINEMA_ROOT"
 kinema_build build
 echo "== tests (Release)"
 ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 300
+
+# A minute of random input on the real editor, the default scene and the Fox
+# taking turns (docs/soak.md; the 30-minute runs are done by hand).
+if [ "${KINEMA_SKIP_SOAK:-0}" != 1 ]; then
+  echo "== editor soak (60 s)"
+  KINEMA_BUILD="$KINEMA_ROOT/build" "$KINEMA_ROOT/scripts/soak.sh" 1 default Fox
+fi
 
 # A few seconds of every fuzz target (docs/fuzzing.md); the kept findings are
 # replayed by ctest above, in both builds.
