@@ -71,6 +71,7 @@ class Editor:
             self.proc = subprocess.Popen([binary, "edit", rig, "--size", size, "--dump-state", self.dump,
                                           "--dump-every", "1"], stdout=subprocess.DEVNULL, stderr=err)
         self.window = ""
+        self.width, self.height = map(int, size.split("x"))  # kept by resize()
         deadline = time.time() + FRAME_TIMEOUT_S
         while time.time() < deadline:
             self.check_alive()
@@ -137,7 +138,10 @@ class Editor:
 
     # Input, in window pixels, held across frames as a hand would.
     def move(self, x, y):
-        self.xdotool("mousemove", "--window", self.window, int(round(x)), int(round(y)))
+        # Inside the window: a drag that overshoots a widget stops at the edge.
+        x = min(max(int(round(x)), 0), self.width - 1)
+        y = min(max(int(round(y)), 0), self.height - 1)
+        self.xdotool("mousemove", "--window", self.window, x, y)
         self.wait_frames(1)
 
     def press(self, button, modifiers=""):
@@ -171,7 +175,13 @@ class Editor:
     def key(self, keys):
         self.xdotool("keydown", keys)
         self.wait_frames(2)
-        self.xdotool("keyup", keys)
+        # The key before its modifiers: two frames can outlast the X server's
+        # autorepeat delay under load, and a repeat of a key whose Ctrl is
+        # already up types it (Ctrl+A in a path prompt typed an "a").
+        *modifiers, main = keys.split("+")
+        self.xdotool("keyup", main)
+        if modifiers:
+            self.xdotool("keyup", "+".join(reversed(modifiers)))
         self.wait_frames(2)
 
     def type(self, text):
@@ -541,6 +551,7 @@ class Soak:
     def resize(self, s):
         w, h = self.rng.randint(820, 1180), self.rng.randint(620, 800)
         self.editor.xdotool("windowsize", self.editor.window, w, h)
+        self.editor.width, self.editor.height = w, h
         self.editor.wait_frames(4)
         self.events["resize"] += 1
 
