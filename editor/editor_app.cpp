@@ -9,6 +9,9 @@
 
 #include <chrono>
 #include <cstdio>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -36,6 +39,18 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// A software driver (lavapipe) mallocs each swapchain image and depth buffer,
+// megabytes each. glibc raises its mmap threshold to the size of every large
+// block freed, so after the first resize those blocks come from the heap, and
+// windows of changing sizes leave it fragmented: RSS grew about 1 MB a resize,
+// without end (scripts/soak.sh; tests/editor/editor_resize_memory_test.cpp). A
+// fixed threshold keeps blocks over 1 MiB mapped, given back when freed.
+void keep_large_blocks_mapped() {
+#ifdef __GLIBC__
+  mallopt(M_MMAP_THRESHOLD, 1 << 20);
+#endif
 }
 
 // GLFW's library lifetime and the window.
@@ -439,6 +454,7 @@ class EditorApp {
 }  // namespace
 
 int run_editor(const EditorOptions& options) {
+  keep_large_blocks_mapped();
   Session session(open_document(options.file));
   ScriptRunner script;  // checked whole before any window opens
   if (!options.script.empty())
