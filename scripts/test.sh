@@ -20,7 +20,7 @@ ctest --test-dir build --output-on-failure -j"$(nproc)" --timeout 300
 # taking turns (docs/soak.md; the 30-minute runs are done by hand).
 if [ "${KINEMA_SKIP_SOAK:-0}" != 1 ]; then
   echo "== editor soak (60 s)"
-  KINEMA_BUILD="$KINEMA_ROOT/build" "$KINEMA_ROOT/scripts/soak.sh" 1 default Fox
+  "$KINEMA_ROOT/scripts/soak.sh" 1 default Fox
 fi
 
 # A few seconds of every fuzz target (docs/fuzzing.md); the kept findings are
