@@ -65,15 +65,21 @@ class Editor:
         self.out = out
         self.dump = os.path.join(out, "state.json")
         self.log_path = os.path.join(out, "editor.log")
+        self.window = ""
+        self.width, self.height = map(int, size.split("x"))  # kept by resize()
+        self.launch([binary, "edit", rig, "--size", size, "--dump-state", self.dump, "--dump-every", "1"])
+
+    def launch(self, command, retry=True):
         if os.path.exists(self.dump):
             os.remove(self.dump)
         with open(self.log_path, "w") as err:
-            self.proc = subprocess.Popen([binary, "edit", rig, "--size", size, "--dump-state", self.dump,
-                                          "--dump-every", "1"], stdout=subprocess.DEVNULL, stderr=err)
-        self.window = ""
-        self.width, self.height = map(int, size.split("x"))  # kept by resize()
+            self.proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=err)
         deadline = time.time() + FRAME_TIMEOUT_S
         while time.time() < deadline:
+            # A loaded X server now and then refuses a connection (as editor_harness.h knows): once more.
+            if retry and self.proc.poll() is not None and "Failed to open display" in self.log_tail():
+                log("the X server refused the editor once; retrying")
+                return self.launch(command, retry=False)
             self.check_alive()
             if not self.window:
                 found = subprocess.run(["xdotool", "search", "--pid", str(self.proc.pid), "--name", "Kinema"],
