@@ -38,8 +38,13 @@ class History {
   std::string undo_label() const { return done_.empty() ? "" : done_.back().command.label; }
   std::string redo_label() const { return undone_.empty() ? "" : undone_.back().command.label; }
   // Unsaved changes: the state differs (by history) from the last mark_saved().
-  bool dirty() const { return (done_.empty() ? 0 : done_.back().id) != saved_id_; }
-  void mark_saved() { saved_id_ = done_.empty() ? 0 : done_.back().id; }
+  bool dirty() const { return state_id() != saved_id_; }
+  void mark_saved() { saved_id_ = state_id(); }
+  // Unsaved although nothing is undoable: a document recovered after a crash.
+  void mark_unsaved() { saved_id_ = -1; }
+  // Names the state the history holds: every edit gives a new id; undo and
+  // redo give back the id of the state they return to.
+  long state_id() const { return done_.empty() ? 0 : done_.back().id; }
   void clear() { done_.clear(); undone_.clear(); saved_id_ = 0; open_gesture_ = false; }
 
  private:

@@ -436,16 +436,20 @@ bool Session::save(const std::string& path) {
 
 bool Session::open(const std::string& path) {
   try {
-    Document opened = open_document(path);
-    end_drag();
-    doc = std::move(opened);
-    history.clear();
-    evaluate();
+    replace_document(open_document(path), true);
     return true;
   } catch (const Error& e) {
     report(e.what());
     return false;
   }
+}
+
+void Session::replace_document(Document document, bool saved) {
+  end_drag();
+  doc = std::move(document);
+  history.clear();
+  if (!saved) history.mark_unsaved();
+  evaluate();
 }
 
 }  // namespace kinema::editor

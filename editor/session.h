@@ -129,6 +129,9 @@ class Session {
   // message names the file.
   bool export_gltf(const std::string& path);
   bool open(const std::string& path);
+  // Shows `document` instead, with no undo history; `saved` says whether it
+  // matches its file (an opened one) or not (one recovered after a crash).
+  void replace_document(Document document, bool saved);
 };
 
 }  // namespace kinema::editor
