@@ -32,10 +32,15 @@ std::string default_scene() {
 #ifdef KINEMA_HAVE_EDITOR
 int run_edit(const std::vector<std::string>& args) {
   const Arguments a = parse_arguments(
-      args, {"--dump-state", "--script", "--quit-after-frames", "--dump-every", "--size", "--screenshot"}, {"--no-vsync"});
+      args, {"--dump-state", "--script", "--quit-after-frames", "--dump-every", "--size", "--screenshot"},
+      {"--no-vsync", "--recover", "--discard-recovery"});
   if (a.positional.size() > 1) throw UsageError("edit takes at most one FILE");
+  if (a.has("--recover") && a.has("--discard-recovery")) throw UsageError("--recover and --discard-recovery exclude each other");
   editor::EditorOptions o;
   o.file = a.positional.empty() ? default_scene() : a.positional[0];
+  o.any_recovery = a.positional.empty();
+  if (a.has("--recover")) o.recovery = editor::RecoveryChoice::Recover;
+  if (a.has("--discard-recovery")) o.recovery = editor::RecoveryChoice::Discard;
   o.dump_state = a.value("--dump-state").value_or("");
   o.script = a.value("--script").value_or("");
   o.screenshot = a.value("--screenshot").value_or("");
@@ -57,10 +62,16 @@ int run_edit(const std::vector<std::string>&) {
 
 KINEMA_COMMAND("edit", "the interactive editor (window, Vulkan, Dear ImGui)",
                "usage: kinema edit [FILE] [--size WxH] [--script CMDS.txt] [--dump-state OUT.json]\n"
-               "                   [--dump-every N] [--quit-after-frames N] [--screenshot OUT.png] [--no-vsync]\n\n"
+               "                   [--dump-every N] [--quit-after-frames N] [--screenshot OUT.png] [--no-vsync]\n"
+               "                   [--recover | --discard-recovery]\n\n"
                "Opens FILE (a .kinema document, a course rig .json, or a .gltf/.glb) in the\n"
                "editor; with no FILE, the default scene installed with kinema\n"
                "(share/kinema/default/figure.json beside its bin folder).\n"
+               "Unsaved edits are kept in a recovery file ($XDG_STATE_HOME/kinema, else\n"
+               "~/.local/state/kinema); after a crash, opening the same FILE (or no FILE:\n"
+               "the newest recovery file) asks whether to recover them.\n"
+               "  --recover               recover them without asking (an error if there are none)\n"
+               "  --discard-recovery      delete the recovery file without asking\n"
                "  --script CMDS.txt       run scripted actions, one per line (see docs/editor.md)\n"
                "  --dump-state OUT.json   write the session's state on exit (and every N frames\n"
                "                          with --dump-every N)\n"

@@ -16,6 +16,8 @@
 #include "editor/camera.h"
 #include "kinema/document/document_file.h"
 #include "editor/panels.h"
+#include "editor/recovery.h"
+#include "editor/recovery_store.h"
 #include "editor/script.h"
 #include "editor/session.h"
 #include "editor/state_dump.h"
@@ -181,8 +183,8 @@ gpu::Fence make_fence(VkDevice device) {
 // The editor proper: everything that lives as long as the window.
 class EditorApp {
  public:
-  EditorApp(Session& session, UiState& ui, const EditorOptions& options, ScriptRunner script)
-      : session_(session), ui_(ui), options_(options),
+  EditorApp(Session& session, UiState& ui, const EditorOptions& options, ScriptRunner script, Recovery* recovery)
+      : session_(session), ui_(ui), options_(options), recovery_(recovery),
         window_(options.width, options.height, window_title(session)),
         context_(context_options(window_.window)),
         swapchain_(context_, window_.window, options.low_latency),
@@ -274,6 +276,25 @@ class EditorApp {
     box_max_ = rig.V.colwise().maxCoeff().transpose().cast<float>();
   }
 
+  // The recovery file and any offer, for the prompt and the state dump.
+  void show_recovery() {
+    if (!recovery_) return;
+    const std::string offer = recovery_->offering() ? recovery_->offered_file() : "";
+    if (offer != ui_.recovery_offer) ui_.recovery_summary = recovery_->offer_summary();
+    ui_.recovery_offer = offer;
+    ui_.recovery_file = recovery_->file();
+  }
+
+  // The prompt's answer, then this frame's recovery write or removal (a
+  // snapshot handed to the writer thread at most once a second).
+  void keep_recovery() {
+    if (!recovery_) return;
+    if (ui_.recovery_answer == RecoveryAnswer::Recover) recovery_->recover(session_);
+    if (ui_.recovery_answer == RecoveryAnswer::Discard) recovery_->discard();
+    ui_.recovery_answer = RecoveryAnswer::None;
+    recovery_->frame(session_, std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
+  }
+
   void frame(double dt) {
     // Events and panels: gestures become commands.
     ImGui_ImplVulkan_NewFrame();
@@ -281,7 +302,9 @@ class EditorApp {
     ImGui::NewFrame();
     script_.frame(session_, {[this](const std::string& path) { screenshot_path_ = path; }, [this] { quit_ = true; }});
     const float w = width(), h = height();
+    show_recovery();
     draw_panels(session_, ui_, w, h);
+    keep_recovery();
     rect_ = view_rect(w, h);
     ImGui::Render();
     if (session_.doc.rig != mesh_rig_) upload_mesh();  // a document was opened
@@ -415,6 +438,7 @@ class EditorApp {
   Session& session_;
   UiState& ui_;
   const EditorOptions& options_;
+  Recovery* recovery_;  // null when there is no folder for recovery files
   Window window_;
   gpu::Context context_;
   Swapchain swapchain_;
@@ -443,14 +467,32 @@ int run_editor(const EditorOptions& options) {
   ScriptRunner script;  // checked whole before any window opens
   if (!options.script.empty())
     script = ScriptRunner(parse_script(read_file(options.script, 16 << 20), options.script), options.script);
+  std::optional<Recovery> recovery;
+  try {
+    recovery.emplace(recovery_folder());
+  } catch (const Error& e) {
+    if (options.recovery != RecoveryChoice::Ask) throw;
+    session.report(std::string(e.what()) + " (crash recovery is off)");
+  }
+  if (recovery) {
+    const bool found = recovery->look_for_offer(session, options.any_recovery);
+    if (options.recovery == RecoveryChoice::Recover) {
+      if (!found)
+        throw Error(options.any_recovery ? recovery_folder() : recovery->file(), "",
+                    "no recovery file to recover (--recover), so the editor has nothing to restore");
+      recovery->recover(session);
+    }
+    if (options.recovery == RecoveryChoice::Discard) recovery->discard();
+  }
   UiState ui;
   GlfwLibrary glfw;
   std::shared_ptr<const std::atomic<int>> counter;
   DumpExtras extras;
   {
-    EditorApp app(session, ui, options, std::move(script));
+    EditorApp app(session, ui, options, std::move(script), recovery ? &*recovery : nullptr);
     counter = app.validation_counter();
     app.run();
+    if (recovery) recovery->close();  // a clean quit: nothing to recover
     extras = {app.frames(), 0, app.width(), app.height(), app.rect()};
   }
   // Counted after every Vulkan object is gone, so teardown messages count too.

@@ -12,6 +12,9 @@
 
 namespace kinema::editor {
 
+// What to do with a recovery file found at start-up (recovery.h).
+enum class RecoveryChoice { Ask, Recover, Discard };
+
 struct EditorOptions {
   std::string file;              // .kinema document or rig; empty: the default scene
   std::string dump_state;        // write the state dump here on exit
@@ -21,11 +24,14 @@ struct EditorOptions {
   int width = 1280, height = 800;
   std::string screenshot;        // write the last presented frame as PNG on exit
   bool low_latency = false;      // MAILBOX/IMMEDIATE presentation where offered
+  RecoveryChoice recovery = RecoveryChoice::Ask;  // Ask: a prompt in the window
+  bool any_recovery = false;     // no FILE was named: offer the newest recovery file, whatever it recovers
 };
 
 // Runs the editor until the user quits; returns the process exit status.
-// Throws kinema::Error for a file that cannot be opened at start-up or when no
-// Vulkan device with a window surface exists.
+// Throws kinema::Error for a file that cannot be opened at start-up, when no
+// Vulkan device with a window surface exists, or for RecoveryChoice::Recover
+// when there is no recovery file.
 int run_editor(const EditorOptions& options);
 
 }  // namespace kinema::editor

@@ -35,6 +35,7 @@ void draw_panels(Session& s, UiState& ui, float width, float height) {
   path_prompt(s, ui, ui.save_prompt, PathAction::Save);
   path_prompt(s, ui, ui.export_prompt, PathAction::Export);
   draw_quit_prompt(s, ui);
+  draw_recovery_prompt(s, ui);
   messages(s);
   viewport(s, ui, width, height);
 }

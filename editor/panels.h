@@ -20,6 +20,8 @@ struct Rect {
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 };
 
+enum class RecoveryAnswer { None, Recover, Discard };
+
 struct UiState {
   // Gestures in progress.
   bool orbiting = false, panning = false, scrubbing = false;
@@ -36,6 +38,11 @@ struct UiState {
   char path_buffer[1024] = {0};
   char clip_name[256] = {0};  // the rename prompt's text
   bool quit_confirmed = false;  // the user chose to quit (saved or discarded)
+  // Crash recovery (recovery.h), set by the app each frame: the document's
+  // recovery file, and one on offer (empty: none) with its description. The
+  // prompt's answer is carried out by the app after the panels.
+  std::string recovery_file, recovery_offer, recovery_summary;
+  RecoveryAnswer recovery_answer = RecoveryAnswer::None;
   // Files dropped on the window, opened at the next frame.
   std::vector<std::string> dropped;
   // Layout, for the state dump: named widget rectangles in window pixels.
@@ -56,6 +63,9 @@ void draw_panels(Session& session, UiState& ui, float width, float height);
 // The 3D view's overlays (IK targets, unreachable-target lines, the selected
 // bone's limit arcs) and display settings for the scene renderer.
 void scene_overlays(const Session& session, gpu::SceneView& view);
+
+// Shown while ui.recovery_offer names a recovery file; sets ui.recovery_answer.
+void draw_recovery_prompt(Session& session, UiState& ui);
 
 // Shown when the user asks to quit with unsaved changes; sets ui.quit_confirmed.
 void draw_quit_prompt(Session& session, UiState& ui);

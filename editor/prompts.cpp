@@ -1,4 +1,5 @@
-// Modal prompts: a path to open, save or export to, messages, and unsaved changes at quit.
+// Modal prompts: a path to open, save or export to, messages, unsaved changes at
+// quit, and a recovery file left by an editor that did not quit cleanly.
 #include "editor/panel_parts.h"
 
 #define GLFW_INCLUDE_NONE
@@ -94,6 +95,23 @@ void draw_quit_prompt(Session& s, UiState& ui) {
   note(ui, "quit.discard");
   ImGui::SameLine();
   if (ImGui::Button("Cancel")) ImGui::CloseCurrentPopup();
+  ImGui::EndPopup();
+}
+
+void draw_recovery_prompt(Session& s, UiState& ui) {
+  // Messages first (a damaged recovery file's among them): one modal at a time.
+  if (ui.recovery_offer.empty() || !s.messages.empty()) return;
+  ImGui::OpenPopup("Recover unsaved edits");
+  if (!ImGui::BeginPopupModal("Recover unsaved edits", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) return;
+  ImGui::PushTextWrapPos(560.0f);
+  ImGui::TextUnformatted(ui.recovery_summary.c_str());
+  ImGui::PopTextWrapPos();
+  if (ImGui::Button("Recover")) ui.recovery_answer = RecoveryAnswer::Recover;
+  note(ui, "recovery.recover");
+  ImGui::SameLine();
+  if (ImGui::Button("Discard")) ui.recovery_answer = RecoveryAnswer::Discard;
+  note(ui, "recovery.discard");
+  if (ui.recovery_answer != RecoveryAnswer::None) ImGui::CloseCurrentPopup();
   ImGui::EndPopup();
 }
 

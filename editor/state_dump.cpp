@@ -117,6 +117,8 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   root["bones"] = s.shown.size();
   root["validation_messages"] = extras.validation_messages;
   root["messages"] = s.messages;
+  root["recovery"] = {{"file", ui.recovery_file},
+                      {"offered", ui.recovery_offer.empty() ? json(nullptr) : json(ui.recovery_offer)}};
   root["window"] = {{"width", extras.width}, {"height", extras.height}};
   root["view_rect"] = {rect.x0, rect.y0, rect.x1, rect.y1};
   json rects = json::object();

@@ -10,6 +10,8 @@
 //   ik                   objective, iterations, converged of the last solve
 //   timings              the status bar's numbers (ms, fps)
 //   frames, device, vertices, bones, validation_messages, messages
+//   recovery             file: the document's recovery file (recovery.h);
+//                        offered: a recovery file awaiting Recover or Discard, or null
 //   window, ui           window size; named widget rectangles, the timeline's
 //                        time -> x mapping, dope sheet row centres, and the
 //                        pixel positions of bone tips and IK targets

@@ -82,12 +82,15 @@ class XDisplay {
 
 class Editor {
  public:
-  // Starts `kinema edit FILE` with the given extra arguments.
+  // Starts `kinema edit FILE` (no FILE when empty: the default scene) with
+  // the given extra arguments. Its recovery files go to scratch/xdg-state
+  // (XDG_STATE_HOME), never the user's home.
   Editor(const std::string& file, const std::string& scratch, const std::vector<std::string>& extra = {})
-      : dump_(scratch + "/state.json") {
+      : dump_(scratch + "/state.json"), state_home_(scratch + "/xdg-state") {
     std::filesystem::remove(dump_);
-    std::vector<std::string> args = {std::string(KINEMA_BINARY_DIR) + "/cli/kinema", "edit", file, "--size", "1280x800",
-                                     "--dump-state", dump_, "--dump-every", "1"};
+    std::vector<std::string> args = {std::string(KINEMA_BINARY_DIR) + "/cli/kinema", "edit"};
+    if (!file.empty()) args.push_back(file);
+    args.insert(args.end(), {"--size", "1280x800", "--dump-state", dump_, "--dump-every", "1"});
     args.insert(args.end(), extra.begin(), extra.end());
     log_ = scratch + "/editor.log";
     launch(args);
@@ -195,6 +198,14 @@ class Editor {
     return status_;
   }
 
+  // Ends the editor as a crash would: SIGKILL, no chance to clean up.
+  void kill_hard() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
   bool exited() {
     if (pid_ <= 0) return true;
     int status = 0;
@@ -213,6 +224,7 @@ class Editor {
     if (pid_ == 0) {
       std::freopen(log_.c_str(), "w", stderr);
       setenv("KINEMA_VALIDATION", "1", 1);
+      setenv("XDG_STATE_HOME", state_home_.c_str(), 1);
       std::vector<char*> argv;
       for (std::string& a : args) argv.push_back(a.data());
       argv.push_back(nullptr);
@@ -231,7 +243,7 @@ class Editor {
     }
   }
 
-  std::string dump_, log_, window_;
+  std::string dump_, state_home_, log_, window_;
   pid_t pid_ = -1;
   int status_ = -1;
 };
