@@ -344,3 +344,21 @@ TEST(RecoveryKeeper, ADamagedOfferIsReportedAndMovedAsideNotLoaded) {
   EXPECT_NE(names_in(dir + "/state")[0].find(".corrupt-"), std::string::npos);
   EXPECT_FALSE(s.history.dirty());
 }
+
+TEST(RecoveryKeeper, OpeningADocumentThatHasARecoveryFileOffersIt) {
+  const std::string dir = kinema_test::scratch_dir("recovery_keeper_open");
+  Document edited = saved_document(dir, "shot.kinema");
+  edited.state.skeleton[1].xzx = Eigen::Vector3d(0, 9, 0);
+  const std::string file = kinema::editor::recovery_file(dir + "/state", edited);
+  kinema::editor::write_recovery(file, edited);
+  Session s(kinema::open_document(figure()));
+  Recovery recovery(dir + "/state");
+  EXPECT_FALSE(recovery.look_for_offer(s, false));
+  recovery.frame(s, 0.0);
+  ASSERT_TRUE(s.open(edited.path));  // File > Open, or a file dropped on the window
+  recovery.frame(s, 0.1);
+  ASSERT_TRUE(recovery.offering());
+  EXPECT_EQ(recovery.offered_file(), file);
+  recovery.recover(s);
+  EXPECT_EQ(document_json(s.doc), document_json(edited));
+}
