@@ -40,6 +40,8 @@ struct CurveViewState {
   double applied_dt = 0, applied_dv = 0;  // the drag the history holds
 };
 
+enum class RecoveryAnswer { None, Recover, Discard };
+
 struct UiState {
   // Gestures in progress.
   bool orbiting = false, panning = false, scrubbing = false;
@@ -64,6 +66,11 @@ struct UiState {
   std::string playblast_path;  // asked for by File > Playblast; the app renders it after the panels
   char clip_name[256] = {0};  // the rename prompt's text
   bool quit_confirmed = false;  // the user chose to quit (saved or discarded)
+  // Crash recovery (recovery.h), set by the app each frame: the document's
+  // recovery file, and one on offer (empty: none) with its description. The
+  // prompt's answer is carried out by the app after the panels.
+  std::string recovery_file, recovery_offer, recovery_summary;
+  RecoveryAnswer recovery_answer = RecoveryAnswer::None;
   // Files dropped on the window, opened at the next frame.
   std::vector<std::string> dropped;
   // Layout, for the state dump: named widget rectangles in window pixels.
@@ -85,6 +92,9 @@ void draw_panels(Session& session, UiState& ui, float width, float height);
 // The 3D view's overlays (IK targets, unreachable-target lines, the selected
 // bone's limit arcs) and display settings for the scene renderer.
 void scene_overlays(const Session& session, gpu::SceneView& view);
+
+// Shown while ui.recovery_offer names a recovery file; sets ui.recovery_answer.
+void draw_recovery_prompt(Session& session, UiState& ui);
 
 // Shown when the user asks to quit with unsaved changes; sets ui.quit_confirmed.
 void draw_quit_prompt(Session& session, UiState& ui);
