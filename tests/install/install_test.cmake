@@ -31,7 +31,9 @@ run("installed kinema info" ${prefix}/bin/kinema info --json ${scene})
 string(JSON bones LENGTH "${out}" bones)
 
 if(DEFINED ENV{DISPLAY} AND NOT "$ENV{DISPLAY}" STREQUAL "")
-  run("installed kinema edit" ${prefix}/bin/kinema edit --quit-after-frames 3 --dump-state ${work}/state.json)
+  # A state folder of its own: with no file the editor looks for recovery files there, never in the real home.
+  run("installed kinema edit" ${CMAKE_COMMAND} -E env XDG_STATE_HOME=${work}/xdg-state
+      ${prefix}/bin/kinema edit --quit-after-frames 3 --dump-state ${work}/state.json)
   file(READ ${work}/state.json state)
   string(JSON angles LENGTH "${state}" angles)
   if(NOT angles EQUAL bones)
