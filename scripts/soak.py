@@ -72,8 +72,10 @@ class Editor:
     def launch(self, command, retry=True):
         if os.path.exists(self.dump):
             os.remove(self.dump)
+        # Recovery files of its own, never in the user's state folder.
+        env = dict(os.environ, XDG_STATE_HOME=os.path.join(self.out, "xdg-state"))
         with open(self.log_path, "w") as err:
-            self.proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=err)
+            self.proc = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=err, env=env)
         deadline = time.time() + FRAME_TIMEOUT_S
         while time.time() < deadline:
             # A loaded X server now and then refuses a connection (as editor_harness.h knows): once more.
