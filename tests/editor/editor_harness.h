@@ -167,11 +167,21 @@ class Editor {
     wait_frames(2);
   }
   // Holds the keys for two frames: Dear ImGui 1.86 reads key state once a
-  // frame, so a tap shorter than a frame would go unseen.
+  // frame, so a tap shorter than a frame would go unseen. The last key of a
+  // combination is released before its modifiers: two frames under load can
+  // outlast X's autorepeat delay, and a repeat after Ctrl's release would
+  // type the letter (Ctrl+A typing "a" into a prompt).
   void key(const std::string& keys) const {
     xdotool("keydown " + keys);
     wait_frames(2);
-    xdotool("keyup " + keys);
+    std::string release;
+    for (std::size_t end = keys.size(); end != std::string::npos && end > 0;) {
+      const std::size_t plus = keys.rfind('+', end - 1);
+      const std::size_t begin = plus == std::string::npos ? 0 : plus + 1;
+      release += " " + keys.substr(begin, end - begin);
+      end = plus;
+    }
+    xdotool("keyup" + release);
     wait_frames(2);
   }
   void type(const std::string& text) const {
