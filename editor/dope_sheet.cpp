@@ -78,6 +78,7 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
         ui.dragging_keys = true;
         ui.key_drag_origin_x = mouse.x;
         ui.key_drag_origin = d.selected_keys;
+        ui.key_drag_origin_points = d.selected_curve_keys;
         ui.key_drag_applied = 0;
         s.history.end_gesture();
       }
@@ -102,6 +103,8 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
             s.history.execute(d.state, move_keys(ui.key_drag_origin, dt));
             d.selected_keys = ui.key_drag_origin;
             for (KeyRef& k : d.selected_keys) k.time += dt;
+            d.selected_curve_keys = ui.key_drag_origin_points;  // the angles narrowed in the curves move along
+            for (CurveKeyRef& p : d.selected_curve_keys) p.key.time += dt;
             ui.key_drag_applied = dt;
           } catch (const Error&) {
             // Over another key: the keys stay where they last fitted until the mouse moves on.

@@ -53,6 +53,7 @@ struct UiState {
   float key_drag_origin_x = 0;
   double key_drag_applied = 0;  // the shift the history holds for this drag
   std::vector<KeyRef> key_drag_origin;  // the selection when the drag began
+  std::vector<CurveKeyRef> key_drag_origin_points;  // and the curve view's narrowing of it
   // The timeline's habits: a Ctrl-drag on the ruler sets the preview range
   // from where it began; a marker being dragged, renamed or deleted.
   bool setting_preview = false, rename_marker_next = false;

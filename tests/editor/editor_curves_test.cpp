@@ -269,3 +269,25 @@ TEST(EditorCurves, WheelZoomsEachAxisMiddleDragPansAndHomeFramesTheCurvesNotTheV
   EXPECT_EQ(s["document"]["camera"], camera);
   EXPECT_EQ(editor.quit(), 0) << editor.log();
 }
+
+TEST(EditorCurves, ADopeSheetDragCarriesTheCurveSelectionWithItsKey) {
+  REQUIRE_SHARED_ASSET(rig, "course/ikea-lamp.json");
+  const std::string dir = kinema_test::scratch_dir("editor_curves_dope_drag");
+  START_EDITOR(editor, rig, dir, setup_args(dir));
+  editor.wait_frames(2);
+  json s = editor.state();
+  // The middle key's bend alone, selected in the curves.
+  editor.click(curve_x(s, 0.5), curve_y(s, 60));
+  ASSERT_EQ(selected(editor.state()), (std::vector<std::pair<double, int>>{{0.5, 1}}));
+
+  // The same key dragged along its dope sheet row: the curve selection stays that one angle, at the new time.
+  s = editor.state();
+  const double y = s["ui"]["rows"]["2"];
+  editor.drag(kinema_test::ruler_x(s, 0.5), y, kinema_test::ruler_x(s, 0.6), y);
+  s = editor.state();
+  const auto keys = bends(s);
+  ASSERT_EQ(keys.size(), 3u);
+  ASSERT_NE(keys[1].first, 0.5) << "the key did not move";
+  EXPECT_EQ(selected(s), (std::vector<std::pair<double, int>>{{keys[1].first, 1}}));
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+}

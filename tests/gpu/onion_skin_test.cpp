@@ -207,9 +207,7 @@ TEST_F(GhostImages, AGhostOfAnotherMeshIsRejected) {
   V << 0, 0, 0;
   N << 0, 0, 1;
   CompactSkin skin;
-  skin.influences = 1;
-  skin.bones = {0};
-  skin.weights = {1.0f};
+  kinema::pack_compact_skin(1, {0}, {1.0f}, skin);
   other.upload(skin, V, N, 1);
   SceneView view;
   view.ghosts = {{&other, glm::vec4(1)}};
