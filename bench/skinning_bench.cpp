@@ -49,8 +49,8 @@ struct SyntheticRig {
       T.push_back(M);
     }
     kinema::bone_palette(T, palette);
-    std::vector<std::uint16_t> order(kBones), bones;
-    std::vector<float> weights;
+    skin.influences = slots;
+    std::vector<std::uint16_t> order(kBones);
     std::iota(order.begin(), order.end(), 0);
     std::vector<float> w(influences);
     for (std::size_t j = 0; j < kVertices; ++j) {
@@ -59,8 +59,8 @@ struct SyntheticRig {
       for (int k = 0; k < influences; ++k)
         sum += (w[k] = influences > 4 && k % 5 == 4 ? -1e-5f : 0.01f + std::abs(unit(random)));
       for (int k = 0; k < slots; ++k) {
-        bones.push_back(k < influences ? order[k] : 0);
-        weights.push_back(k < influences ? w[k] / sum : 0.0f);
+        skin.bones.push_back(k < influences ? order[k] : 0);
+        skin.weights.push_back(k < influences ? w[k] / sum : 0.0f);
       }
       const Eigen::Vector3f n = Eigen::Vector3f(unit(random), unit(random), unit(random)).normalized();
       for (int c = 0; c < 3; ++c) {
@@ -68,7 +68,6 @@ struct SyntheticRig {
         rest_normals.push_back(n[c]);
       }
     }
-    kinema::pack_compact_skin(slots, bones, weights, skin);  // 64 bones: 8-bit indices
     positions.resize(rest.size());
     normals.resize(rest.size());
   }
@@ -117,7 +116,7 @@ void dense_seed(benchmark::State& state) {
   Eigen::MatrixXd V(kDenseVertices, 3), W = Eigen::MatrixXd::Zero(kDenseVertices, kBones), U;
   for (std::size_t j = 0; j < kDenseVertices; ++j) {
     for (int c = 0; c < 3; ++c) V(j, c) = r.rest[3 * j + c];
-    for (int k = 0; k < kInfluences; ++k) W(j, r.skin.bone(j, k)) = r.skin.weight(j, k);
+    for (int k = 0; k < kInfluences; ++k) W(j, r.skin.bones[j * kInfluences + k]) = r.skin.weights[j * kInfluences + k];
   }
   for (auto _ : state) {
     kinema::linear_blend_skinning(V, skeleton, r.T, W, U);

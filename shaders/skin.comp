@@ -1,16 +1,13 @@
 #version 450
 // Skinning of one vertex per invocation, LBS or DQS (kinema/gpu/gpu_skinner.h).
-// Influences: the compact skin's packed layout (compact_skin.h), `influences`
-// slots per vertex. Bone indices are `bone_bits` (8 or 16) wide, packed four or
-// two per uint32, low bits first (slot p in word p/4 or p/2). `weights` holds
-// slots 1.. (influences - 1 per vertex); slot 0's weight is 1 minus their sum,
-// added in slot order as the CPU does. The palette has #bones + 1 entries, the
-// last the identity for unweighted vertices.
+// Influences: `influences` slots per vertex; bone indices are uint16 packed two
+// per uint32 (slot p in word p/2, low half first); the palette has #bones + 1
+// entries, the last the identity for unweighted vertices.
 layout(local_size_x = 64) in;
 
 layout(std430, set = 0, binding = 0) readonly buffer RestPositions { float rest_positions[]; };
 layout(std430, set = 0, binding = 1) readonly buffer RestNormals { float rest_normals[]; };
-layout(std430, set = 0, binding = 2) readonly buffer Bones { uint bone_words[]; };
+layout(std430, set = 0, binding = 2) readonly buffer Bones { uint bone_pairs[]; };
 layout(std430, set = 0, binding = 3) readonly buffer Weights { float weights[]; };
 // Three rows of each bone's 4x4 matrix.
 layout(std430, set = 0, binding = 4) readonly buffer Palette { vec4 palette[]; };
@@ -23,21 +20,11 @@ layout(push_constant) uniform Push {
   uint vertex_count;
   uint influences;
   uint method;  // 0 LBS, 1 DQS
-  uint bone_bits;  // 8 or 16
 } push;
 
 uint bone_of(uint slot) {
-  if (push.bone_bits == 8u) return (bone_words[slot >> 2] >> (8u * (slot & 3u))) & 0xffu;
-  uint word = bone_words[slot >> 1];
+  uint word = bone_pairs[slot >> 1];
   return (slot & 1u) == 0u ? (word & 0xffffu) : (word >> 16);
-}
-
-// Slot k's weight of the vertex whose stored weights start at `stored`.
-float weight_of(uint stored, uint k) {
-  if (k > 0u) return weights[stored + k - 1u];
-  float sum = 0.0;
-  for (uint s = 0u; s + 1u < push.influences; ++s) sum += weights[stored + s];
-  return 1.0 - sum;
 }
 
 vec3 rotate(vec4 q, vec3 v) {
@@ -51,13 +38,12 @@ void main() {
   vec3 v = vec3(rest_positions[3 * j], rest_positions[3 * j + 1], rest_positions[3 * j + 2]);
   vec3 n = vec3(rest_normals[3 * j], rest_normals[3 * j + 1], rest_normals[3 * j + 2]);
   uint first = j * push.influences;
-  uint stored = j * (push.influences - 1u);
   vec3 p;
   vec3 m;
   if (push.method == 0u) {
     vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
     for (uint k = 0u; k < push.influences; ++k) {
-      float w = weight_of(stored, k);
+      float w = weights[first + k];
       uint b = bone_of(first + k);
       r0 += w * palette[3 * b];
       r1 += w * palette[3 * b + 1];
@@ -76,7 +62,7 @@ void main() {
     vec4 q0 = dual_quaternions[2 * pivot];
     vec4 real = vec4(0.0), dual = vec4(0.0);
     for (uint k = 0u; k < push.influences; ++k) {
-      float w = weight_of(stored, k);
+      float w = weights[first + k];
       uint b = bone_of(first + k);
       vec4 q = dual_quaternions[2 * b];
       // Antipodality: blend every rotation in the pivot's hemisphere.

@@ -110,8 +110,7 @@ TEST_F(DenseWeightsCli, ExportClampsTheNegativesAndPrintsHowFarThatMovesTheMesh)
   // (moving a vertex by under 1e-7 of the size).
   const kinema::Model model = kinema::load_model(path);
   std::size_t negatives = 0;
-  for (std::size_t j = 0; j < model.skin.vertex_count(); ++j)
-    for (int k = 0; k < model.skin.influences; ++k) negatives += model.skin.weight(j, k) < 0.0f;
+  for (const float w : model.skin.weights) negatives += w < 0.0f;
   ASSERT_GT(negatives, 0u);
   const std::string head = "clamped " + std::to_string(negatives) + " negative weights";
   const std::size_t at = result.output.find(head);

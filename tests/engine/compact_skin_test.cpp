@@ -6,8 +6,6 @@
 
 #include <random>
 
-#include "kinema/runtime/bone_palette.h"
-#include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
 #include "kinema/runtime/linear_blend_skinning.h"
 #include "kinema/runtime/skin_job.h"
@@ -33,13 +31,13 @@ Eigen::MatrixXd line(int vertices) {
 float weight_of(const CompactSkin& skin, size_t vertex, int bone) {
   float w = 0;
   for (int k = 0; k < skin.influences; ++k)
-    if (skin.bone(vertex, k) == bone) w += skin.weight(vertex, k);
+    if (skin.bones[vertex * skin.influences + k] == bone) w += skin.weights[vertex * skin.influences + k];
   return w;
 }
 
 float weight_sum(const CompactSkin& skin, size_t vertex) {
   float w = 0;
-  for (int k = 0; k < skin.influences; ++k) w += skin.weight(vertex, k);
+  for (int k = 0; k < skin.influences; ++k) w += skin.weights[vertex * skin.influences + k];
   return w;
 }
 
@@ -80,10 +78,9 @@ TEST(CompactSkin, UsesAsManySlotsAsTheBusiestVertexNeeds) {
   EXPECT_EQ(skin.influences, 3);
   EXPECT_EQ(skin.vertex_count(), 3u);
   // Vertex 0's unused slots hold weight 0 on bone 0.
-  EXPECT_EQ(skin.weight(0, 1), 0.0f);
-  EXPECT_EQ(skin.bone(0, 1), 0);
-  EXPECT_EQ(skin.weight(0, 2), 0.0f);
-  EXPECT_EQ(skin.weight(0, 0), 1.0f);
+  EXPECT_EQ(skin.weights[1], 0.0f);
+  EXPECT_EQ(skin.bones[1], 0);
+  EXPECT_EQ(skin.weights[2], 0.0f);
   EXPECT_EQ(skin.dropped_bound, 0.0);
 }
 
@@ -185,7 +182,7 @@ TEST(CompactSkin, RenormalisesAndCountsVerticesOffByMoreThanOneThousandth) {
       0.25, 0.25;
   CompactSkin skin;
   EXPECT_EQ(build_compact_skin(bones(2), line(3), W, kMaxInfluences, skin), 2);
-  for (size_t j = 0; j < 2; ++j) EXPECT_NEAR(weight_sum(skin, j), 1.0f, 1e-6f) << "vertex " << j;
+  for (size_t j = 0; j < 3; ++j) EXPECT_NEAR(weight_sum(skin, j), 1.0f, 1e-6f) << "vertex " << j;
   EXPECT_NEAR(weight_of(skin, 0, 0), 0.75f, 1e-6f);
 }
 
@@ -195,9 +192,9 @@ TEST(CompactSkin, GivesUnweightedVerticesTheIdentitySlot) {
       0.3, 0.7;
   CompactSkin skin;
   EXPECT_EQ(build_compact_skin(bones(2), line(2), W, kMaxInfluences, skin), 1);
-  EXPECT_EQ(skin.bone(0, 0), 2);  // == #bones: the palette's trailing identity
-  EXPECT_EQ(skin.weight(0, 0), 1.0f);
-  EXPECT_EQ(skin.weight(0, 1), 0.0f);
+  EXPECT_EQ(skin.bones[0], 2);  // == #bones: the palette's trailing identity
+  EXPECT_EQ(skin.weights[0], 1.0f);
+  EXPECT_EQ(skin.weights[1], 0.0f);
 }
 
 TEST(CompactSkin, IgnoresBonesWithoutAWeightColumn) {
@@ -242,9 +239,9 @@ TEST(CompactSkinFromLists, SumsAJointListedTwice) {
 TEST(CompactSkinFromLists, GivesAllZeroVerticesTheIdentitySlot) {
   CompactSkin skin;
   EXPECT_EQ(build_compact_skin(bones(5), line(2), {{0, 1}, {3}}, {{0, 0}, {1}}, 4, skin), 1);
-  EXPECT_EQ(skin.bone(0, 0), 5);
-  EXPECT_EQ(skin.weight(0, 0), 1.0f);
-  EXPECT_EQ(skin.bone(1, 0), 3);
+  EXPECT_EQ(skin.bones[0], 5);
+  EXPECT_EQ(skin.weights[0], 1.0f);
+  EXPECT_EQ(skin.bones[1], 3);
 }
 
 TEST(CompactSkinFromLists, RenormalisesOldExportsWeights) {
@@ -252,127 +249,4 @@ TEST(CompactSkinFromLists, RenormalisesOldExportsWeights) {
   EXPECT_EQ(build_compact_skin(bones(2), line(1), {{0, 1}}, {{0.2, 0.2}}, 4, skin), 1);
   EXPECT_NEAR(weight_of(skin, 0, 0), 0.5f, 1e-6f);
   EXPECT_NEAR(weight_of(skin, 0, 1), 0.5f, 1e-6f);
-}
-
-TEST(PackCompactSkin, KeepsBoneIndicesInOneByteWhileEveryIndexIsBelow256) {
-  // 255 bones: an unweighted vertex's identity entry is 255, still one byte.
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(2, 255);
-  W(1, 254) = 1.0;
-  CompactSkin skin;
-  build_compact_skin(bones(255), line(2), W, kMaxInfluences, skin);
-  EXPECT_FALSE(skin.wide_bones());
-  EXPECT_EQ(skin.bones8.size(), 2u);
-  EXPECT_EQ(skin.bone(0, 0), 255);
-  EXPECT_EQ(skin.bone(1, 0), 254);
-}
-
-TEST(PackCompactSkin, TakesTwoBytesPerIndexFrom256Bones) {
-  // 256 bones: the identity entry is 256, past one byte, so every index takes two.
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(2, 256);
-  W(1, 3) = 1.0;
-  CompactSkin skin;
-  build_compact_skin(bones(256), line(2), W, kMaxInfluences, skin);
-  EXPECT_TRUE(skin.wide_bones());
-  EXPECT_TRUE(skin.bones8.empty());
-  EXPECT_EQ(skin.bones16.size(), 2u);
-  EXPECT_EQ(skin.bone(0, 0), 256);
-  EXPECT_EQ(skin.bone(1, 0), 3);
-}
-
-TEST(PackCompactSkin, StoresAllButSlotZerosWeight) {
-  CompactSkin skin;
-  pack_compact_skin(4, {7, 3, 2, 0, 1, 0, 0, 0}, {0.5f, 0.25f, 0.25f, 0.0f, 1.0f, 0.0f, 0.0f, 0.0f}, skin);
-  EXPECT_EQ(skin.vertex_count(), 2u);
-  EXPECT_EQ(skin.weights, (std::vector<float>{0.25f, 0.25f, 0.0f, 0.0f, 0.0f, 0.0f}));
-  EXPECT_EQ(skin.weight(0, 0), 0.5f);
-  EXPECT_EQ(skin.weight(1, 0), 1.0f);
-  EXPECT_EQ(skin.bone(0, 0), 7);
-  // One slot per vertex stores no weight at all.
-  pack_compact_skin(1, {4, 5}, {1.0f, 1.0f}, skin);
-  EXPECT_TRUE(skin.weights.empty());
-  EXPECT_EQ(skin.vertex_count(), 2u);
-  EXPECT_EQ(skin.weight(1, 0), 1.0f);
-}
-
-TEST(PackCompactSkin, DerivesSlotZeroSoThatRowsNotSummingToExactlyOneDo) {
-  // Ten float tenths add up to 1.0000001 in float; the second row is 4e-5 over.
-  std::vector<std::uint16_t> bone_slots(24);
-  std::vector<float> weights(24, 0.0f);
-  for (int k = 0; k < 10; ++k) {
-    bone_slots[k] = static_cast<std::uint16_t>(k);
-    weights[k] = 0.1f;
-  }
-  weights[12] = 0.50004f, weights[13] = 0.25f, weights[14] = 0.25f;
-  CompactSkin skin;
-  pack_compact_skin(12, bone_slots, weights, skin);
-  for (std::size_t j = 0; j < 2; ++j) {
-    float others = 0.0f;
-    double row = 0.0;
-    for (int k = 1; k < 12; ++k) others += skin.weight(j, k);
-    for (int k = 0; k < 12; ++k) row += skin.weight(j, k);
-    EXPECT_EQ(skin.weight(j, 0), 1.0f - others) << "vertex " << j;
-    EXPECT_NEAR(row, 1.0, 1.2e-7) << "vertex " << j;
-  }
-  EXPECT_EQ(skin.weight(1, 0), 0.5f);  // the excess 4e-5 is gone
-}
-
-TEST(PackCompactSkin, RejectsARowThatDoesNotSumToOne) {
-  CompactSkin skin;
-  try {
-    pack_compact_skin(2, {0, 1, 0, 1}, {0.5f, 0.5f, 0.5f, 0.25f}, skin);
-    FAIL() << "accepted a row summing to 0.75";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.place(), "vertex 1");
-    EXPECT_NE(e.problem().find("sum to 0.75"), std::string::npos) << e.what();
-  }
-  EXPECT_THROW(pack_compact_skin(2, {0, 1, 0}, {0.5f, 0.5f, 1.0f}, skin), Error);  // not whole vertices
-  EXPECT_THROW(pack_compact_skin(2, {0, 1}, {0.5f, 0.5f, 0.0f}, skin), Error);     // sizes differ
-}
-
-TEST(PackCompactSkin, KeepsADenseRowsNegativeWeightsAndSkinsItWithinAMillionthOfTheSize) {
-  // A course-style bounded-biharmonic row: 18 non-zero weights, small
-  // negatives among them, on a chain of 18 bones bent at every joint.
-  Skeleton s = bones(18);
-  for (int i = 1; i < 18; ++i) {
-    s[i].parent = i - 1;
-    s[i].rest_T.translation() = Eigen::Vector3d(i, 0, 0);
-  }
-  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(3, 18), V(3, 3);
-  // The positive weights (1 + i), scaled so that with the four negatives the row sums to 1.
-  for (int i = 0; i < 18; ++i) W(0, i) = W(1, 17 - i) = i % 4 == 3 ? -7.5e-5 : (1.0 + i) * (1.0 + 3e-4) / 131.0;
-  W(2, 5) = 1.0;
-  V << 4.5, 0.3, 0.0, 12.5, -0.2, 0.1, 5.5, 0.0, 0.2;
-  CompactSkin skin;
-  ASSERT_EQ(build_compact_skin(s, V, W, kMaxInfluences, skin), 0);
-  ASSERT_EQ(skin.influences, 24);
-  EXPECT_EQ(skin.negative_weights, 8u);
-  // Stored weights are the file's rounded to float; slot 0's, derived from 17
-  // float weights, carries their summed rounding too (1.1e-7 here).
-  for (std::size_t j = 0; j < 2; ++j)
-    for (int k = 0; k < 18; ++k)
-      EXPECT_NEAR(skin.weight(j, k), W(j, skin.bone(j, k)), k == 0 ? 2e-7 : 1e-7) << "vertex " << j << " slot " << k;
-  std::vector<float> rest, palette, positions(9);
-  for (int j = 0; j < 3; ++j)
-    for (int c = 0; c < 3; ++c) rest.push_back(static_cast<float>(V(j, c)));
-  for (Bone& bone : s) bone.xzx = Eigen::Vector3d(10.0, 25.0, -15.0);
-  Transforms T;
-  forward_kinematics(s, T);
-  Eigen::MatrixXd exact;
-  linear_blend_skinning(V, s, T, W, exact);
-  const double size = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  bone_palette(T, palette);
-  for (SkinSimd simd : {SkinSimd::Scalar, SkinSimd::Avx2, SkinSimd::Avx512}) {
-    if (!skin_simd_supported(simd)) continue;
-    SkinJob job;
-    job.skin = &skin;
-    job.rest_positions = rest.data();
-    job.palette = palette.data();
-    job.palette_bones = palette.size() / 12;
-    job.positions = positions.data();
-    job.simd = simd;
-    job.Run();
-    for (int j = 0; j < 3; ++j)
-      for (int c = 0; c < 3; ++c)
-        EXPECT_NEAR(positions[3 * j + c], exact(j, c), 1e-6 * size) << skin_simd_name(simd) << " vertex " << j;
-  }
 }

@@ -29,15 +29,12 @@ struct RandomRig {
     std::mt19937 random(seed);
     std::uniform_real_distribution<double> unit(-1.0, 1.0);
     for (int i = 0; i < bones; ++i) {
-      // From `random`, not Eigen's Random() (std::rand's global state): each
-      // case's rig is the same whichever cases ran before it.
-      Eigen::Affine3d M(Eigen::Quaterniond(unit(random), unit(random), unit(random), unit(random)).normalized());
+      Eigen::Affine3d M(Eigen::Quaterniond(Eigen::Vector4d::Random()).normalized());
       M.translation() = Eigen::Vector3d(unit(random), unit(random), unit(random)) * 4.0;
       T.push_back(M);
     }
     std::uniform_int_distribution<int> bone(0, bones);  // #bones is the identity entry
-    std::vector<std::uint16_t> slot_bones;
-    std::vector<float> slot_weights;
+    skin.influences = influences;
     V.resize(vertices, 3);
     N.resize(vertices, 3);
     for (std::size_t j = 0; j < vertices; ++j) {
@@ -48,13 +45,12 @@ struct RandomRig {
         sum += w[k];
       }
       for (int k = 0; k < influences; ++k) {
-        slot_bones.push_back(static_cast<std::uint16_t>(w[k] > 0.0 ? bone(random) : 0));
-        slot_weights.push_back(static_cast<float>(w[k] / sum));
+        skin.bones.push_back(static_cast<std::uint16_t>(w[k] > 0.0 ? bone(random) : 0));
+        skin.weights.push_back(static_cast<float>(w[k] / sum));
       }
       V.row(j) = Eigen::RowVector3d(3 + 5 * unit(random), -2 + 5 * unit(random), 5 + 5 * unit(random));
       N.row(j) = Eigen::RowVector3d(unit(random), unit(random), unit(random)).normalized();
     }
-    pack_compact_skin(influences, slot_bones, slot_weights, skin);
     for (std::size_t j = 0; j < vertices; ++j)
       for (int c = 0; c < 3; ++c) {
         rest.push_back(static_cast<float>(V(j, c)));
@@ -66,18 +62,16 @@ struct RandomRig {
   double diagonal() const { return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm(); }
 };
 
-// 37 bones give the skin 8-bit bone indices, 300 bones 16-bit ones.
-using Case = std::tuple<SkinningMethod, SkinSimd, int /*threads*/, int /*influences*/, int /*bones*/>;
+using Case = std::tuple<SkinningMethod, SkinSimd, int /*threads*/, int /*influences*/>;
 
 class SkinJobMatchesReference : public ::testing::TestWithParam<Case> {};
 
 TEST_P(SkinJobMatchesReference, WithinToleranceOfTheModelSize) {
-  const auto [method, simd, threads, influences, bones] = GetParam();
+  const auto [method, simd, threads, influences] = GetParam();
   if (!skin_simd_supported(simd)) GTEST_SKIP() << skin_simd_name(simd) << " missing";
   // With two threads, enough vertices for both to get work; never a multiple of 8.
   const std::size_t vertices = threads > 1 ? 2 * 32768 + 13 : 4109;
-  RandomRig rig(bones, influences, vertices, 1000u + influences);
-  ASSERT_EQ(rig.skin.wide_bones(), bones > 255);
+  RandomRig rig(37, influences, vertices, 1000u + influences);
   std::vector<float> positions(3 * vertices), normals(3 * vertices);
   SkinJob job;
   job.method = method;
@@ -108,50 +102,13 @@ INSTANTIATE_TEST_SUITE_P(
     EveryPath, SkinJobMatchesReference,
     ::testing::Combine(::testing::Values(SkinningMethod::Lbs, SkinningMethod::Dqs),
                        ::testing::Values(SkinSimd::Scalar, SkinSimd::Avx2, SkinSimd::Avx512),
-                       ::testing::Values(1, 2), ::testing::Values(1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 24, 32),
-                       ::testing::Values(37, 300)),
+                       ::testing::Values(1, 2), ::testing::Values(1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 24, 32)),
     [](const auto& info) {
       return std::string(skinning_method_name(std::get<0>(info.param))) + "_" +
              skin_simd_name(std::get<1>(info.param)) + "_threads" +
              std::to_string(std::get<2>(info.param)) + "_influences" +
-             std::to_string(std::get<3>(info.param)) + "_bones" + std::to_string(std::get<4>(info.param));
+             std::to_string(std::get<3>(info.param));
     });
-
-TEST(SkinJob, MatchesTheReferenceOnAOneVertexMeshAndOnABlockPlusOneOfEveryStride) {
-  // A single vertex never reaches the SIMD blocks; nine are one block of 8 and
-  // a one-vertex tail. 300 bones: 16-bit indices; 37: 8-bit. One vertex has no
-  // size of its own: the tolerance is that of RandomRig's 10-unit cube.
-  const double size = 10.0 * std::sqrt(3.0);
-  for (int bones : {37, 300})
-    for (int influences : {1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 24, 32})
-      for (std::size_t vertices : {std::size_t{1}, std::size_t{9}})
-        for (SkinSimd simd : {SkinSimd::Scalar, SkinSimd::Avx2, SkinSimd::Avx512})
-          for (SkinningMethod method : {SkinningMethod::Lbs, SkinningMethod::Dqs}) {
-            if (!skin_simd_supported(simd)) continue;
-            RandomRig rig(bones, influences, vertices, 77u + influences);
-            std::vector<float> positions(3 * vertices), normals(3 * vertices);
-            SkinJob job;
-            job.method = method;
-            job.skin = &rig.skin;
-            job.rest_positions = rig.rest.data();
-            job.rest_normals = rig.rest_normals.data();
-            job.palette = rig.palette.data();
-            job.palette_bones = rig.palette.size() / 12;
-            job.simd = simd;
-            job.positions = positions.data();
-            job.normals = normals.data();
-            job.Run();
-            Eigen::MatrixXd U, NU;
-            skin_reference(method, rig.skin, rig.V, rig.N, rig.T, U, NU);
-            for (std::size_t j = 0; j < vertices; ++j)
-              for (int c = 0; c < 3; ++c) {
-                EXPECT_NEAR(positions[3 * j + c], U(j, c), 1e-5 * size)
-                    << skinning_method_name(method) << " " << skin_simd_name(simd) << " influences " << influences
-                    << " vertices " << vertices << " bones " << bones;
-                EXPECT_NEAR(normals[3 * j + c], NU(j, c), 1e-4);
-              }
-          }
-}
 
 TEST(SkinJob, PositionsOnlyMatchesTheReference) {
   RandomRig rig(5, 4, 1001, 7u);
@@ -181,8 +138,8 @@ TEST(SkinReference, LbsNormalsFollowTheInverseTransposeOfTheBlend) {
   for (Eigen::Index j = 0; j < 200; ++j) {
     Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
     for (int k = 0; k < 3; ++k) {
-      const std::size_t bone = rig.skin.bone(j, k);
-      M += rig.skin.weight(j, k) *
+      const std::size_t bone = rig.skin.bones[j * 3 + k];
+      M += rig.skin.weights[j * 3 + k] *
            (bone < rig.T.size() ? rig.T[bone].matrix() : Eigen::Matrix4d::Identity());
     }
     const Eigen::Vector3d n = (M.topLeftCorner<3, 3>().inverse().transpose() * rig.N.row(j).transpose()).normalized();
@@ -193,7 +150,9 @@ TEST(SkinReference, LbsNormalsFollowTheInverseTransposeOfTheBlend) {
 TEST(SkinJob, SingularLbsBlendGivesAZeroNormalNotNan) {
   // ½(I + Rx(180°)) = diag(1, 0, 0): no inverse; the cofactor matrix is 0.
   CompactSkin skin;
-  pack_compact_skin(2, {0, 1}, {0.5f, 0.5f}, skin);
+  skin.influences = 2;
+  skin.bones.assign({0, 1});
+  skin.weights.assign({0.5f, 0.5f});
   Eigen::Affine3d half_turn = Eigen::Affine3d::Identity();
   half_turn.linear().diagonal() << 1, -1, -1;  // exactly, unlike AngleAxisd(π)
   const Transforms T = {Eigen::Affine3d::Identity(), half_turn};
@@ -265,7 +224,9 @@ double joint_radius(SkinningMethod method, double twist) {
     }
   }
   CompactSkin skin;
-  pack_compact_skin(2, bones, weights, skin);
+  skin.influences = 2;
+  skin.bones = bones;
+  skin.weights = weights;
   std::vector<float> palette, positions(rest.size());
   bone_palette({Eigen::Affine3d::Identity(),
                 Eigen::Affine3d(Eigen::AngleAxisd(twist * kPi / 180.0, Eigen::Vector3d::UnitX()))},

@@ -26,7 +26,9 @@ struct Rig {
   Rig(const Transforms& T, int influences, const std::vector<std::uint16_t>& bones,
       const std::vector<float>& weights, const std::vector<float>& positions,
       const std::vector<float>& normals) {
-    pack_compact_skin(influences, bones, weights, skin);
+    skin.influences = influences;
+    skin.bones = bones;
+    skin.weights = weights;
     rest = positions;
     rest_normals = normals;
     bone_palette(T, palette);
@@ -96,7 +98,7 @@ TEST(SkinJobValidate, RejectsNullPalette) {
 
 TEST(SkinJobValidate, RejectsZeroVertices) {
   Rig rig = two_bone_rig();
-  rig.skin.bones8.clear();
+  rig.skin.bones.clear();
   rig.skin.weights.clear();
   expect_rejected(rig.job(SkinningMethod::Lbs), "no vertices");
 }
@@ -110,48 +112,30 @@ TEST(SkinJobValidate, RejectsZeroInfluences) {
 TEST(SkinJobValidate, RejectsNineInfluencesWhichNoKernelHas) {
   Rig rig = two_bone_rig();
   rig.skin.influences = 9;
-  rig.skin.bones8.assign(9, 0);
-  rig.skin.weights.assign(8, 1.0f / 9);
+  rig.skin.bones.assign(9, 0);
+  rig.skin.weights.assign(9, 1.0f / 9);
   expect_rejected(rig.job(SkinningMethod::Lbs), "influences per vertex is 9, not a stride");
 }
 
-TEST(SkinJobValidate, RejectsStoredWeightsOtherThanOnePerSlotAfterTheFirst) {
+TEST(SkinJobValidate, RejectsBonesAndWeightsOfDifferentSizes) {
   Rig rig = two_bone_rig();
   rig.skin.weights.push_back(0.0f);
-  expect_rejected(rig.job(SkinningMethod::Lbs), "2 stored weights, not 1 (slots 1..)");
-}
-
-TEST(SkinJobValidate, RejectsBoneIndicesOfBothWidths) {
-  Rig rig = two_bone_rig();
-  rig.skin.bones16 = {0, 1};
-  expect_rejected(rig.job(SkinningMethod::Lbs), "both 8-bit and 16-bit bone indices");
-}
-
-TEST(SkinJobValidate, RejectsBoneIndicesThatAreNotWholeVertices) {
-  Rig rig = two_bone_rig();
-  rig.skin.bones8.push_back(0);
-  expect_rejected(rig.job(SkinningMethod::Lbs), "3 bone indices are not a whole number of vertices");
+  expect_rejected(rig.job(SkinningMethod::Lbs), "bone indices but");
 }
 
 TEST(SkinJobValidate, RejectsBoneIndexOutsideThePalette) {
   Rig rig = two_bone_rig();
-  rig.skin.bones8[1] = 3;  // the palette has 2 bones + the identity: 3 entries
+  rig.skin.bones[1] = 3;  // the palette has 2 bones + the identity: 3 entries
   expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 3 is outside the palette's 3 entries");
 }
 
 TEST(SkinJobValidate, RejectsAnOutOfRangeBoneAnywhereInALargeSkin) {
-  // The index scans (8- and 16-bit) run in wide vectors with a scalar tail:
-  // try both parts of each.
-  for (std::size_t slot : {0, 63, 64, 127, 128, 1000, 1919, 1920, 1998, 1999}) {
+  // The index scan runs in wide vectors with a scalar tail: try both parts.
+  for (std::size_t slot : {0, 63, 64, 1000, 1998, 1999}) {
     Rig rig({Eigen::Affine3d::Identity()}, 2, std::vector<std::uint16_t>(2000, 1),
             std::vector<float>(2000, 0.5f), std::vector<float>(3000, 0.0f), {});
-    ASSERT_FALSE(rig.skin.wide_bones());
     EXPECT_NO_THROW(rig.job(SkinningMethod::Lbs).Validate());
-    rig.skin.bones8[slot] = 200;
-    expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 200");
-    rig.skin.bones16.assign(rig.skin.bones8.begin(), rig.skin.bones8.end());
-    rig.skin.bones8.clear();
-    rig.skin.bones16[slot] = 40000;
+    rig.skin.bones[slot] = 40000;
     expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 40000");
   }
 }

@@ -138,38 +138,6 @@ TEST_F(GpuSkinnerTest, LbsMatchesTheReferenceWithEightInfluences) {
   }
 }
 
-TEST_F(GpuSkinnerTest, SixteenBitBoneIndicesMatchTheReference) {
-  // 300 bones: indices past 255 take two bytes, packed two per word in skin.comp.
-  // 4109 vertices of 3 slots: the last word holds one index only.
-  constexpr int kBones = 300;
-  std::mt19937 random(5u);
-  std::uniform_int_distribution<int> bone(0, kBones);  // #bones is the identity entry
-  std::uniform_real_distribution<double> unit(-1.0, 1.0);
-  const Eigen::Index vertices = 4109;
-  Eigen::MatrixXd V(vertices, 3), N(vertices, 3);
-  std::vector<std::uint16_t> bones;
-  std::vector<float> weights;
-  for (Eigen::Index j = 0; j < vertices; ++j) {
-    const double w[3] = {0.2 + std::abs(unit(random)), 0.1 * std::abs(unit(random)), 0.1 * std::abs(unit(random))};
-    for (int k = 0; k < 3; ++k) {
-      bones.push_back(static_cast<std::uint16_t>(bone(random)));
-      weights.push_back(static_cast<float>(w[k] / (w[0] + w[1] + w[2])));
-    }
-    V.row(j) = Eigen::RowVector3d(unit(random), unit(random), unit(random)) * 3.0;
-    N.row(j) = Eigen::RowVector3d(unit(random), unit(random), unit(random)).normalized();
-  }
-  CompactSkin skin;
-  kinema::pack_compact_skin(3, bones, weights, skin);
-  ASSERT_TRUE(skin.wide_bones());
-  GpuSkinner skinner(*context);
-  skinner.upload(skin, V, N, kBones);
-  for (SkinningMethod method : {SkinningMethod::Lbs, SkinningMethod::Dqs}) {
-    const Difference d = compare_with_reference(skinner, method, skin, V, N, random_rigid(kBones, 9));
-    EXPECT_LE(d.position, 1e-5 * diagonal(V)) << kinema::skinning_method_name(method);
-    EXPECT_LE(d.normal, 1e-4) << kinema::skinning_method_name(method);
-  }
-}
-
 TEST_F(GpuSkinnerTest, DqsMatchesTheReferenceAcrossAntipodalRotations) {
   const Tube tube = make_tube(8);
   GpuSkinner skinner(*context);
@@ -188,7 +156,9 @@ TEST_F(GpuSkinnerTest, DqsBlendsTwoRotationsInOppositeHemispheresAlongTheShortAr
   // the short arc (through 180°) the vertex lands at (−1, 0, 0); without the
   // sign flip the real parts nearly cancel and it would swing through 0°.
   CompactSkin skin;
-  kinema::pack_compact_skin(2, {0, 1}, {0.5f, 0.5f}, skin);
+  skin.influences = 2;
+  skin.bones = {0, 1};
+  skin.weights = {0.5f, 0.5f};
   Eigen::MatrixXd V(1, 3), N(1, 3);
   V << 1, 0, 0;
   N << 1, 0, 0;
@@ -210,7 +180,9 @@ TEST_F(GpuSkinnerTest, LbsTransformsNormalsByTheInverseTransposeOfTheBlend) {
   // A single bone scaling y by 2: a normal (0,1,1)/√2 maps by diag(1, ½, 1),
   // renormalised: (0, 1, 2)/√5.
   CompactSkin skin;
-  kinema::pack_compact_skin(1, {0}, {1.0f}, skin);
+  skin.influences = 1;
+  skin.bones = {0};
+  skin.weights = {1.0f};
   Eigen::MatrixXd V(1, 3), N(1, 3);
   V << 0, 1, 0;
   N << 0, 1 / std::sqrt(2.0), 1 / std::sqrt(2.0);
@@ -229,7 +201,7 @@ TEST_F(GpuSkinnerTest, LbsTransformsNormalsByTheInverseTransposeOfTheBlend) {
 
 TEST_F(GpuSkinnerTest, UnweightedVertexStaysAtRest) {
   const Tube tube = make_tube(4);
-  ASSERT_EQ(tube.skin.bone(0, 0), tube.bones) << "vertex 0 should sit on the identity entry";
+  ASSERT_EQ(tube.skin.bones[0], tube.bones) << "vertex 0 should sit on the identity entry";
   GpuSkinner skinner(*context);
   skinner.upload(tube.skin, tube.V, tube.N, tube.bones);
   skinner.skin(random_rigid(tube.bones, 7));
@@ -343,8 +315,8 @@ TEST_F(GpuSkinnerTest, RejectsNineInfluences) {
   GpuSkinner skinner(*context);
   CompactSkin skin;
   skin.influences = 9;
-  skin.bones8.assign(9, 0);
-  skin.weights.assign(8, 1.0f / 9);
+  skin.bones.assign(9, 0);
+  skin.weights.assign(9, 1.0f / 9);
   expect_rejected([&] { skinner.upload(skin, Eigen::MatrixXd::Zero(1, 3), Eigen::MatrixXd::Zero(1, 3), 1); },
                   "9 influences");
 }
@@ -352,14 +324,18 @@ TEST_F(GpuSkinnerTest, RejectsNineInfluences) {
 TEST_F(GpuSkinnerTest, RejectsABoneIndexBeyondThePalette) {
   GpuSkinner skinner(*context);
   CompactSkin skin;
-  kinema::pack_compact_skin(1, {3}, {1.0f}, skin);  // two bones: entries 0, 1 and the identity at 2
+  skin.influences = 1;
+  skin.bones = {3};  // two bones: entries 0, 1 and the identity at 2
+  skin.weights = {1.0f};
   expect_rejected([&] { skinner.upload(skin, Eigen::MatrixXd::Zero(1, 3), Eigen::MatrixXd::Zero(1, 3), 2); },
                   "bone index 3 is beyond the palette");
 }
 
 TEST_F(GpuSkinnerTest, RejectsAPaletteLargerThanTheDeviceAllows) {
   CompactSkin skin;
-  kinema::pack_compact_skin(1, {0}, {1.0f}, skin);
+  skin.influences = 1;
+  skin.bones = {0};
+  skin.weights = {1.0f};
   VkPhysicalDeviceLimits limits = context->properties().limits;
   limits.maxStorageBufferRange = 47 * 12;  // 12 floats a bone: room for 11 bones
   expect_rejected(

@@ -207,7 +207,9 @@ TEST_F(GhostImages, AGhostOfAnotherMeshIsRejected) {
   V << 0, 0, 0;
   N << 0, 0, 1;
   CompactSkin skin;
-  kinema::pack_compact_skin(1, {0}, {1.0f}, skin);
+  skin.influences = 1;
+  skin.bones = {0};
+  skin.weights = {1.0f};
   other.upload(skin, V, N, 1);
   SceneView view;
   view.ghosts = {{&other, glm::vec4(1)}};

@@ -362,7 +362,9 @@ TEST_F(SceneRendererTest, RejectsAnEmptyTarget) {
 
 TEST_F(SceneRendererTest, RejectsAFaceIndexBeyondTheMesh) {
   CompactSkin skin;
-  kinema::pack_compact_skin(1, {0, 0, 0}, {1, 1, 1}, skin);
+  skin.influences = 1;
+  skin.bones = {0, 0, 0};
+  skin.weights = {1, 1, 1};
   const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(3, 3);
   GpuSkinner skinner(*context);
   skinner.upload(skin, V, V, 1);

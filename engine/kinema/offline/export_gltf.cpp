@@ -384,7 +384,7 @@ void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vec
     int kept = 0;
     bool negative = false;
     for (int k = 0; k < slots; ++k) {
-      const float w = skin.weight(j, k);
+      const float w = skin.weights[j * slots + k];
       kept += w > 0.0f;
       if (w < 0.0f) {
         negative = true;
@@ -402,18 +402,18 @@ void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vec
   std::size_t next_touched = 0;
   for (std::size_t j = 0; j < vertices; ++j) {
     double sum = 0.0;
-    for (int k = 0; k < slots; ++k) sum += std::max(0.0f, skin.weight(j, k));
+    for (int k = 0; k < slots; ++k) sum += std::max(0.0f, skin.weights[j * slots + k]);
     int out = 0;
     const bool is_touched = next_touched < touched.size() && touched[next_touched] == j;
     for (int k = 0; k < slots; ++k) {
-      const float w = skin.weight(j, k);
+      const float w = skin.weights[j * slots + k];
       const float kept = w > 0.0f ? static_cast<float>(w / sum) : 0.0f;
       if (is_touched) {
         original[next_touched * slots + k] = w;
         clamped[next_touched * slots + k] = kept;
       }
       if (kept <= 0.0f) continue;
-      bones[j * stride + out] = skin.bone(j, k);
+      bones[j * stride + out] = skin.bones[j * slots + k];
       weights[j * stride + out] = kept;
       ++out;
     }
@@ -431,7 +431,7 @@ void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vec
       const Eigen::Vector3d v = m.V.row(touched[t]).transpose();
       Eigen::Vector3d shift = Eigen::Vector3d::Zero();
       for (int k = 0; k < slots; ++k) {
-        const std::size_t bone = skin.bone(touched[t], k);
+        const std::size_t bone = skin.bones[touched[t] * slots + k];
         const double change = static_cast<double>(clamped[t * slots + k]) - original[t * slots + k];
         if (change != 0.0 && bone < n) shift += change * (T[bone] * v);
         else if (change != 0.0) shift += change * v;
@@ -472,14 +472,11 @@ void GltfExportJob::Validate() const {
     throw Error(file, "skin", std::to_string(m.skin.influences) + " influences per vertex, outside [1, " +
                                   std::to_string(kMaxInfluences) + "]");
   if (m.skin.vertex_count() != static_cast<std::size_t>(vertices) ||
-      m.skin.slot_count() != m.skin.vertex_count() * m.skin.influences || (!m.skin.bones8.empty() && m.skin.wide_bones()) ||
-      m.skin.weights.size() != m.skin.vertex_count() * (m.skin.influences - 1))
+      m.skin.bones.size() != m.skin.weights.size())
     throw Error(file, "skin", "influences for " + std::to_string(m.skin.vertex_count()) + " vertices, the mesh has " +
                                   std::to_string(vertices));
-  for (Eigen::Index j = 0; j < vertices; ++j)
-    for (int k = 0; k < m.skin.influences; ++k)
-      if (m.skin.bone(j, k) > n)
-        throw Error(file, "skin", "an influence names bone " + std::to_string(m.skin.bone(j, k)) + ", past the last");
+  for (const std::uint16_t bone : m.skin.bones)
+    if (bone > n) throw Error(file, "skin", "an influence names bone " + std::to_string(bone) + ", past the last");
   for (std::size_t t = 0; t < m.ik_targets.size(); ++t)
     if (m.ik_targets[t].bone < 0 || m.ik_targets[t].bone >= static_cast<int>(n) || !m.ik_targets[t].position.allFinite())
       throw Error(file, "ik_targets[" + std::to_string(t) + "]", "names no bone of the model or is not finite");
@@ -503,7 +500,7 @@ void GltfExportJob::Validate() const {
     for (int j = part.first_vertex; j < part.first_vertex + part.vertex_count; ++j) {
       double on_bone = 0.0;
       for (int s = 0; s < slots; ++s)
-        if (m.skin.bone(j, s) == part.bone) on_bone += m.skin.weight(j, s);
+        if (m.skin.bones[j * slots + s] == part.bone) on_bone += m.skin.weights[j * slots + s];
       if (!(std::abs(on_bone - 1.0) <= 1e-6))
         throw Error(file, place, "vertex " + std::to_string(j) + " is not weighted fully to the part's bone");
     }

@@ -20,8 +20,8 @@ namespace {
 
 using nlohmann::json;
 
-// The compact skin stores bone indices in at most 16 bits, with #bones itself
-// kept for the palette's trailing identity.
+// The compact skin stores bone indices in 16 bits, with #bones itself kept
+// for the palette's trailing identity.
 constexpr std::size_t kMaxBones = 65535;
 
 // A rig description is kilobytes; the parsed tree takes several times the

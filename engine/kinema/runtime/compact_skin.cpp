@@ -4,9 +4,6 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
-#include <string>
-
-#include "kinema/runtime/error.h"
 
 namespace kinema {
 
@@ -105,14 +102,14 @@ class Compactor {
     for (const auto& v : per_vertex_) needed = std::max(needed, v.size());
     skin_.kept_influences = static_cast<int>(needed);
     const int slots = compact_influence_stride(static_cast<int>(needed));
-    std::vector<std::uint16_t> bones(per_vertex_.size() * slots, 0);
-    std::vector<float> weights(per_vertex_.size() * slots, 0.0f);
+    skin_.influences = slots;
+    skin_.bones.assign(per_vertex_.size() * slots, 0);
+    skin_.weights.assign(per_vertex_.size() * slots, 0.0f);
     for (std::size_t j = 0; j < per_vertex_.size(); ++j)
       for (std::size_t k = 0; k < per_vertex_[j].size(); ++k) {
-        bones[j * slots + k] = static_cast<std::uint16_t>(per_vertex_[j][k].bone);
-        weights[j * slots + k] = static_cast<float>(per_vertex_[j][k].weight);
+        skin_.bones[j * slots + k] = static_cast<std::uint16_t>(per_vertex_[j][k].bone);
+        skin_.weights[j * slots + k] = static_cast<float>(per_vertex_[j][k].weight);
       }
-    pack_compact_skin(slots, bones, weights, skin_);
   }
 
  private:
@@ -143,34 +140,6 @@ class Compactor {
 };
 
 }  // namespace
-
-void pack_compact_skin(int influences, const std::vector<std::uint16_t>& bones, const std::vector<float>& weights,
-                       CompactSkin& skin) {
-  const char* file = "compact skin";
-  if (influences < 1) throw Error(file, "influences", std::to_string(influences) + " slots per vertex, must be at least 1");
-  if (bones.size() != weights.size() || bones.size() % static_cast<std::size_t>(influences) != 0)
-    throw Error(file, "influences",
-                std::to_string(bones.size()) + " bone indices and " + std::to_string(weights.size()) +
-                    " weights are not both a whole number of vertices of " + std::to_string(influences) + " slots");
-  const std::size_t vertices = bones.size() / influences;
-  const std::size_t stored = static_cast<std::size_t>(influences - 1);
-  std::vector<float> others(vertices * stored);
-  for (std::size_t j = 0; j < vertices; ++j) {
-    double sum = 0.0;
-    for (int k = 0; k < influences; ++k) sum += weights[j * influences + k];
-    if (!(std::abs(sum - 1.0) <= 1e-4))
-      throw Error(file, "vertex " + std::to_string(j),
-                  "weights sum to " + std::to_string(sum) + ", not 1 (slot 0's weight is derived from the others)");
-    std::copy(weights.begin() + j * influences + 1, weights.begin() + (j + 1) * influences, others.begin() + j * stored);
-  }
-  const bool wide = !bones.empty() && *std::max_element(bones.begin(), bones.end()) > 255;
-  skin.influences = influences;
-  skin.weights = std::move(others);
-  skin.bones16.clear();
-  skin.bones8.clear();
-  if (wide) skin.bones16 = bones;
-  else skin.bones8.assign(bones.begin(), bones.end());
-}
 
 int compact_influence_stride(int needed) {
   for (const int stride : kStrides)

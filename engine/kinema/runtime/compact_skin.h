@@ -3,19 +3,9 @@
 // fast CPU path (skin_job.h) and the GPU compute shader.
 //
 // Every vertex has `influences` slots (1..kMaxInfluences, one of
-// compact_influence_strides()), heaviest first (largest |w|). Unused slots have
-// weight 0 and bone 0. Each vertex's weights sum to 1 (renormalised on build).
-//
-// Packed, because skinning a big mesh is bound by the bytes it reads:
-//   - bone indices take one byte (bones8) when every index is below 256, else
-//     two (bones16); exactly one of the two is filled. Slot k of vertex j is
-//     entry j*influences + k.
-//   - weights hold slots 1..influences−1 only, entry j*(influences−1) + k−1;
-//     slot 0's weight is 1 minus their float sum (compact_first_weight). So a
-//     4-influence vertex reads 16 bytes instead of 24, and the derived weight
-//     keeps float precision: 16-bit weights would not (docs/precision.md).
-//     Every reader (kernels, GPU shader, reference, export) derives it the
-//     same way, so they all blend with the same weights. Weights may be negative
+// compact_influence_strides()). Slot k of vertex j is bones[j*influences + k],
+// weights[j*influences + k]. Unused slots have weight 0 and bone 0. Each
+// vertex's weights sum to 1 (renormalised on build). Weights may be negative
 // (weight solvers such as bounded biharmonic weights leave small negatives;
 // SPEC §1 takes them as they are). A vertex with no weight at all stays at its
 // rest position: it gets one slot on the palette's trailing identity, bone
@@ -56,19 +46,10 @@ constexpr double kDropTolerance = 1e-7;
 // between two is padded up to the next (padding slots have weight 0).
 int compact_influence_stride(int needed);
 
-// Slot 0's weight of a vertex from its `stored` other weights: 1 − their sum,
-// added in slot order (every reader adds them in this order).
-inline float compact_first_weight(const float* others, int stored) {
-  float sum = 0.0f;
-  for (int k = 0; k < stored; ++k) sum += others[k];
-  return 1.0f - sum;
-}
-
 struct CompactSkin {
-  int influences = 0;                  // slots per vertex, 1..kMaxInfluences
-  std::vector<std::uint8_t> bones8;    // #V·influences bone indices when all are < 256, else empty
-  std::vector<std::uint16_t> bones16;  // #V·influences bone indices ≤ #bones otherwise, else empty
-  std::vector<float> weights;          // #V·(influences − 1) weights of slots 1.., see above
+  int influences = 0;                // slots per vertex, 1..kMaxInfluences
+  std::vector<std::uint16_t> bones;  // #V·influences bone indices, ≤ #bones
+  std::vector<float> weights;        // #V·influences weights, each vertex's summing to 1
 
   // What building it found in the source weights (kinema info).
   std::size_t negative_weights = 0;  // source weights below zero
@@ -78,34 +59,8 @@ struct CompactSkin {
   double dropped_bound = 0.0;        // bound on how far dropped weights move a vertex, model units
   double size = 0.0;                 // the rest mesh's bounding-box diagonal
 
-  std::size_t slot_count() const { return bones8.size() + bones16.size(); }
-  std::size_t vertex_count() const { return influences > 0 ? slot_count() / influences : 0; }
-  bool wide_bones() const { return !bones16.empty(); }
-  // Slot k of vertex j (no range checks; SkinJob::Validate() checks sizes).
-  std::uint16_t bone(std::size_t j, int k) const {
-    const std::size_t slot = j * influences + k;
-    return wide_bones() ? bones16[slot] : bones8[slot];
-  }
-  float weight(std::size_t j, int k) const {
-    const float* others = weights.data() + j * (influences - 1);
-    return k == 0 ? compact_first_weight(others, influences - 1) : others[k - 1];
-  }
+  std::size_t vertex_count() const { return influences ? weights.size() / influences : 0; }
 };
-
-// Packs per-slot arrays into a CompactSkin: indices in one byte when they all
-// fit, slot 0's weight left to compact_first_weight.
-//
-// Inputs:
-//   influences  slots per vertex, ≥ 1
-//   bones       #V·influences bone indices
-//   weights     #V·influences weights, each vertex's summing to 1 within 1e-4
-//               (its slot 0 weight is not stored but derived from the others)
-// Outputs:
-//   skin        influences, bones8 or bones16, weights (the statistics untouched)
-// Throws kinema::Error ("compact skin") on sizes that disagree or a vertex whose
-// weights do not sum to 1 (deriving slot 0 would change its pose).
-void pack_compact_skin(int influences, const std::vector<std::uint16_t>& bones, const std::vector<float>& weights,
-                       CompactSkin& skin);
 
 // Builds compact influences from the course's dense weights.
 //

@@ -2,9 +2,7 @@
 // double-precision reference.
 //
 // Kernel layout (skin_kernels.h). The compact influences and the rest mesh are
-// read as they are (the GPU shares that layout): 8- or 16-bit bone indices and
-// the weights of slots 1.., each vertex's slot 0 weight derived from them
-// (compact_skin.h). Each Run() turns the palette
+// read as they are (the GPU shares that layout). Each Run() turns the palette
 // into 64-byte aligned per-bone records, a few kilobytes: for LBS the three
 // rows padded to 16 floats, so one bone is one cache line; for DQS the unit
 // dual quaternion, computed in double precision. The SIMD kernels work on
@@ -132,20 +130,15 @@ void SkinJob::Validate() const {
       compact_influence_stride(skin->influences) != skin->influences)
     reject("influences per vertex is " + std::to_string(skin->influences) +
            ", not a stride the kernels have (1..8, 12, 16, 24, 32)");
-  if (!skin->bones8.empty() && !skin->bones16.empty())
-    reject("the skin has both 8-bit and 16-bit bone indices (one of the two must be empty)");
+  if (skin->bones.size() != skin->weights.size())
+    reject("the skin has " + std::to_string(skin->bones.size()) + " bone indices but " +
+           std::to_string(skin->weights.size()) + " weights");
   if (skin->vertex_count() == 0) reject("the skin has no vertices");
-  if (skin->slot_count() % static_cast<std::size_t>(skin->influences) != 0)
-    reject("the skin's " + std::to_string(skin->slot_count()) + " bone indices are not a whole number of vertices");
-  if (skin->weights.size() != skin->vertex_count() * static_cast<std::size_t>(skin->influences - 1))
-    reject("the skin has " + std::to_string(skin->weights.size()) + " stored weights, not " +
-           std::to_string(skin->influences - 1) + " (slots 1..) for each of its " +
-           std::to_string(skin->vertex_count()) + " vertices");
-  const bool avx2 = skin_simd_supported(SkinSimd::Avx2);
-  const std::size_t slots = skin->slot_count();
-  const std::size_t max_bone =
-      skin->wide_bones() ? (avx2 ? skin_max_bone_avx2(skin->bones16.data(), slots) : skin_max_bone_scalar(skin->bones16.data(), slots))
-                         : (avx2 ? skin_max_bone_avx2(skin->bones8.data(), slots) : skin_max_bone_scalar(skin->bones8.data(), slots));
+  if (skin->bones.size() % static_cast<std::size_t>(skin->influences) != 0)
+    reject("the skin's influence arrays are not a whole number of vertices");
+  const std::uint16_t max_bone = skin_simd_supported(SkinSimd::Avx2)
+                                     ? skin_max_bone_avx2(skin->bones.data(), skin->bones.size())
+                                     : skin_max_bone_scalar(skin->bones.data(), skin->bones.size());
   if (max_bone >= palette_bones)
     reject("bone index " + std::to_string(max_bone) + " is outside the palette's " +
            std::to_string(palette_bones) + " entries");
@@ -160,15 +153,14 @@ void SkinJob::Run() const {
   Validate();
   const std::size_t vertices = skin->vertex_count();
   const bool lbs = method == SkinningMethod::Lbs;
-  // 8-bit indices reach at most 256 entries, 16-bit ones 65536; a longer palette's tail is never read.
-  const std::size_t entries = std::min<std::size_t>(palette_bones, skin->wide_bones() ? 65536 : 256);
+  // 16-bit indices reach at most 65536 entries; a longer palette's tail is never read.
+  const std::size_t entries = std::min<std::size_t>(palette_bones, 65536);
   AlignedFloats bone_data(entries * (lbs ? kLbsBoneFloats : kDqsBoneFloats));
   if (lbs) prepare_lbs(palette, entries, bone_data.data());
   else prepare_dqs(palette, entries, bone_data.data());
 
   SkinKernelArgs args;
-  args.bones8 = skin->wide_bones() ? nullptr : skin->bones8.data();
-  args.bones16 = skin->wide_bones() ? skin->bones16.data() : nullptr;
+  args.bones = skin->bones.data();
   args.weights = skin->weights.data();
   args.influences = skin->influences;
   args.rest_positions = rest_positions;
@@ -221,8 +213,8 @@ void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen:
       Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
       double sum = 0.0;
       for (int k = 0; k < influences; ++k) {
-        M += skin.weight(j, k) * bone(skin.bone(j, k)).matrix().topRows<3>();
-        sum += skin.weight(j, k);
+        M += skin.weights[j * influences + k] * bone(skin.bones[j * influences + k]).matrix().topRows<3>();
+        sum += skin.weights[j * influences + k];
       }
       M /= sum;
       U.row(j) = (M.leftCols<3>() * V.row(j).transpose() + M.col(3)).transpose();
@@ -237,10 +229,10 @@ void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen:
     } else {
       DualQuaternion blend;
       blend.real = Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0);
-      const Eigen::Quaterniond& first = Q[skin.bone(j, 0)].real;
+      const Eigen::Quaterniond& first = Q[skin.bones[j * influences]].real;
       for (int k = 0; k < influences; ++k) {
-        const DualQuaternion& q = Q[skin.bone(j, k)];
-        const double w = skin.weight(j, k) * (q.real.dot(first) < 0.0 ? -1.0 : 1.0);
+        const DualQuaternion& q = Q[skin.bones[j * influences + k]];
+        const double w = skin.weights[j * influences + k] * (q.real.dot(first) < 0.0 ? -1.0 : 1.0);
         blend.real.coeffs() += w * q.real.coeffs();
         blend.dual.coeffs() += w * q.dual.coeffs();
       }

@@ -13,9 +13,7 @@
 // Validate() rejects, with a kinema::Error naming the rule:
 //   - a null skin, rest_positions, positions or palette pointer, zero vertices
 //   - skin->influences not one of compact_influence_stride()'s strides
-//     (1..8, 12, 16, 24, 32); both bones8 and bones16 filled; bone indices
-//     that are not a whole number of vertices; stored weights other than
-//     influences − 1 per vertex
+//     (1..8, 12, 16, 24, 32), or bones/weights arrays whose sizes differ
 //   - a bone index ≥ palette_bones (the palette has #bones + 1 entries)
 //   - normals requested (rest_normals set) without an output, or the reverse
 //   - threads < 1

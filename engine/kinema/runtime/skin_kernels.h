@@ -3,8 +3,7 @@
 // skin_job.cpp (which validates, prepares the bone data and splits threads).
 //
 // Inputs (SkinKernelArgs):
-//   bones8/bones16   #V·influences bone indices, one of the two set (compact_skin.h)
-//   weights          #V·(influences − 1) weights of slots 1..; slot 0's is derived
+//   bones, weights   #V·influences compact influences (compact_skin.h)
 //   rest_positions   #V·3 floats; rest_normals #V·3 floats or null
 //   bone_data        per palette entry, 64-byte aligned:
 //                      LBS  16 floats: the palette's 3 rows of 4, then 4 of padding
@@ -18,8 +17,7 @@
 namespace kinema {
 
 struct SkinKernelArgs {
-  const std::uint8_t* bones8 = nullptr;
-  const std::uint16_t* bones16 = nullptr;
+  const std::uint16_t* bones = nullptr;
   const float* weights = nullptr;
   int influences = 0;
   const float* rest_positions = nullptr;
@@ -36,8 +34,6 @@ constexpr int kDqsBoneFloats = 8;
 // The largest of `count` bone indices (0 when count is 0), for Validate().
 std::uint16_t skin_max_bone_scalar(const std::uint16_t* bones, std::size_t count);
 std::uint16_t skin_max_bone_avx2(const std::uint16_t* bones, std::size_t count);
-std::uint8_t skin_max_bone_scalar(const std::uint8_t* bones, std::size_t count);
-std::uint8_t skin_max_bone_avx2(const std::uint8_t* bones, std::size_t count);
 
 void skin_lbs_scalar(const SkinKernelArgs& args);
 void skin_dqs_scalar(const SkinKernelArgs& args);

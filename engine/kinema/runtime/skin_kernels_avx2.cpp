@@ -1,7 +1,6 @@
 // AVX2 + FMA kernels (see skin_simd_kernels.h), called only when the CPU has them.
 #include <immintrin.h>
 
-#include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/skin_kernels.h"
 
 #pragma GCC push_options
@@ -27,21 +26,6 @@ std::uint16_t skin_max_bone_avx2(const std::uint16_t* bones, std::size_t count) 
   half = _mm_minpos_epu16(_mm_xor_si128(half, _mm_set1_epi16(-1)));
   const std::uint16_t vectors = static_cast<std::uint16_t>(~_mm_extract_epi16(half, 0));
   const std::uint16_t rest = skin_max_bone_scalar(bones + i, count - i);
-  return vectors > rest ? vectors : rest;
-}
-
-std::uint8_t skin_max_bone_avx2(const std::uint8_t* bones, std::size_t count) {
-  __m256i largest[4] = {_mm256_setzero_si256(), _mm256_setzero_si256(), _mm256_setzero_si256(),
-                        _mm256_setzero_si256()};
-  std::size_t i = 0;
-  for (; i + 128 <= count; i += 128)
-    for (int r = 0; r < 4; ++r)
-      largest[r] = _mm256_max_epu8(largest[r], _mm256_loadu_si256(reinterpret_cast<const __m256i*>(bones + i + 32 * r)));
-  const __m256i all = _mm256_max_epu8(_mm256_max_epu8(largest[0], largest[1]), _mm256_max_epu8(largest[2], largest[3]));
-  alignas(32) std::uint8_t lanes[32];
-  _mm256_store_si256(reinterpret_cast<__m256i*>(lanes), all);
-  const std::uint8_t vectors = skin_max_bone_scalar(lanes, 32);
-  const std::uint8_t rest = skin_max_bone_scalar(bones + i, count - i);
   return vectors > rest ? vectors : rest;
 }
 

@@ -3,7 +3,6 @@
 // 16-float record with one 512-bit FMA per influence.
 #include <immintrin.h>
 
-#include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/skin_kernels.h"
 
 #pragma GCC push_options

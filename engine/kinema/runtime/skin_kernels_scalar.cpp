@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/skin_kernels.h"
 
 namespace kinema {
@@ -23,36 +22,21 @@ void cross(const float a[3], const float b[3], float out[3]) {
   out[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-template <typename Index>
-Index largest_index(const Index* bones, std::size_t count) {
-  Index largest = 0;
+}  // namespace
+
+std::uint16_t skin_max_bone_scalar(const std::uint16_t* bones, std::size_t count) {
+  std::uint16_t largest = 0;
   for (std::size_t i = 0; i < count; ++i) largest = std::max(largest, bones[i]);
   return largest;
 }
-
-// Slot k's weight of vertex j (slot 0's derived, compact_skin.h).
-float slot_weight(const SkinKernelArgs& a, std::size_t j, int k) {
-  const float* others = a.weights + j * (a.influences - 1);
-  return k == 0 ? compact_first_weight(others, a.influences - 1) : others[k - 1];
-}
-
-std::size_t slot_bone(const SkinKernelArgs& a, std::size_t j, int k) {
-  const std::size_t slot = j * a.influences + k;
-  return a.bones16 ? a.bones16[slot] : a.bones8[slot];
-}
-
-}  // namespace
-
-std::uint16_t skin_max_bone_scalar(const std::uint16_t* bones, std::size_t count) { return largest_index(bones, count); }
-std::uint8_t skin_max_bone_scalar(const std::uint8_t* bones, std::size_t count) { return largest_index(bones, count); }
 
 void skin_lbs_scalar(const SkinKernelArgs& a) {
   const int influences = a.influences;
   for (std::size_t j = a.begin; j < a.end; ++j) {
     float m[12] = {};
     for (int k = 0; k < influences; ++k) {
-      const float w = slot_weight(a, j, k);
-      const float* bone = a.bone_data + kLbsBoneFloats * slot_bone(a, j, k);
+      const float w = a.weights[j * influences + k];
+      const float* bone = a.bone_data + kLbsBoneFloats * a.bones[j * influences + k];
       for (int e = 0; e < 12; ++e) m[e] += w * bone[e];
     }
     const float* p = a.rest_positions + 3 * j;
@@ -79,14 +63,14 @@ void skin_dqs_scalar(const SkinKernelArgs& a) {
   const int influences = a.influences;
   for (std::size_t j = a.begin; j < a.end; ++j) {
     float q[8] = {};
-    const float* first = a.bone_data + kDqsBoneFloats * slot_bone(a, j, 0);
+    const float* first = a.bone_data + kDqsBoneFloats * a.bones[j * influences];
     for (int k = 0; k < influences; ++k) {
-      const float* bone = a.bone_data + kDqsBoneFloats * slot_bone(a, j, k);
+      const float* bone = a.bone_data + kDqsBoneFloats * a.bones[j * influences + k];
       // Antipodality: q and -q are the same rotation; blend on the first's side.
       // copysign has no branch to mispredict, and flips on the sign bit as the
       // SIMD paths do.
       const float dot = bone[0] * first[0] + bone[1] * first[1] + bone[2] * first[2] + bone[3] * first[3];
-      const float w = std::copysign(1.0f, dot) * slot_weight(a, j, k);
+      const float w = std::copysign(1.0f, dot) * a.weights[j * influences + k];
       for (int e = 0; e < 8; ++e) q[e] += w * bone[e];
     }
     const float norm2 = q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3];

@@ -86,10 +86,8 @@ inline void cross(__m256 ax, __m256 ay, __m256 az, __m256 bx, __m256 by, __m256 
   z = _mm256_fmsub_ps(ax, by, _mm256_mul_ps(ay, bx));
 }
 
-// Index is the skin's bone index type (uint8 or uint16, compact_skin.h).
-template <typename Index, int kInfluences>
-void lbs_blocks(const SkinKernelArgs& a, const Index* all_bones, std::size_t begin, std::size_t end) {
-  constexpr int kStored = kInfluences - 1;  // slot 0's weight is derived
+template <int kInfluences>
+void lbs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
   for (std::size_t j = begin; j < end; j += 8) {
     __m256 top[8];     // per vertex: rows 0 and 1 of the blended matrix
     __m256 bottom[4];  // row 2 of vertices i and i + 4
@@ -97,30 +95,29 @@ void lbs_blocks(const SkinKernelArgs& a, const Index* all_bones, std::size_t beg
     // Unrolled, so the eight accumulators stay in registers, not on the stack.
 #pragma GCC unroll 8
     for (int i = 0; i < 8; ++i) {
-      const Index* bones = all_bones + (j + i) * kInfluences;
-      const float* weights = a.weights + (j + i) * kStored;  // slots 1..
-      const float first = compact_first_weight(weights, kStored);
+      const std::uint16_t* bones = a.bones + (j + i) * kInfluences;
+      const float* weights = a.weights + (j + i) * kInfluences;
 #ifdef KINEMA_SKIN_ZMM_BLEND
       // One 16-float record per bone: one FMA per influence instead of two.
-      __m512 blend = _mm512_mul_ps(_mm512_set1_ps(first), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[0]));
+      __m512 blend = _mm512_mul_ps(_mm512_set1_ps(weights[0]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[0]));
       for (int k = 1; k < kInfluences; ++k)
-        blend = _mm512_fmadd_ps(_mm512_set1_ps(weights[k - 1]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[k]), blend);
+        blend = _mm512_fmadd_ps(_mm512_set1_ps(weights[k]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[k]), blend);
       top[i] = _mm512_castps512_ps256(blend);
       row2[i] = _mm512_castps512_ps128(_mm512_shuffle_f32x4(blend, blend, 2));
-#else
+      continue;
+#endif
       const float* m = a.bone_data + std::size_t{kLbsBoneFloats} * bones[0];
-      __m256 w = _mm256_set1_ps(first);
+      __m256 w = _mm256_broadcast_ss(weights);
       __m256 acc = _mm256_mul_ps(w, _mm256_load_ps(m));
       __m128 acc2 = _mm_mul_ps(_mm256_castps256_ps128(w), _mm_load_ps(m + 8));
       for (int k = 1; k < kInfluences; ++k) {
         m = a.bone_data + std::size_t{kLbsBoneFloats} * bones[k];
-        w = _mm256_broadcast_ss(weights + k - 1);
+        w = _mm256_broadcast_ss(weights + k);
         acc = _mm256_fmadd_ps(w, _mm256_load_ps(m), acc);
         acc2 = _mm_fmadd_ps(_mm256_castps256_ps128(w), _mm_load_ps(m + 8), acc2);
       }
       top[i] = acc;
       row2[i] = acc2;
-#endif
     }
     for (int i = 0; i < 4; ++i) bottom[i] = _mm256_set_m128(row2[i + 4], row2[i]);
     transpose8(top);  // m00 m01 m02 t0 m10 m11 m12 t1
@@ -149,41 +146,33 @@ void lbs_blocks(const SkinKernelArgs& a, const Index* all_bones, std::size_t beg
 }
 
 // The weights of 8 consecutive vertices, one register per slot, in vertex
-// order, from their stored slots 1.. (`weights`, kInfluences − 1 per vertex);
-// slot 0 is 1 minus the others, added in slot order as compact_first_weight
-// does. (A gather instruction here took half of the DQS run time.)
+// order. (A gather instruction here took half of the DQS run time.)
 template <int kInfluences>
 inline void slot_weights(const float* weights, __m256 out[kInfluences]) {
-  constexpr int S = kInfluences - 1;
-  if constexpr (S == 7) {
-    // Masked loads stop at the block's last weight (no read past the array).
-    const __m256i seven = _mm256_setr_epi32(-1, -1, -1, -1, -1, -1, -1, 0);
-    __m256 rows[8];
-    for (int i = 0; i < 8; ++i) rows[i] = _mm256_maskload_ps(weights + 7 * i, seven);
-    transpose8(rows);
-    for (int k = 1; k < kInfluences; ++k) out[k] = rows[k - 1];
-  } else if constexpr (S == 3) {
-    deinterleave(weights, out[1], out[2], out[3]);  // 8 vertices × 3 is a block of triples
+  if constexpr (kInfluences == 8) {
+    for (int i = 0; i < 8; ++i) out[i] = _mm256_loadu_ps(weights + 8 * i);
+    transpose8(out);
+  } else if constexpr (kInfluences == 4) {
+    for (int i = 0; i < 4; ++i) out[i] = _mm256_loadu2_m128(weights + 4 * (i + 4), weights + 4 * i);
+    transpose4x2(out);
   } else {
     const float* w = weights;
-    for (int k = 1; k < kInfluences; ++k)
-      out[k] = _mm256_setr_ps(w[k - 1], w[S + k - 1], w[2 * S + k - 1], w[3 * S + k - 1], w[4 * S + k - 1],
-                              w[5 * S + k - 1], w[6 * S + k - 1], w[7 * S + k - 1]);
+    constexpr int I = kInfluences;
+    for (int k = 0; k < I; ++k)
+      out[k] = _mm256_setr_ps(w[k], w[I + k], w[2 * I + k], w[3 * I + k], w[4 * I + k], w[5 * I + k],
+                              w[6 * I + k], w[7 * I + k]);
   }
-  __m256 sum = _mm256_setzero_ps();
-  for (int k = 1; k < kInfluences; ++k) sum = _mm256_add_ps(sum, out[k]);
-  out[0] = _mm256_sub_ps(_mm256_set1_ps(1.0f), sum);
 }
 
-template <typename Index, int kInfluences>
-void dqs_blocks(const SkinKernelArgs& a, const Index* all_bones, std::size_t begin, std::size_t end) {
+template <int kInfluences>
+void dqs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
   const __m256 sign_bit = _mm256_set1_ps(-0.0f);
   for (std::size_t j = begin; j < end; j += 8) {
     // Slot by slot: the 8 vertices' bone quaternions, transposed, so the
     // antipodality test is 4 FMAs for 8 vertices rather than a horizontal
     // dot product per vertex.
-    const Index* bones = all_bones + j * kInfluences;
-    const float* weights = a.weights + j * (kInfluences - 1);
+    const std::uint16_t* bones = a.bones + j * kInfluences;
+    const float* weights = a.weights + j * kInfluences;
     __m256 q[8], first[4];  // SoA components: ux uy uz w dx dy dz dw
     __m256 slot_weight[kInfluences];
     slot_weights<kInfluences>(weights, slot_weight);
@@ -244,16 +233,14 @@ using BlockLoop = void (*)(const SkinKernelArgs&, std::size_t, std::size_t);
 template <int kInfluences>
 struct LbsLoop {
   static void run(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
-    if (a.bones16) lbs_blocks<std::uint16_t, kInfluences>(a, a.bones16, begin, end);
-    else lbs_blocks<std::uint8_t, kInfluences>(a, a.bones8, begin, end);
+    lbs_blocks<kInfluences>(a, begin, end);
   }
 };
 
 template <int kInfluences>
 struct DqsLoop {
   static void run(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
-    if (a.bones16) dqs_blocks<std::uint16_t, kInfluences>(a, a.bones16, begin, end);
-    else dqs_blocks<std::uint8_t, kInfluences>(a, a.bones8, begin, end);
+    dqs_blocks<kInfluences>(a, begin, end);
   }
 };
 

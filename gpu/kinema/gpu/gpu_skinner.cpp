@@ -21,7 +21,6 @@ struct PushConstants {
   std::uint32_t vertex_count;
   std::uint32_t influences;
   std::uint32_t method;
-  std::uint32_t bone_bits;
 };
 
 std::vector<float> to_floats(const Eigen::MatrixXd& M) {
@@ -56,26 +55,23 @@ void validate_gpu_skin(const CompactSkin& skin, const Eigen::MatrixXd& V, const 
                     " influences per vertex; compact skins have 1..8, 12, 16, 24 or 32 (compact_skin.h)");
   const std::size_t vertices = static_cast<std::size_t>(V.rows());
   const std::size_t slots = vertices * static_cast<std::size_t>(skin.influences);
-  const std::size_t stored = vertices * static_cast<std::size_t>(skin.influences - 1);
-  if ((!skin.bones8.empty() && skin.wide_bones()) || skin.slot_count() != slots || skin.weights.size() != stored)
+  if (skin.bones.size() != slots || skin.weights.size() != slots)
     throw Error(kFile, "influences",
-                "expected " + std::to_string(slots) + " bone indices of one width and " + std::to_string(stored) +
-                    " stored weights (slots 1..) for " + std::to_string(vertices) + " vertices, got " +
-                    std::to_string(skin.bones8.size()) + " 8-bit and " + std::to_string(skin.bones16.size()) +
-                    " 16-bit indices and " + std::to_string(skin.weights.size()) + " weights");
-  for (std::size_t j = 0; j < vertices; ++j)
-    for (int k = 0; k < skin.influences; ++k)
-      if (skin.bone(j, k) > bone_count)
-        throw Error(kFile, "vertex " + std::to_string(j) + " slot " + std::to_string(k),
-                    "bone index " + std::to_string(skin.bone(j, k)) + " is beyond the palette of " +
-                        std::to_string(bone_count + 1) + " entries");
+                "expected " + std::to_string(slots) + " influence slots for " + std::to_string(vertices) +
+                    " vertices, got " + std::to_string(skin.bones.size()) + " bones and " +
+                    std::to_string(skin.weights.size()) + " weights");
+  for (std::size_t s = 0; s < slots; ++s)
+    if (skin.bones[s] > bone_count)
+      throw Error(kFile, "vertex " + std::to_string(s / skin.influences) + " slot " + std::to_string(s % skin.influences),
+                  "bone index " + std::to_string(skin.bones[s]) + " is beyond the palette of " +
+                      std::to_string(bone_count + 1) + " entries");
   const std::uint64_t palette_bytes = (static_cast<std::uint64_t>(bone_count) + 1) * 12 * sizeof(float);
   if (palette_bytes > limits.maxStorageBufferRange)
     throw Error(kFile, "palette",
                 "a palette of " + std::to_string(bone_count + 1) + " bones needs " + std::to_string(palette_bytes) +
                     " bytes; the device allows storage buffers of " + std::to_string(limits.maxStorageBufferRange));
   const std::uint64_t largest = std::max<std::uint64_t>(static_cast<std::uint64_t>(vertices) * 3 * sizeof(float),
-                                                        static_cast<std::uint64_t>(stored) * sizeof(float));
+                                                        static_cast<std::uint64_t>(slots) * sizeof(float));
   if (largest > limits.maxStorageBufferRange)
     throw Error(kFile, "vertices",
                 std::to_string(vertices) + " vertices need a " + std::to_string(largest) +
@@ -166,7 +162,6 @@ void GpuSkinner::upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const
   vertex_count_ = static_cast<std::size_t>(V.rows());
   bone_count_ = bone_count;
   influences_ = skin.influences;
-  bone_bits_ = skin.wide_bones() ? 16 : 8;
   const VkDeviceSize vec3s = vertex_count_ * 3 * sizeof(float);
   const std::vector<float> positions = to_floats(V), normals = to_floats(N);
   rest_positions_ = Buffer(context_, vec3s, kStorage, Placement::DeviceLocal);
@@ -174,19 +169,13 @@ void GpuSkinner::upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const
   rest_normals_ = Buffer(context_, vec3s, kStorage, Placement::DeviceLocal);
   rest_normals_.upload(normals.data(), vec3s);
 
-  // The compact skin as it is, in whole 32-bit words (skin.comp); a skin of one
-  // slot per vertex stores no weights, but a buffer needs at least one.
-  const int per_word = 32 / bone_bits_;
-  std::vector<std::uint32_t> words((skin.slot_count() + per_word - 1) / per_word, 0);
-  for (std::size_t s = 0; s < skin.slot_count(); ++s)
-    words[s / per_word] |= static_cast<std::uint32_t>(skin.wide_bones() ? skin.bones16[s] : skin.bones8[s])
-                           << (bone_bits_ * (s % per_word));
-  bones_ = Buffer(context_, words.size() * sizeof(std::uint32_t), kStorage, Placement::DeviceLocal);
-  bones_.upload(words.data(), bones_.size());
-  std::vector<float> weights = skin.weights;
-  if (weights.empty()) weights.push_back(0.0f);
-  weights_ = Buffer(context_, weights.size() * sizeof(float), kStorage, Placement::DeviceLocal);
-  weights_.upload(weights.data(), weights_.size());
+  std::vector<std::uint32_t> pairs((skin.bones.size() + 1) / 2, 0);
+  for (std::size_t s = 0; s < skin.bones.size(); ++s)
+    pairs[s / 2] |= static_cast<std::uint32_t>(skin.bones[s]) << (16 * (s % 2));
+  bones_ = Buffer(context_, pairs.size() * sizeof(std::uint32_t), kStorage, Placement::DeviceLocal);
+  bones_.upload(pairs.data(), bones_.size());
+  weights_ = Buffer(context_, skin.weights.size() * sizeof(float), kStorage, Placement::DeviceLocal);
+  weights_.upload(skin.weights.data(), weights_.size());
 
   palette_ = Buffer(context_, (bone_count + 1) * 12 * sizeof(float), kStorage, Placement::HostVisible);
   dual_quaternions_ = Buffer(context_, (bone_count + 1) * 8 * sizeof(float), kStorage, Placement::HostVisible);
@@ -242,7 +231,7 @@ void GpuSkinner::record_dispatch(VkCommandBuffer cmd) {
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &descriptor_set_, 0,
                           nullptr);
   const PushConstants push{static_cast<std::uint32_t>(vertex_count_), static_cast<std::uint32_t>(influences_),
-                           method_ == SkinningMethod::Dqs ? 1u : 0u, static_cast<std::uint32_t>(bone_bits_)};
+                           method_ == SkinningMethod::Dqs ? 1u : 0u};
   vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
   const VkExtent2D grid = workgroup_grid((vertex_count_ + kWorkgroupSize - 1) / kWorkgroupSize,
                                          context_.properties().limits.maxComputeWorkGroupCount[0]);

@@ -77,7 +77,6 @@ class GpuSkinner {
   SkinningMethod method_ = SkinningMethod::Lbs;
   std::size_t vertex_count_ = 0, bone_count_ = 0;
   int influences_ = 0;
-  int bone_bits_ = 16;  // the skin's bone index width, 8 or 16
   DescriptorSetLayout set_layout_;
   PipelineLayout pipeline_layout_;
   ShaderModule shader_;
