@@ -88,7 +88,7 @@ for target in "${targets[@]}"; do
     if [ -n "$timeout_input" ] && [ "$(cpu_seconds "$program" -rss_limit_mb=1024 "$timeout_input")" = fast ]; then
       mkdir -p "$findings/starved"
       mv "$timeout_input" "$findings/starved/"
-      echo "== $target: a timeout that replays within 1 s alone (machine load), set aside; resuming"
+      echo "== $target: a timeout whose input replays alone within 1 s of CPU time (machine load), set aside; resuming"
       [ $((end - SECONDS)) -gt 1 ] && continue
       break
     fi
