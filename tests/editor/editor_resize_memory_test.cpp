@@ -32,6 +32,11 @@ void resize(const Editor& editor, int w, int h) {
 }
 
 TEST(EditorResizeMemory, ResizingTheWindowToThirtyNewSizesKeepsResidentMemoryFlat) {
+#if defined(__SANITIZE_ADDRESS__)
+  // The Release build measures it: ASan's allocator holds freed blocks in
+  // its quarantine (256 MB), so resident memory grows with every free here.
+  GTEST_SKIP() << "resident memory says nothing under ASan's allocator";
+#endif
   const std::string scratch = kinema_test::scratch_dir("editor_resize_memory");
   START_EDITOR(editor, kinema_test::source_path("assets/default/figure.json"), scratch);
   std::string pid = kinema_test::shell_output("xdotool getwindowpid " + editor.window());
