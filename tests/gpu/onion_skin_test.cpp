@@ -4,8 +4,6 @@
 // and cool after it.
 #include <gtest/gtest.h>
 
-#include <dlfcn.h>
-
 #include <filesystem>
 #include <memory>
 
@@ -18,6 +16,7 @@
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/skin_job.h"
 #include "test_assets.h"
+#include "validated_gpu_test.h"
 
 namespace {
 
@@ -26,10 +25,7 @@ using namespace kinema::gpu;
 
 constexpr std::uint32_t kWidth = 160, kHeight = 120;
 
-// As in scene_renderer_test: keeps lavapipe loaded until LeakSanitizer has looked.
-const bool kPinnedLavapipe = dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE) != nullptr;
-
-class OnionSkinTest : public ::testing::Test {
+class OnionSkinTest : public kinema_test::ValidatedGpuTest {
  protected:
   void SetUp() override {
     const std::string figure = kinema_test::source_path("assets/default/figure.json");
@@ -37,20 +33,10 @@ class OnionSkinTest : public ::testing::Test {
       if (kinema_test::in_ci()) FAIL() << "missing " << figure;
       GTEST_SKIP() << figure << " is not generated yet";
     }
-    ContextOptions options;
-    options.validation = true;
-    context = std::make_unique<Context>(options);
-    counter = context->validation_counter();
-    ASSERT_TRUE(context->validation_enabled()) << "VK_LAYER_KHRONOS_validation is not installed";
+    start_context();
     doc = make_document(std::make_shared<const Model>(load_course_rig(figure)));
     doc.time = 1.0;
     doc.display.onion = {true, 2, 10, false, 0.5};
-  }
-  void TearDown() override {
-    context.reset();
-    if (counter) {
-      EXPECT_EQ(*counter, 0) << "the validation layer reported problems (see stderr)";
-    }
   }
   std::unique_ptr<GpuSkinner> skinner_at(const Transforms& T) {
     auto skinner = std::make_unique<GpuSkinner>(*context);
@@ -58,8 +44,6 @@ class OnionSkinTest : public ::testing::Test {
     skinner->skin(T);
     return skinner;
   }
-  std::unique_ptr<Context> context;
-  std::shared_ptr<const std::atomic<int>> counter;
   Document doc;
 };
 

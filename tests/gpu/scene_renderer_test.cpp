@@ -3,8 +3,6 @@
 // mesh, animation, toggles, overlays, PNG output and bad input.
 #include <gtest/gtest.h>
 
-#include <dlfcn.h>
-
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -17,6 +15,7 @@
 #include "kinema/runtime/pose_at.h"
 #include "kinema/runtime/skin_job.h"
 #include "test_assets.h"
+#include "validated_gpu_test.h"
 
 namespace {
 
@@ -25,28 +24,7 @@ using namespace kinema::gpu;
 
 constexpr std::uint32_t kWidth = 160, kHeight = 120;
 
-// The Vulkan loader unloads lavapipe when the last instance goes away, before
-// LeakSanitizer scans memory at exit: the driver's caches, still referenced
-// from its own globals, would then be reported as leaks of an unknown module.
-// Pinning the driver in memory keeps those references visible.
-const bool kPinnedLavapipe = dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE) != nullptr;
-
-class SceneRendererTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    ContextOptions options;
-    options.validation = true;
-    context = std::make_unique<Context>(options);
-    counter = context->validation_counter();
-    ASSERT_TRUE(context->validation_enabled()) << "VK_LAYER_KHRONOS_validation is not installed";
-  }
-  void TearDown() override {
-    context.reset();
-    EXPECT_EQ(*counter, 0) << "the validation layer reported problems (see stderr)";
-  }
-  std::unique_ptr<Context> context;
-  std::shared_ptr<const std::atomic<int>> counter;
-};
+using SceneRendererTest = kinema_test::ValidatedGpuTest;
 
 std::string default_figure() { return kinema_test::source_path("assets/default/figure.json"); }
 

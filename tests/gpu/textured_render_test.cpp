@@ -5,8 +5,6 @@
 // colours still override it.
 #include <gtest/gtest.h>
 
-#include <dlfcn.h>
-
 #include <cmath>
 #include <memory>
 
@@ -17,6 +15,7 @@
 #include "kinema/offline/load_gltf.h"
 #include "kinema/runtime/pose_at.h"
 #include "test_assets.h"
+#include "validated_gpu_test.h"
 
 namespace {
 
@@ -25,26 +24,11 @@ using namespace kinema::gpu;
 
 constexpr std::uint32_t kSize = 200;
 
-// See scene_renderer_test.cpp: keeps lavapipe loaded until LeakSanitizer has looked.
-const bool kPinnedLavapipe = dlopen("libvulkan_lvp.so", RTLD_NOW | RTLD_NODELETE) != nullptr;
-
 double decode(double c) { return c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4); }
 double encode(double c) { return c <= 0.0031308 ? 12.92 * c : 1.055 * std::pow(c, 1.0 / 2.4) - 0.055; }
 
-class TexturedRender : public ::testing::Test {
+class TexturedRender : public kinema_test::ValidatedGpuTest {
  protected:
-  void SetUp() override {
-    ContextOptions options;
-    options.validation = true;
-    context = std::make_unique<Context>(options);
-    counter = context->validation_counter();
-    ASSERT_TRUE(context->validation_enabled()) << "VK_LAYER_KHRONOS_validation is not installed";
-  }
-  void TearDown() override {
-    context.reset();
-    EXPECT_EQ(*counter, 0) << "the validation layer reported problems (see stderr)";
-  }
-
   Model load(const gltf_test::GltfFile& f, const std::string& name) {
     const std::string path = kinema_test::scratch_dir("textured_render_" + name) + "/quad.gltf";
     f.write_gltf(path);
@@ -65,9 +49,6 @@ class TexturedRender : public ::testing::Test {
     camera = renderer.camera(options);
     return renderer.render(posed, T, options);
   }
-
-  std::unique_ptr<Context> context;
-  std::shared_ptr<const std::atomic<int>> counter;
 };
 
 // The pixel under a world point, by the camera's matrices and Vulkan's viewport mapping.
