@@ -181,6 +181,31 @@ TEST(SkinJobRun, WritesNothingWhenInvalid) {
   EXPECT_EQ(rig.out_normals, std::vector<float>(3, -7.0f));
 }
 
+// With threads, each checks its own range's indices (skin_job.cpp): a bad
+// index in any range must still stop every thread before it writes.
+TEST(SkinJobRun, AnOutOfRangeBoneInAnyThreadsRangeWritesNothing) {
+  constexpr std::size_t kVertices = 4 * 32768 + 5;  // enough for four threads
+  for (int threads : {2, 4})
+    for (std::size_t vertex : {std::size_t{0}, kVertices / 2 + 3, kVertices - 1}) {
+      Rig rig({Eigen::Affine3d::Identity()}, 1, std::vector<std::uint16_t>(kVertices, 0),
+              std::vector<float>(kVertices, 1.0f), std::vector<float>(3 * kVertices, 1.0f), {});
+      rig.skin.bones[vertex] = 2;  // the palette has 1 bone + the identity
+      SkinJob job = rig.job(SkinningMethod::Lbs);
+      job.threads = threads;
+      try {
+        job.Run();
+        ADD_FAILURE() << "ran with bone index 2 at vertex " << vertex;
+      } catch (const Error& e) {
+        EXPECT_NE(std::string(e.what()).find("bone index 2 is outside the palette's 2 entries"), std::string::npos)
+            << e.what();
+      }
+      EXPECT_EQ(rig.out, std::vector<float>(3 * kVertices, -7.0f)) << threads << " threads, vertex " << vertex;
+      rig.skin.bones[vertex] = 1;
+      job.Run();
+      EXPECT_EQ(rig.out, std::vector<float>(3 * kVertices, 1.0f)) << threads << " threads, vertex " << vertex;
+    }
+}
+
 TEST(SkinningMethodName, RoundTripsThroughParse) {
   for (SkinningMethod method : {SkinningMethod::Lbs, SkinningMethod::Dqs}) {
     SkinningMethod parsed = method == SkinningMethod::Lbs ? SkinningMethod::Dqs : SkinningMethod::Lbs;

@@ -2,10 +2,23 @@
 // Not a normal header: skin_kernels_avx2.cpp and skin_kernels_avx512.cpp each
 // include it once inside their own `#pragma GCC target` region and namespace,
 // so one source gives an AVX2+FMA build (16 registers) and an AVX-512VL build
-// (32 registers, no spills of the eight per-vertex accumulators). The scalar
-// kernels finish each range's last vertices.
+// (32 registers). The AVX-512 file has its own 16-vertex LBS loop and uses
+// this one's DQS. The scalar kernels finish each range's last vertices.
 //
 // Inputs and outputs: SkinKernelArgs (skin_kernels.h).
+
+// A vertex's bone indices read four at a time into general registers: one
+// 64-bit load instead of four 16-bit ones, since the blend's loads (bone
+// records, broadcast weights, indices) are what an LBS block waits on.
+template <int kInfluences>
+class BoneIndices {
+ public:
+  explicit BoneIndices(const std::uint16_t* bones) { __builtin_memcpy(quads_, bones, sizeof(std::uint16_t) * kInfluences); }
+  std::size_t operator[](int k) const { return (quads_[k / 4] >> (16 * (k % 4))) & 0xffff; }
+
+ private:
+  std::uint64_t quads_[(kInfluences + 3) / 4] = {};
+};
 
 // Three registers of 8 interleaved xyz triples hold x at lanes {0,3,6} of the
 // first, {1,4,7} of the second and {2,5} of the third (y and z shifted by one):
@@ -95,17 +108,8 @@ void lbs_blocks(const SkinKernelArgs& a, std::size_t begin, std::size_t end) {
     // Unrolled, so the eight accumulators stay in registers, not on the stack.
 #pragma GCC unroll 8
     for (int i = 0; i < 8; ++i) {
-      const std::uint16_t* bones = a.bones + (j + i) * kInfluences;
+      const BoneIndices<kInfluences> bones(a.bones + (j + i) * kInfluences);
       const float* weights = a.weights + (j + i) * kInfluences;
-#ifdef KINEMA_SKIN_ZMM_BLEND
-      // One 16-float record per bone: one FMA per influence instead of two.
-      __m512 blend = _mm512_mul_ps(_mm512_set1_ps(weights[0]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[0]));
-      for (int k = 1; k < kInfluences; ++k)
-        blend = _mm512_fmadd_ps(_mm512_set1_ps(weights[k]), _mm512_load_ps(a.bone_data + std::size_t{kLbsBoneFloats} * bones[k]), blend);
-      top[i] = _mm512_castps512_ps256(blend);
-      row2[i] = _mm512_castps512_ps128(_mm512_shuffle_f32x4(blend, blend, 2));
-      continue;
-#endif
       const float* m = a.bone_data + std::size_t{kLbsBoneFloats} * bones[0];
       __m256 w = _mm256_broadcast_ss(weights);
       __m256 acc = _mm256_mul_ps(w, _mm256_load_ps(m));
@@ -262,10 +266,10 @@ BlockLoop block_loop(int influences) {
   }
 }
 
-// Whole blocks of 8 in SIMD, the rest (fewer than 8) in the scalar kernel.
-template <template <int> class Loop>
+// Whole blocks of kBlock vertices in SIMD, the rest in the scalar kernel.
+template <template <int> class Loop, std::size_t kBlock = 8>
 void run_blocks(const SkinKernelArgs& a, void (*scalar)(const SkinKernelArgs&)) {
-  const std::size_t blocks_end = a.begin + (a.end - a.begin) / 8 * 8;
+  const std::size_t blocks_end = a.begin + (a.end - a.begin) / kBlock * kBlock;
   block_loop<Loop>(a.influences)(a, a.begin, blocks_end);
   SkinKernelArgs tail = a;
   tail.begin = blocks_end;
