@@ -7,17 +7,26 @@
 //
 // Inputs and outputs: SkinKernelArgs (skin_kernels.h).
 
-// A vertex's bone indices read four at a time into general registers: one
-// 64-bit load instead of four 16-bit ones, since the blend's loads (bone
-// records, broadcast weights, indices) are what an LBS block waits on.
+// A vertex's bone indices, the first eight read four at a time into general
+// registers: one 64-bit load instead of four 16-bit ones, since the blend's
+// loads (bone records, broadcast weights, indices) are what an LBS block
+// waits on. A partial quad is read index by index (a 6-byte copy into a
+// 64-bit word stalls store forwarding: 3× slower at 3 influences), and so are
+// wider rows, where the shifts cost more than the loads they save.
 template <int kInfluences>
 class BoneIndices {
  public:
-  explicit BoneIndices(const std::uint16_t* bones) { __builtin_memcpy(quads_, bones, sizeof(std::uint16_t) * kInfluences); }
-  std::size_t operator[](int k) const { return (quads_[k / 4] >> (16 * (k % 4))) & 0xffff; }
+  explicit BoneIndices(const std::uint16_t* bones) : bones_(bones) {
+    for (int q = 0; q < kQuads; ++q) __builtin_memcpy(&quads_[q], bones + 4 * q, sizeof(std::uint64_t));
+  }
+  std::size_t operator[](int k) const {
+    return k < 4 * kQuads ? (quads_[k / 4] >> (16 * (k % 4))) & 0xffff : bones_[k];
+  }
 
  private:
-  std::uint64_t quads_[(kInfluences + 3) / 4] = {};
+  static constexpr int kQuads = kInfluences <= 8 ? kInfluences / 4 : 0;
+  const std::uint16_t* bones_;
+  std::uint64_t quads_[kQuads > 0 ? kQuads : 1];
 };
 
 // Three registers of 8 interleaved xyz triples hold x at lanes {0,3,6} of the
