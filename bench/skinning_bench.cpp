@@ -53,13 +53,14 @@ struct SyntheticRig {
     std::vector<std::uint16_t> order(kBones);
     std::iota(order.begin(), order.end(), 0);
     std::vector<float> w(influences);
+    std::vector<std::uint16_t> indices;
     for (std::size_t j = 0; j < kVertices; ++j) {
       std::shuffle(order.begin(), order.end(), random);  // distinct bones per vertex
       float sum = 0.0f;
       for (int k = 0; k < influences; ++k)
         sum += (w[k] = influences > 4 && k % 5 == 4 ? -1e-5f : 0.01f + std::abs(unit(random)));
       for (int k = 0; k < slots; ++k) {
-        skin.bones.push_back(k < influences ? order[k] : 0);
+        indices.push_back(k < influences ? order[k] : 0);
         skin.weights.push_back(k < influences ? w[k] / sum : 0.0f);
       }
       const Eigen::Vector3f n = Eigen::Vector3f(unit(random), unit(random), unit(random)).normalized();
@@ -68,6 +69,7 @@ struct SyntheticRig {
         rest_normals.push_back(n[c]);
       }
     }
+    skin.set_bones(std::move(indices));
     positions.resize(rest.size());
     normals.resize(rest.size());
   }
@@ -116,7 +118,7 @@ void dense_seed(benchmark::State& state) {
   Eigen::MatrixXd V(kDenseVertices, 3), W = Eigen::MatrixXd::Zero(kDenseVertices, kBones), U;
   for (std::size_t j = 0; j < kDenseVertices; ++j) {
     for (int c = 0; c < 3; ++c) V(j, c) = r.rest[3 * j + c];
-    for (int k = 0; k < kInfluences; ++k) W(j, r.skin.bones[j * kInfluences + k]) = r.skin.weights[j * kInfluences + k];
+    for (int k = 0; k < kInfluences; ++k) W(j, r.skin.bones()[j * kInfluences + k]) = r.skin.weights[j * kInfluences + k];
   }
   for (auto _ : state) {
     kinema::linear_blend_skinning(V, skeleton, r.T, W, U);

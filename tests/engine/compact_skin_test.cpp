@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "kinema/runtime/forward_kinematics.h"
@@ -31,7 +32,7 @@ Eigen::MatrixXd line(int vertices) {
 float weight_of(const CompactSkin& skin, size_t vertex, int bone) {
   float w = 0;
   for (int k = 0; k < skin.influences; ++k)
-    if (skin.bones[vertex * skin.influences + k] == bone) w += skin.weights[vertex * skin.influences + k];
+    if (skin.bones()[vertex * skin.influences + k] == bone) w += skin.weights[vertex * skin.influences + k];
   return w;
 }
 
@@ -79,7 +80,7 @@ TEST(CompactSkin, UsesAsManySlotsAsTheBusiestVertexNeeds) {
   EXPECT_EQ(skin.vertex_count(), 3u);
   // Vertex 0's unused slots hold weight 0 on bone 0.
   EXPECT_EQ(skin.weights[1], 0.0f);
-  EXPECT_EQ(skin.bones[1], 0);
+  EXPECT_EQ(skin.bones()[1], 0);
   EXPECT_EQ(skin.weights[2], 0.0f);
   EXPECT_EQ(skin.dropped_bound, 0.0);
 }
@@ -192,7 +193,7 @@ TEST(CompactSkin, GivesUnweightedVerticesTheIdentitySlot) {
       0.3, 0.7;
   CompactSkin skin;
   EXPECT_EQ(build_compact_skin(bones(2), line(2), W, kMaxInfluences, skin), 1);
-  EXPECT_EQ(skin.bones[0], 2);  // == #bones: the palette's trailing identity
+  EXPECT_EQ(skin.bones()[0], 2);  // == #bones: the palette's trailing identity
   EXPECT_EQ(skin.weights[0], 1.0f);
   EXPECT_EQ(skin.weights[1], 0.0f);
 }
@@ -239,9 +240,9 @@ TEST(CompactSkinFromLists, SumsAJointListedTwice) {
 TEST(CompactSkinFromLists, GivesAllZeroVerticesTheIdentitySlot) {
   CompactSkin skin;
   EXPECT_EQ(build_compact_skin(bones(5), line(2), {{0, 1}, {3}}, {{0, 0}, {1}}, 4, skin), 1);
-  EXPECT_EQ(skin.bones[0], 5);
+  EXPECT_EQ(skin.bones()[0], 5);
   EXPECT_EQ(skin.weights[0], 1.0f);
-  EXPECT_EQ(skin.bones[1], 3);
+  EXPECT_EQ(skin.bones()[1], 3);
 }
 
 TEST(CompactSkinFromLists, RenormalisesOldExportsWeights) {
@@ -249,4 +250,26 @@ TEST(CompactSkinFromLists, RenormalisesOldExportsWeights) {
   EXPECT_EQ(build_compact_skin(bones(2), line(1), {{0, 1}}, {{0.2, 0.2}}, 4, skin), 1);
   EXPECT_NEAR(weight_of(skin, 0, 0), 0.5f, 1e-6f);
   EXPECT_NEAR(weight_of(skin, 0, 1), 0.5f, 1e-6f);
+}
+
+TEST(CompactSkinBones, KnowsTheLargestIndexOfWhatWasSetLast) {
+  CompactSkin skin;
+  EXPECT_EQ(skin.largest_bone(), 0);
+  skin.set_bones({3, 0, 65535, 7});
+  EXPECT_EQ(skin.largest_bone(), 65535);
+  skin.set_bones({1, 2});
+  EXPECT_EQ(skin.largest_bone(), 2);
+  EXPECT_EQ(skin.bones(), (std::vector<std::uint16_t>{1, 2}));
+  skin.set_bones({});
+  EXPECT_EQ(skin.largest_bone(), 0);
+}
+
+TEST(CompactSkinBones, ABuiltSkinKnowsItsLargestIndex) {
+  CompactSkin skin;
+  Eigen::MatrixXd W = Eigen::MatrixXd::Zero(3, 3);
+  W(0, 0) = 1.0;
+  W(1, 2) = 1.0;  // vertex 2 has no weight: the identity entry, index #bones = 3
+  build_compact_skin(bones(3), line(3), W, kMaxInfluences, skin);
+  EXPECT_EQ(skin.largest_bone(), 3);
+  EXPECT_EQ(skin.largest_bone(), *std::max_element(skin.bones().begin(), skin.bones().end()));
 }

@@ -148,7 +148,7 @@ Deviation playback_deviation(const Model& original, int clip, const Model& reloa
 std::map<int, double> influences(const CompactSkin& skin, size_t j) {
   std::map<int, double> out;
   for (int k = 0; k < skin.influences; ++k)
-    if (skin.weights[j * skin.influences + k] > 0) out[skin.bones[j * skin.influences + k]] += skin.weights[j * skin.influences + k];
+    if (skin.weights[j * skin.influences + k] > 0) out[skin.bones()[j * skin.influences + k]] += skin.weights[j * skin.influences + k];
   return out;
 }
 
@@ -461,7 +461,7 @@ TEST(ExportGltfValidate, RejectsNormalsOfTheWrongSize) {
 
 TEST(ExportGltfValidate, RejectsSkinForAnotherVertexCount) {
   Model m = strip_model();
-  m.skin.bones.resize(m.skin.influences * 3);
+  m.skin.set_bones(std::vector<std::uint16_t>(m.skin.influences * 3, 0));
   m.skin.weights.resize(m.skin.influences * 3);
   expect_rejected(m);
 }
@@ -474,7 +474,9 @@ TEST(ExportGltfValidate, RejectsInfluenceCountOutOfRange) {
 
 TEST(ExportGltfValidate, RejectsInfluenceOnAMissingBone) {
   Model m = strip_model();
-  m.skin.bones[0] = 3;  // #bones is 2; 2 itself is the identity slot
+  std::vector<std::uint16_t> bones = m.skin.bones();
+  bones[0] = 3;  // #bones is 2; 2 itself is the identity slot
+  m.skin.set_bones(bones);
   expect_rejected(m);
 }
 

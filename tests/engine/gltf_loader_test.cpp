@@ -29,7 +29,7 @@ const Asset kAssets[] = {{"gltf/SimpleSkin/SimpleSkin.gltf", 2, 10, 1},
 std::map<int, double> influences(const kinema::CompactSkin& skin, int j) {
   std::map<int, double> out;
   for (int k = 0; k < skin.influences; ++k)
-    if (skin.weights[j * skin.influences + k] > 0) out[skin.bones[j * skin.influences + k]] += skin.weights[j * skin.influences + k];
+    if (skin.weights[j * skin.influences + k] > 0) out[skin.bones()[j * skin.influences + k]] += skin.weights[j * skin.influences + k];
   return out;
 }
 

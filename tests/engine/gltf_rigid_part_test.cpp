@@ -72,7 +72,7 @@ TEST(GltfRigidParts, EveryMeshNodeWithoutASkinBecomesABone) {
     for (int j = 3 * k; j < 3 * k + 3; ++j) {
       float on_bone = 0.0f;
       for (int s = 0; s < model.skin.influences; ++s)
-        if (model.skin.bones[j * model.skin.influences + s] == k) on_bone += model.skin.weights[j * model.skin.influences + s];
+        if (model.skin.bones()[j * model.skin.influences + s] == k) on_bone += model.skin.weights[j * model.skin.influences + s];
       EXPECT_EQ(on_bone, 1.0f) << "vertex " << j;
     }
   }

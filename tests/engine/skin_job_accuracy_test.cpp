@@ -37,6 +37,7 @@ struct RandomRig {
     skin.influences = influences;
     V.resize(vertices, 3);
     N.resize(vertices, 3);
+    std::vector<std::uint16_t> indices;
     for (std::size_t j = 0; j < vertices; ++j) {
       double sum = 0.0;
       std::vector<double> w(influences);
@@ -45,12 +46,13 @@ struct RandomRig {
         sum += w[k];
       }
       for (int k = 0; k < influences; ++k) {
-        skin.bones.push_back(static_cast<std::uint16_t>(w[k] > 0.0 ? bone(random) : 0));
+        indices.push_back(static_cast<std::uint16_t>(w[k] > 0.0 ? bone(random) : 0));
         skin.weights.push_back(static_cast<float>(w[k] / sum));
       }
       V.row(j) = Eigen::RowVector3d(3 + 5 * unit(random), -2 + 5 * unit(random), 5 + 5 * unit(random));
       N.row(j) = Eigen::RowVector3d(unit(random), unit(random), unit(random)).normalized();
     }
+    skin.set_bones(std::move(indices));
     for (std::size_t j = 0; j < vertices; ++j)
       for (int c = 0; c < 3; ++c) {
         rest.push_back(static_cast<float>(V(j, c)));
@@ -138,7 +140,7 @@ TEST(SkinReference, LbsNormalsFollowTheInverseTransposeOfTheBlend) {
   for (Eigen::Index j = 0; j < 200; ++j) {
     Eigen::Matrix4d M = Eigen::Matrix4d::Zero();
     for (int k = 0; k < 3; ++k) {
-      const std::size_t bone = rig.skin.bones[j * 3 + k];
+      const std::size_t bone = rig.skin.bones()[j * 3 + k];
       M += rig.skin.weights[j * 3 + k] *
            (bone < rig.T.size() ? rig.T[bone].matrix() : Eigen::Matrix4d::Identity());
     }
@@ -151,7 +153,7 @@ TEST(SkinJob, SingularLbsBlendGivesAZeroNormalNotNan) {
   // ½(I + Rx(180°)) = diag(1, 0, 0): no inverse; the cofactor matrix is 0.
   CompactSkin skin;
   skin.influences = 2;
-  skin.bones.assign({0, 1});
+  skin.set_bones({0, 1});
   skin.weights.assign({0.5f, 0.5f});
   Eigen::Affine3d half_turn = Eigen::Affine3d::Identity();
   half_turn.linear().diagonal() << 1, -1, -1;  // exactly, unlike AngleAxisd(π)
@@ -225,7 +227,7 @@ double joint_radius(SkinningMethod method, double twist) {
   }
   CompactSkin skin;
   skin.influences = 2;
-  skin.bones = bones;
+  skin.set_bones(bones);
   skin.weights = weights;
   std::vector<float> palette, positions(rest.size());
   bone_palette({Eigen::Affine3d::Identity(),

@@ -27,7 +27,7 @@ struct Rig {
       const std::vector<float>& weights, const std::vector<float>& positions,
       const std::vector<float>& normals) {
     skin.influences = influences;
-    skin.bones = bones;
+    skin.set_bones(bones);
     skin.weights = weights;
     rest = positions;
     rest_normals = normals;
@@ -52,6 +52,12 @@ struct Rig {
 
 Rig two_bone_rig() {
   return Rig({Eigen::Affine3d::Identity(), rotation_z(90)}, 2, {0, 1}, {0.5f, 0.5f}, {1, 0, 0}, {1, 0, 0});
+}
+
+void set_bone(CompactSkin& skin, std::size_t slot, std::uint16_t bone) {
+  std::vector<std::uint16_t> bones = skin.bones();
+  bones[slot] = bone;
+  skin.set_bones(std::move(bones));
 }
 
 void expect_rejected(const SkinJob& job, const std::string& words) {
@@ -98,7 +104,7 @@ TEST(SkinJobValidate, RejectsNullPalette) {
 
 TEST(SkinJobValidate, RejectsZeroVertices) {
   Rig rig = two_bone_rig();
-  rig.skin.bones.clear();
+  rig.skin.set_bones({});
   rig.skin.weights.clear();
   expect_rejected(rig.job(SkinningMethod::Lbs), "no vertices");
 }
@@ -112,7 +118,7 @@ TEST(SkinJobValidate, RejectsZeroInfluences) {
 TEST(SkinJobValidate, RejectsNineInfluencesWhichNoKernelHas) {
   Rig rig = two_bone_rig();
   rig.skin.influences = 9;
-  rig.skin.bones.assign(9, 0);
+  rig.skin.set_bones(std::vector<std::uint16_t>(9, 0));
   rig.skin.weights.assign(9, 1.0f / 9);
   expect_rejected(rig.job(SkinningMethod::Lbs), "influences per vertex is 9, not a stride");
 }
@@ -125,17 +131,17 @@ TEST(SkinJobValidate, RejectsBonesAndWeightsOfDifferentSizes) {
 
 TEST(SkinJobValidate, RejectsBoneIndexOutsideThePalette) {
   Rig rig = two_bone_rig();
-  rig.skin.bones[1] = 3;  // the palette has 2 bones + the identity: 3 entries
+  set_bone(rig.skin, 1, 3);  // the palette has 2 bones + the identity: 3 entries
   expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 3 is outside the palette's 3 entries");
 }
 
 TEST(SkinJobValidate, RejectsAnOutOfRangeBoneAnywhereInALargeSkin) {
-  // The index scan runs in wide vectors with a scalar tail: try both parts.
+  // The skin's largest index is found wherever it sits, also after a later change.
   for (std::size_t slot : {0, 63, 64, 1000, 1998, 1999}) {
     Rig rig({Eigen::Affine3d::Identity()}, 2, std::vector<std::uint16_t>(2000, 1),
             std::vector<float>(2000, 0.5f), std::vector<float>(3000, 0.0f), {});
     EXPECT_NO_THROW(rig.job(SkinningMethod::Lbs).Validate());
-    rig.skin.bones[slot] = 40000;
+    set_bone(rig.skin, slot, 40000);
     expect_rejected(rig.job(SkinningMethod::Lbs), "bone index 40000");
   }
 }
@@ -181,15 +187,14 @@ TEST(SkinJobRun, WritesNothingWhenInvalid) {
   EXPECT_EQ(rig.out_normals, std::vector<float>(3, -7.0f));
 }
 
-// With threads, each checks its own range's indices (skin_job.cpp): a bad
-// index in any range must still stop every thread before it writes.
+// A bad index in any thread's range stops the whole run before anything is written.
 TEST(SkinJobRun, AnOutOfRangeBoneInAnyThreadsRangeWritesNothing) {
   constexpr std::size_t kVertices = 4 * 32768 + 5;  // enough for four threads
   for (int threads : {2, 4})
     for (std::size_t vertex : {std::size_t{0}, kVertices / 2 + 3, kVertices - 1}) {
       Rig rig({Eigen::Affine3d::Identity()}, 1, std::vector<std::uint16_t>(kVertices, 0),
               std::vector<float>(kVertices, 1.0f), std::vector<float>(3 * kVertices, 1.0f), {});
-      rig.skin.bones[vertex] = 2;  // the palette has 1 bone + the identity
+      set_bone(rig.skin, vertex, 2);  // the palette has 1 bone + the identity
       SkinJob job = rig.job(SkinningMethod::Lbs);
       job.threads = threads;
       try {
@@ -200,7 +205,7 @@ TEST(SkinJobRun, AnOutOfRangeBoneInAnyThreadsRangeWritesNothing) {
             << e.what();
       }
       EXPECT_EQ(rig.out, std::vector<float>(3 * kVertices, -7.0f)) << threads << " threads, vertex " << vertex;
-      rig.skin.bones[vertex] = 1;
+      set_bone(rig.skin, vertex, 1);
       job.Run();
       EXPECT_EQ(rig.out, std::vector<float>(3 * kVertices, 1.0f)) << threads << " threads, vertex " << vertex;
     }

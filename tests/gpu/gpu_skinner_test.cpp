@@ -157,7 +157,7 @@ TEST_F(GpuSkinnerTest, DqsBlendsTwoRotationsInOppositeHemispheresAlongTheShortAr
   // sign flip the real parts nearly cancel and it would swing through 0°.
   CompactSkin skin;
   skin.influences = 2;
-  skin.bones = {0, 1};
+  skin.set_bones({0, 1});
   skin.weights = {0.5f, 0.5f};
   Eigen::MatrixXd V(1, 3), N(1, 3);
   V << 1, 0, 0;
@@ -181,7 +181,7 @@ TEST_F(GpuSkinnerTest, LbsTransformsNormalsByTheInverseTransposeOfTheBlend) {
   // renormalised: (0, 1, 2)/√5.
   CompactSkin skin;
   skin.influences = 1;
-  skin.bones = {0};
+  skin.set_bones({0});
   skin.weights = {1.0f};
   Eigen::MatrixXd V(1, 3), N(1, 3);
   V << 0, 1, 0;
@@ -201,7 +201,7 @@ TEST_F(GpuSkinnerTest, LbsTransformsNormalsByTheInverseTransposeOfTheBlend) {
 
 TEST_F(GpuSkinnerTest, UnweightedVertexStaysAtRest) {
   const Tube tube = make_tube(4);
-  ASSERT_EQ(tube.skin.bones[0], tube.bones) << "vertex 0 should sit on the identity entry";
+  ASSERT_EQ(tube.skin.bones()[0], tube.bones) << "vertex 0 should sit on the identity entry";
   GpuSkinner skinner(*context);
   skinner.upload(tube.skin, tube.V, tube.N, tube.bones);
   skinner.skin(random_rigid(tube.bones, 7));
@@ -315,7 +315,7 @@ TEST_F(GpuSkinnerTest, RejectsNineInfluences) {
   GpuSkinner skinner(*context);
   CompactSkin skin;
   skin.influences = 9;
-  skin.bones.assign(9, 0);
+  skin.set_bones(std::vector<std::uint16_t>(9, 0));
   skin.weights.assign(9, 1.0f / 9);
   expect_rejected([&] { skinner.upload(skin, Eigen::MatrixXd::Zero(1, 3), Eigen::MatrixXd::Zero(1, 3), 1); },
                   "9 influences");
@@ -325,7 +325,7 @@ TEST_F(GpuSkinnerTest, RejectsABoneIndexBeyondThePalette) {
   GpuSkinner skinner(*context);
   CompactSkin skin;
   skin.influences = 1;
-  skin.bones = {3};  // two bones: entries 0, 1 and the identity at 2
+  skin.set_bones({3});  // two bones: entries 0, 1 and the identity at 2
   skin.weights = {1.0f};
   expect_rejected([&] { skinner.upload(skin, Eigen::MatrixXd::Zero(1, 3), Eigen::MatrixXd::Zero(1, 3), 2); },
                   "bone index 3 is beyond the palette");
@@ -334,7 +334,7 @@ TEST_F(GpuSkinnerTest, RejectsABoneIndexBeyondThePalette) {
 TEST_F(GpuSkinnerTest, RejectsAPaletteLargerThanTheDeviceAllows) {
   CompactSkin skin;
   skin.influences = 1;
-  skin.bones = {0};
+  skin.set_bones({0});
   skin.weights = {1.0f};
   VkPhysicalDeviceLimits limits = context->properties().limits;
   limits.maxStorageBufferRange = 47 * 12;  // 12 floats a bone: room for 11 bones

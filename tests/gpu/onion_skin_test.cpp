@@ -192,7 +192,7 @@ TEST_F(GhostImages, AGhostOfAnotherMeshIsRejected) {
   N << 0, 0, 1;
   CompactSkin skin;
   skin.influences = 1;
-  skin.bones = {0};
+  skin.set_bones({0});
   skin.weights = {1.0f};
   other.upload(skin, V, N, 1);
   SceneView view;

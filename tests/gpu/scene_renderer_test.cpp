@@ -341,7 +341,7 @@ TEST_F(SceneRendererTest, RejectsAnEmptyTarget) {
 TEST_F(SceneRendererTest, RejectsAFaceIndexBeyondTheMesh) {
   CompactSkin skin;
   skin.influences = 1;
-  skin.bones = {0, 0, 0};
+  skin.set_bones({0, 0, 0});
   skin.weights = {1, 1, 1};
   const Eigen::MatrixXd V = Eigen::MatrixXd::Identity(3, 3);
   GpuSkinner skinner(*context);

@@ -413,7 +413,7 @@ void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vec
         clamped[next_touched * slots + k] = kept;
       }
       if (kept <= 0.0f) continue;
-      bones[j * stride + out] = skin.bones[j * slots + k];
+      bones[j * stride + out] = skin.bones()[j * slots + k];
       weights[j * stride + out] = kept;
       ++out;
     }
@@ -431,7 +431,7 @@ void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vec
       const Eigen::Vector3d v = m.V.row(touched[t]).transpose();
       Eigen::Vector3d shift = Eigen::Vector3d::Zero();
       for (int k = 0; k < slots; ++k) {
-        const std::size_t bone = skin.bones[touched[t] * slots + k];
+        const std::size_t bone = skin.bones()[touched[t] * slots + k];
         const double change = static_cast<double>(clamped[t * slots + k]) - original[t * slots + k];
         if (change != 0.0 && bone < n) shift += change * (T[bone] * v);
         else if (change != 0.0) shift += change * v;
@@ -472,11 +472,11 @@ void GltfExportJob::Validate() const {
     throw Error(file, "skin", std::to_string(m.skin.influences) + " influences per vertex, outside [1, " +
                                   std::to_string(kMaxInfluences) + "]");
   if (m.skin.vertex_count() != static_cast<std::size_t>(vertices) ||
-      m.skin.bones.size() != m.skin.weights.size())
+      m.skin.bones().size() != m.skin.weights.size())
     throw Error(file, "skin", "influences for " + std::to_string(m.skin.vertex_count()) + " vertices, the mesh has " +
                                   std::to_string(vertices));
-  for (const std::uint16_t bone : m.skin.bones)
-    if (bone > n) throw Error(file, "skin", "an influence names bone " + std::to_string(bone) + ", past the last");
+  if (m.skin.largest_bone() > n)
+    throw Error(file, "skin", "an influence names bone " + std::to_string(m.skin.largest_bone()) + ", past the last");
   for (std::size_t t = 0; t < m.ik_targets.size(); ++t)
     if (m.ik_targets[t].bone < 0 || m.ik_targets[t].bone >= static_cast<int>(n) || !m.ik_targets[t].position.allFinite())
       throw Error(file, "ik_targets[" + std::to_string(t) + "]", "names no bone of the model or is not finite");
@@ -500,7 +500,7 @@ void GltfExportJob::Validate() const {
     for (int j = part.first_vertex; j < part.first_vertex + part.vertex_count; ++j) {
       double on_bone = 0.0;
       for (int s = 0; s < slots; ++s)
-        if (m.skin.bones[j * slots + s] == part.bone) on_bone += m.skin.weights[j * slots + s];
+        if (m.skin.bones()[j * slots + s] == part.bone) on_bone += m.skin.weights[j * slots + s];
       if (!(std::abs(on_bone - 1.0) <= 1e-6))
         throw Error(file, place, "vertex " + std::to_string(j) + " is not weighted fully to the part's bone");
     }

@@ -103,13 +103,14 @@ class Compactor {
     skin_.kept_influences = static_cast<int>(needed);
     const int slots = compact_influence_stride(static_cast<int>(needed));
     skin_.influences = slots;
-    skin_.bones.assign(per_vertex_.size() * slots, 0);
+    std::vector<std::uint16_t> bones(per_vertex_.size() * slots, 0);
     skin_.weights.assign(per_vertex_.size() * slots, 0.0f);
     for (std::size_t j = 0; j < per_vertex_.size(); ++j)
       for (std::size_t k = 0; k < per_vertex_[j].size(); ++k) {
-        skin_.bones[j * slots + k] = static_cast<std::uint16_t>(per_vertex_[j][k].bone);
+        bones[j * slots + k] = static_cast<std::uint16_t>(per_vertex_[j][k].bone);
         skin_.weights[j * slots + k] = static_cast<float>(per_vertex_[j][k].weight);
       }
+    skin_.set_bones(std::move(bones));
   }
 
  private:
@@ -140,6 +141,11 @@ class Compactor {
 };
 
 }  // namespace
+
+void CompactSkin::set_bones(std::vector<std::uint16_t> bones) {
+  largest_bone_ = bones.empty() ? 0 : *std::max_element(bones.begin(), bones.end());
+  bones_ = std::move(bones);
+}
 
 int compact_influence_stride(int needed) {
   for (const int stride : kStrides)

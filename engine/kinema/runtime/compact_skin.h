@@ -3,7 +3,7 @@
 // fast CPU path (skin_job.h) and the GPU compute shader.
 //
 // Every vertex has `influences` slots (1..kMaxInfluences, one of
-// compact_influence_strides()). Slot k of vertex j is bones[j*influences + k],
+// compact_influence_strides()). Slot k of vertex j is bones()[j*influences + k],
 // weights[j*influences + k]. Unused slots have weight 0 and bone 0. Each
 // vertex's weights sum to 1 (renormalised on build). Weights may be negative
 // (weight solvers such as bounded biharmonic weights leave small negatives;
@@ -47,9 +47,16 @@ constexpr double kDropTolerance = 1e-7;
 int compact_influence_stride(int needed);
 
 struct CompactSkin {
-  int influences = 0;                // slots per vertex, 1..kMaxInfluences
-  std::vector<std::uint16_t> bones;  // #V·influences bone indices, ≤ #bones
-  std::vector<float> weights;        // #V·influences weights, each vertex's summing to 1
+  int influences = 0;          // slots per vertex, 1..kMaxInfluences
+  std::vector<float> weights;  // #V·influences weights, each vertex's summing to 1
+
+  // #V·influences bone indices, ≤ #bones. They are set as a whole so that the
+  // largest is known: SkinJob then checks them against the palette without
+  // reading them on every run (a scan of the indices was 5–7 % of a
+  // two-thread run, docs/benchmarks.md).
+  const std::vector<std::uint16_t>& bones() const { return bones_; }
+  void set_bones(std::vector<std::uint16_t> bones);
+  std::uint16_t largest_bone() const { return largest_bone_; }  // 0 when there are none
 
   // What building it found in the source weights (kinema info).
   std::size_t negative_weights = 0;  // source weights below zero
@@ -60,6 +67,10 @@ struct CompactSkin {
   double size = 0.0;                 // the rest mesh's bounding-box diagonal
 
   std::size_t vertex_count() const { return influences ? weights.size() / influences : 0; }
+
+ private:
+  std::vector<std::uint16_t> bones_;
+  std::uint16_t largest_bone_ = 0;
 };
 
 // Builds compact influences from the course's dense weights.

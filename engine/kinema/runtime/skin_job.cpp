@@ -14,12 +14,10 @@
 // and normals a block at a time; the scalar kernel does the last few vertices
 // of each range. Streaming (non-temporal) stores were tried twice, the second
 // time with whole aligned cache lines per block, and were slower both times,
-// so outputs go through the cache. With threads, each checks its own range's
-// bone indices before any writes (CheckedRanges).
+// so outputs go through the cache.
 #include "kinema/runtime/skin_job.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -84,75 +82,6 @@ Kernel pick_kernel(SkinningMethod method, SkinSimd simd) {
   }
 }
 
-std::uint16_t max_bone(const std::uint16_t* bones, std::size_t count) {
-  return skin_simd_supported(SkinSimd::Avx2) ? skin_max_bone_avx2(bones, count)
-                                             : skin_max_bone_scalar(bones, count);
-}
-
-// Every rule of Validate() but the bone index scan, which Run() spreads over
-// its threads.
-void validate_layout(const SkinJob& job) {
-  const CompactSkin* skin = job.skin;
-  if (!skin) reject("no skin (null pointer)");
-  if (!job.rest_positions) reject("no rest positions (null pointer)");
-  if (!job.positions) reject("no output positions (null pointer)");
-  if (!job.palette) reject("no bone palette (null pointer)");
-  if (skin->influences < 1 || skin->influences > kMaxInfluences ||
-      compact_influence_stride(skin->influences) != skin->influences)
-    reject("influences per vertex is " + std::to_string(skin->influences) +
-           ", not a stride the kernels have (1..8, 12, 16, 24, 32)");
-  if (skin->bones.size() != skin->weights.size())
-    reject("the skin has " + std::to_string(skin->bones.size()) + " bone indices but " +
-           std::to_string(skin->weights.size()) + " weights");
-  if (skin->vertex_count() == 0) reject("the skin has no vertices");
-  if (skin->bones.size() % static_cast<std::size_t>(skin->influences) != 0)
-    reject("the skin's influence arrays are not a whole number of vertices");
-  if (job.rest_normals && !job.normals) reject("rest normals given but no output for the normals");
-  if (!job.rest_normals && job.normals) reject("output normals requested but no rest normals given");
-  if (job.threads < 1) reject("threads is " + std::to_string(job.threads) + ", must be at least 1");
-  if (!skin_simd_supported(job.simd))
-    reject(std::string("this CPU cannot run the ") + skin_simd_name(job.simd) + " skinning path");
-}
-
-void reject_bone(std::uint16_t bone, std::size_t palette_bones) {
-  if (bone >= palette_bones)
-    reject("bone index " + std::to_string(bone) + " is outside the palette's " +
-           std::to_string(palette_bones) + " entries");
-}
-
-// The threads of one Run(): each checks the bone indices of its own range,
-// and none writes before all have found theirs inside the palette, so an
-// invalid skin still writes nothing. On a big mesh the scan then costs half
-// of a serial one, and it overlaps the threads' start.
-class CheckedRanges {
- public:
-  CheckedRanges(std::size_t parts, std::size_t palette_bones) : waiting_(parts), palette_bones_(palette_bones) {}
-
-  // Checks `count` indices; then waits for the other ranges. True when all are valid.
-  bool check(const std::uint16_t* bones, std::size_t count) {
-    const std::uint16_t largest = max_bone(bones, count);
-    std::uint16_t seen = largest_.load();
-    while (largest > seen && !largest_.compare_exchange_weak(seen, largest)) {}
-    waiting_.fetch_sub(1);
-    while (waiting_.load() > 0) std::this_thread::yield();
-    return !abandoned_.load() && largest_.load() < palette_bones_;
-  }
-
-  // Ranges whose threads never started: the others stop waiting and write nothing.
-  void abandon(std::size_t ranges) {
-    abandoned_.store(true);
-    waiting_.fetch_sub(ranges);
-  }
-
-  std::uint16_t largest() const { return largest_.load(); }
-
- private:
-  std::atomic<std::size_t> waiting_;
-  std::atomic<std::uint16_t> largest_{0};
-  std::atomic<bool> abandoned_{false};
-  std::size_t palette_bones_;
-};
-
 }  // namespace
 
 const char* skinning_method_name(SkinningMethod method) {
@@ -194,12 +123,32 @@ SkinSimd skin_simd_best() {
 }
 
 void SkinJob::Validate() const {
-  validate_layout(*this);
-  reject_bone(max_bone(skin->bones.data(), skin->bones.size()), palette_bones);
+  if (!skin) reject("no skin (null pointer)");
+  if (!rest_positions) reject("no rest positions (null pointer)");
+  if (!positions) reject("no output positions (null pointer)");
+  if (!palette) reject("no bone palette (null pointer)");
+  if (skin->influences < 1 || skin->influences > kMaxInfluences ||
+      compact_influence_stride(skin->influences) != skin->influences)
+    reject("influences per vertex is " + std::to_string(skin->influences) +
+           ", not a stride the kernels have (1..8, 12, 16, 24, 32)");
+  if (skin->bones().size() != skin->weights.size())
+    reject("the skin has " + std::to_string(skin->bones().size()) + " bone indices but " +
+           std::to_string(skin->weights.size()) + " weights");
+  if (skin->vertex_count() == 0) reject("the skin has no vertices");
+  if (skin->bones().size() % static_cast<std::size_t>(skin->influences) != 0)
+    reject("the skin's influence arrays are not a whole number of vertices");
+  if (skin->largest_bone() >= palette_bones)
+    reject("bone index " + std::to_string(skin->largest_bone()) + " is outside the palette's " +
+           std::to_string(palette_bones) + " entries");
+  if (rest_normals && !normals) reject("rest normals given but no output for the normals");
+  if (!rest_normals && normals) reject("output normals requested but no rest normals given");
+  if (threads < 1) reject("threads is " + std::to_string(threads) + ", must be at least 1");
+  if (!skin_simd_supported(simd))
+    reject(std::string("this CPU cannot run the ") + skin_simd_name(simd) + " skinning path");
 }
 
 void SkinJob::Run() const {
-  validate_layout(*this);
+  Validate();
   const std::size_t vertices = skin->vertex_count();
   const bool lbs = method == SkinningMethod::Lbs;
   // 16-bit indices reach at most 65536 entries; a longer palette's tail is never read.
@@ -209,7 +158,7 @@ void SkinJob::Run() const {
   else prepare_dqs(palette, entries, bone_data.data());
 
   SkinKernelArgs args;
-  args.bones = skin->bones.data();
+  args.bones = skin->bones().data();
   args.weights = skin->weights.data();
   args.influences = skin->influences;
   args.rest_positions = rest_positions;
@@ -221,43 +170,24 @@ void SkinJob::Run() const {
 
   const std::size_t useful = std::max<std::size_t>(1, vertices / kMinVerticesPerThread);
   const std::size_t parts = std::min<std::size_t>(static_cast<std::size_t>(threads), useful);
-  if (parts == 1) {
-    reject_bone(max_bone(skin->bones.data(), skin->bones.size()), palette_bones);
-    args.begin = 0;
-    args.end = vertices;
-    kernel(args);
-    return;
-  }
   const std::size_t step = (vertices / parts + kRangeAlignment - 1) / kRangeAlignment * kRangeAlignment;
-  auto range = [&](std::size_t part) {
-    SkinKernelArgs r = args;
-    r.begin = std::min(vertices, part * step);
-    r.end = part + 1 == parts ? vertices : std::min(vertices, (part + 1) * step);
-    return r;
-  };
-  CheckedRanges checked(parts, palette_bones);
-  auto skin_range = [&checked, kernel, influences = args.influences](const SkinKernelArgs& r) {
-    const std::size_t from = r.begin * influences, count = (r.end - r.begin) * influences;
-    if (checked.check(r.bones + from, count)) kernel(r);
-  };
-  {
-    std::vector<std::thread> workers;
-    workers.reserve(parts - 1);
-    struct Joiner {  // joins every started thread, also when a later start throws
-      std::vector<std::thread>& threads;
-      ~Joiner() {
-        for (std::thread& t : threads) t.join();
-      }
-    } joiner{workers};
-    try {
-      for (std::size_t part = 1; part < parts; ++part) workers.emplace_back(skin_range, range(part));
-    } catch (...) {
-      checked.abandon(parts - workers.size());  // the started threads return without writing
-      throw;
+  std::vector<std::thread> workers;
+  workers.reserve(parts - 1);
+  struct Joiner {  // joins every started thread, also when a later start throws
+    std::vector<std::thread>& threads;
+    ~Joiner() {
+      for (std::thread& t : threads) t.join();
     }
-    skin_range(range(0));
+  } joiner{workers};
+  for (std::size_t part = 1; part < parts; ++part) {
+    SkinKernelArgs range = args;
+    range.begin = std::min(vertices, part * step);
+    range.end = part + 1 == parts ? vertices : std::min(vertices, (part + 1) * step);
+    workers.emplace_back(kernel, range);
   }
-  reject_bone(checked.largest(), palette_bones);
+  args.begin = 0;
+  args.end = parts == 1 ? vertices : std::min(vertices, step);
+  kernel(args);
 }
 
 void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen::MatrixXd& V,
@@ -281,7 +211,7 @@ void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen:
       Eigen::Matrix<double, 3, 4> M = Eigen::Matrix<double, 3, 4>::Zero();
       double sum = 0.0;
       for (int k = 0; k < influences; ++k) {
-        M += skin.weights[j * influences + k] * bone(skin.bones[j * influences + k]).matrix().topRows<3>();
+        M += skin.weights[j * influences + k] * bone(skin.bones()[j * influences + k]).matrix().topRows<3>();
         sum += skin.weights[j * influences + k];
       }
       M /= sum;
@@ -297,9 +227,9 @@ void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen:
     } else {
       DualQuaternion blend;
       blend.real = Eigen::Quaterniond(0.0, 0.0, 0.0, 0.0);
-      const Eigen::Quaterniond& first = Q[skin.bones[j * influences]].real;
+      const Eigen::Quaterniond& first = Q[skin.bones()[j * influences]].real;
       for (int k = 0; k < influences; ++k) {
-        const DualQuaternion& q = Q[skin.bones[j * influences + k]];
+        const DualQuaternion& q = Q[skin.bones()[j * influences + k]];
         const double w = skin.weights[j * influences + k] * (q.real.dot(first) < 0.0 ? -1.0 : 1.0);
         blend.real.coeffs() += w * q.real.coeffs();
         blend.dual.coeffs() += w * q.dual.coeffs();

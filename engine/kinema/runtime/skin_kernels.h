@@ -31,10 +31,6 @@ struct SkinKernelArgs {
 constexpr int kLbsBoneFloats = 16;
 constexpr int kDqsBoneFloats = 8;
 
-// The largest of `count` bone indices (0 when count is 0), for Validate().
-std::uint16_t skin_max_bone_scalar(const std::uint16_t* bones, std::size_t count);
-std::uint16_t skin_max_bone_avx2(const std::uint16_t* bones, std::size_t count);
-
 void skin_lbs_scalar(const SkinKernelArgs& args);
 void skin_dqs_scalar(const SkinKernelArgs& args);
 void skin_lbs_avx2(const SkinKernelArgs& args);

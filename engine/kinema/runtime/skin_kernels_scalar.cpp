@@ -24,12 +24,6 @@ void cross(const float a[3], const float b[3], float out[3]) {
 
 }  // namespace
 
-std::uint16_t skin_max_bone_scalar(const std::uint16_t* bones, std::size_t count) {
-  std::uint16_t largest = 0;
-  for (std::size_t i = 0; i < count; ++i) largest = std::max(largest, bones[i]);
-  return largest;
-}
-
 void skin_lbs_scalar(const SkinKernelArgs& a) {
   const int influences = a.influences;
   for (std::size_t j = a.begin; j < a.end; ++j) {

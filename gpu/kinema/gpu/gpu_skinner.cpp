@@ -55,15 +55,15 @@ void validate_gpu_skin(const CompactSkin& skin, const Eigen::MatrixXd& V, const 
                     " influences per vertex; compact skins have 1..8, 12, 16, 24 or 32 (compact_skin.h)");
   const std::size_t vertices = static_cast<std::size_t>(V.rows());
   const std::size_t slots = vertices * static_cast<std::size_t>(skin.influences);
-  if (skin.bones.size() != slots || skin.weights.size() != slots)
+  if (skin.bones().size() != slots || skin.weights.size() != slots)
     throw Error(kFile, "influences",
                 "expected " + std::to_string(slots) + " influence slots for " + std::to_string(vertices) +
-                    " vertices, got " + std::to_string(skin.bones.size()) + " bones and " +
+                    " vertices, got " + std::to_string(skin.bones().size()) + " bones and " +
                     std::to_string(skin.weights.size()) + " weights");
   for (std::size_t s = 0; s < slots; ++s)
-    if (skin.bones[s] > bone_count)
+    if (skin.bones()[s] > bone_count)
       throw Error(kFile, "vertex " + std::to_string(s / skin.influences) + " slot " + std::to_string(s % skin.influences),
-                  "bone index " + std::to_string(skin.bones[s]) + " is beyond the palette of " +
+                  "bone index " + std::to_string(skin.bones()[s]) + " is beyond the palette of " +
                       std::to_string(bone_count + 1) + " entries");
   const std::uint64_t palette_bytes = (static_cast<std::uint64_t>(bone_count) + 1) * 12 * sizeof(float);
   if (palette_bytes > limits.maxStorageBufferRange)
@@ -169,9 +169,9 @@ void GpuSkinner::upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const
   rest_normals_ = Buffer(context_, vec3s, kStorage, Placement::DeviceLocal);
   rest_normals_.upload(normals.data(), vec3s);
 
-  std::vector<std::uint32_t> pairs((skin.bones.size() + 1) / 2, 0);
-  for (std::size_t s = 0; s < skin.bones.size(); ++s)
-    pairs[s / 2] |= static_cast<std::uint32_t>(skin.bones[s]) << (16 * (s % 2));
+  std::vector<std::uint32_t> pairs((skin.bones().size() + 1) / 2, 0);
+  for (std::size_t s = 0; s < skin.bones().size(); ++s)
+    pairs[s / 2] |= static_cast<std::uint32_t>(skin.bones()[s]) << (16 * (s % 2));
   bones_ = Buffer(context_, pairs.size() * sizeof(std::uint32_t), kStorage, Placement::DeviceLocal);
   bones_.upload(pairs.data(), bones_.size());
   weights_ = Buffer(context_, skin.weights.size() * sizeof(float), kStorage, Placement::DeviceLocal);

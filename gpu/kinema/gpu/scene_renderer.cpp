@@ -333,7 +333,7 @@ void SceneRenderer::set_mesh(const GpuSkinner& skinner, const Eigen::MatrixXi& F
   for (std::size_t j = 0; j < vertices; ++j) {
     glm::vec3 colour(0.0f);
     for (int k = 0; k < skin.influences; ++k)
-      colour += skin.weights[j * skin.influences + k] * bone_colour(skin.bones[j * skin.influences + k]);
+      colour += skin.weights[j * skin.influences + k] * bone_colour(skin.bones()[j * skin.influences + k]);
     weighted[j] = glm::vec4(colour, 1.0f);
   }
   const VkBufferUsageFlags vertex = VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, index = VK_BUFFER_USAGE_INDEX_BUFFER_BIT;
