@@ -67,5 +67,7 @@ if(KINEMA_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   # Orocos KDL, the peer IK solvers of bench/ik_kdl_bench.cpp; without it that one program is left out.
   find_package(orocos_kdl QUIET)
+  # An ozz-animation source tree, for bench/ozz_skinning_bench.cpp (not a Debian package).
+  set(KINEMA_OZZ_DIR "" CACHE PATH "ozz-animation source tree for the side-by-side skinning benchmark")
   add_subdirectory(bench)
 endif()
