@@ -1,7 +1,6 @@
 // The portable path: one vertex at a time, plain float code. It is also the
 // tail loop of the SIMD paths, so every path gives the same result per vertex
 // up to rounding.
-#include <algorithm>
 #include <cmath>
 
 #include "kinema/runtime/skin_kernels.h"
