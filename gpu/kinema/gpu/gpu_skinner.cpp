@@ -60,11 +60,13 @@ void validate_gpu_skin(const CompactSkin& skin, const Eigen::MatrixXd& V, const 
                 "expected " + std::to_string(slots) + " influence slots for " + std::to_string(vertices) +
                     " vertices, got " + std::to_string(skin.bones().size()) + " bones and " +
                     std::to_string(skin.weights.size()) + " weights");
-  for (std::size_t s = 0; s < slots; ++s)
-    if (skin.bones()[s] > bone_count)
-      throw Error(kFile, "vertex " + std::to_string(s / skin.influences) + " slot " + std::to_string(s % skin.influences),
-                  "bone index " + std::to_string(skin.bones()[s]) + " is beyond the palette of " +
-                      std::to_string(bone_count + 1) + " entries");
+  // The skin knows its largest index; the slots are searched only to name the bad one.
+  if (skin.largest_bone() > bone_count)
+    for (std::size_t s = 0; s < slots; ++s)
+      if (skin.bones()[s] > bone_count)
+        throw Error(kFile, "vertex " + std::to_string(s / skin.influences) + " slot " + std::to_string(s % skin.influences),
+                    "bone index " + std::to_string(skin.bones()[s]) + " is beyond the palette of " +
+                        std::to_string(bone_count + 1) + " entries");
   const std::uint64_t palette_bytes = (static_cast<std::uint64_t>(bone_count) + 1) * 12 * sizeof(float);
   if (palette_bytes > limits.maxStorageBufferRange)
     throw Error(kFile, "palette",
