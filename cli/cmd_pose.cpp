@@ -1,4 +1,4 @@
-// kinema pose FILE [--time T] [--clip K] [--angles A.json] [--skinning lbs|dqs] [--gpu] --out OUT.obj
+// kinema pose FILE [--time T] [--clip K] [--angles A.json] [--morph M:T=W] [--skinning lbs|dqs] [--gpu] --out OUT.obj
 #include <iostream>
 
 #include "command.h"
@@ -13,7 +13,7 @@ namespace kinema::cli {
 namespace {
 
 int run_pose(const std::vector<std::string>& args) {
-  std::set<std::string> with_value = kPoseOptions;
+  std::set<std::string> with_value = kMeshPoseOptions;
   with_value.insert({"--skinning", "--out"});
   const Arguments arguments = parse_arguments(args, with_value, {"--gpu"});
   const std::string input = single_input(arguments);
@@ -31,6 +31,10 @@ int run_pose(const std::vector<std::string>& args) {
     std::cerr << "kinema: skinning on " << context.device_name() << "\n";
     gpu::GpuSkinner skinner(context);
     skinner.upload(model.skin, model.V, model.N, model.skeleton.size());
+    if (!model.morphs.empty()) {
+      skinner.upload_morphs(model.morphs);
+      skinner.update_morph_weights(pose.morphs);
+    }
     skinner.set_method(method);
     skinner.skin(pose.T);
     std::vector<float> positions, normals;
@@ -41,7 +45,10 @@ int run_pose(const std::vector<std::string>& args) {
     // Course rigs: the dense weights exactly as SPEC §1 writes LBS.
     linear_blend_skinning(model.V, pose.skeleton, pose.T, model.W, U);
   } else {
-    skin_reference(method, model.skin, model.V, model.N, pose.T, U, NU);
+    // Morph targets first, then the skin (glTF 2.0 §3.7.2.2), in double precision.
+    Eigen::MatrixXd V, N;
+    morphed_rest_mesh(model, pose, V, N);
+    skin_reference(method, model.skin, V, N, pose.T, U, NU);
   }
   write_file_atomically(output, obj_text(U, model.F));
   std::cerr << "wrote " << output << " (" << U.rows() << " vertices, " << model.F.rows() << " faces)\n";
@@ -52,7 +59,7 @@ int run_pose(const std::vector<std::string>& args) {
 
 KINEMA_COMMAND("pose", "write the skinned mesh at a time or pose as OBJ",
                "usage: kinema pose FILE [--time T] [--clip K] [--angles A.json]\n"
-               "                   [--skinning lbs|dqs] [--gpu] --out OUT.obj\n\n"
+               "                   [--morph MESH:TARGET=W ...] [--skinning lbs|dqs] [--gpu] --out OUT.obj\n\n"
                "Writes the world-space skinned mesh: 'v x y z' lines (17 significant digits)\n"
                "in the file's vertex order, then 1-based 'f a b c' lines.\n"
                "FILE is a rig or a .kinema document; a document with neither --time nor\n"
@@ -61,6 +68,9 @@ KINEMA_COMMAND("pose", "write the skinned mesh at a time or pose as OBJ",
                "  --clip K        clip index or name (default 0, or a document's current\n"
                "                  clip; a glTF file without animation is posed at its bind pose)\n"
                "  --angles A.json {\"angles\": [[t1,b,t2], ...]} per bone, degrees, in place of a clip\n"
+               "  --morph MESH:TARGET=W  a morph target's weight on top of the clip's\n"
+               "                  (MESH and TARGET: names or indices, as kinema info lists them;\n"
+               "                  repeat for more targets)\n"
                "  --skinning M    lbs (default) or dqs (dual quaternions, rigid bones)\n"
                "  --gpu           skin in the Vulkan compute shader; the device is named on\n"
                "                  stderr; fails when no Vulkan device is usable\n"

@@ -1,4 +1,4 @@
-// kinema render FILE [--time T] [--clip K] [--angles A.json] [--size WxH] [--skinning lbs|dqs]
+// kinema render FILE [--time T] [--clip K] [--angles A.json] [--morph M:T=W] [--size WxH] [--skinning lbs|dqs]
 //                    [--yaw D] [--pitch D] [--distance D] [--weights] [--clay] [--wireframe]
 //                    [--no-bones] [--no-grid] (--out F.png | [--frames N] [--fps F] --out X.mp4|X.gif|DIR/)
 #include <iostream>
@@ -19,7 +19,7 @@ namespace {
 constexpr int kMaxSide = 8192;
 
 int run_render(const std::vector<std::string>& args) {
-  std::set<std::string> with_value = kPoseOptions;
+  std::set<std::string> with_value = kMeshPoseOptions;
   with_value.insert({"--size", "--skinning", "--yaw", "--pitch", "--distance", "--frames", "--fps", "--out"});
   const Arguments arguments =
       parse_arguments(args, with_value, {"--weights", "--clay", "--wireframe", "--no-bones", "--no-grid"});
@@ -50,8 +50,8 @@ int run_render(const std::vector<std::string>& args) {
       if (frames < 1 || frames > video::kMaxPlayblastFrames)
         throw UsageError("--frames must be 1 to " + std::to_string(video::kMaxPlayblastFrames));
     }
-    if (arguments.has("--time") || arguments.has("--angles"))
-      throw UsageError("--frames spans the whole clip; it cannot be combined with --time or --angles");
+    if (arguments.has("--time") || arguments.has("--angles") || arguments.has("--morph"))
+      throw UsageError("--frames spans the whole clip; it cannot be combined with --time, --angles or --morph");
   } else if (arguments.has("--fps")) {
     throw UsageError("--fps is the rate of a video (--out X.mp4 or X.gif)");
   }
@@ -65,6 +65,7 @@ int run_render(const std::vector<std::string>& args) {
   if (!animation) {
     gpu::ModelRenderer renderer(context, model, std::uint32_t(width), std::uint32_t(height));
     const Pose pose = pose_from_arguments(loaded, arguments);
+    if (!model.morphs.empty()) renderer.skinner().update_morph_weights(pose.morphs);
     options.framed = renderer.skinned_box(pose.skeleton, pose.T, options.method);
     gpu::write_png(output, renderer.render(pose.skeleton, pose.T, options));
     std::cerr << "wrote " << output << " (" << width << "x" << height << ")\n";
@@ -85,8 +86,8 @@ int run_render(const std::vector<std::string>& args) {
 }  // namespace
 
 KINEMA_COMMAND("render", "render the posed model and skeleton to PNG, or a clip to MP4 or GIF (headless Vulkan)",
-               "usage: kinema render FILE [--time T] [--clip K] [--angles A.json] [--size WxH]\n"
-               "                     [--skinning lbs|dqs] [--yaw D] [--pitch D] [--distance D]\n"
+               "usage: kinema render FILE [--time T] [--clip K] [--angles A.json] [--morph MESH:TARGET=W ...]\n"
+               "                     [--size WxH] [--skinning lbs|dqs] [--yaw D] [--pitch D] [--distance D]\n"
                "                     [--weights] [--clay] [--wireframe] [--no-bones] [--no-grid] --out F.png\n"
                "       kinema render FILE [--frames N] [--fps F] [--clip K] [options] --out X.mp4|X.gif|DIR/\n\n"
                "Skins the mesh in the Vulkan compute shader and draws it lit in its materials'\n"
@@ -96,6 +97,8 @@ KINEMA_COMMAND("render", "render the posed model and skeleton to PNG, or a clip 
                "  --time T        seconds into the clip (default 0)\n"
                "  --clip K        clip index or name (default 0)\n"
                "  --angles A.json {\"angles\": [[t1,b,t2], ...]} per bone, degrees, in place of a clip\n"
+               "  --morph MESH:TARGET=W  a morph target's weight on top of the clip's (names or\n"
+               "                  indices, as kinema info lists them; repeat for more)\n"
                "  --size WxH      image size in pixels (default 800x600, at most 8192 a side)\n"
                "  --skinning M    lbs (default) or dqs\n"
                "  --yaw D         camera turn about the up axis, degrees (default 30)\n"

@@ -2,9 +2,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
+#include "kinema/document/morph_names.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/json_limits.h"
 #include "kinema/offline/load_model.h"
@@ -15,6 +17,7 @@
 namespace kinema::cli {
 
 const std::set<std::string> kPoseOptions = {"--time", "--clip", "--angles"};
+const std::set<std::string> kMeshPoseOptions = {"--time", "--clip", "--angles", "--morph"};
 
 Input load_input(const std::string& path) {
   Input input;
@@ -30,6 +33,7 @@ Input load_input(const std::string& path) {
   shown_pose(doc, saved.skeleton, saved.T);
   saved.clip = doc.state.current;
   saved.time = doc.time;
+  saved.morphs = shown_morph_weights(doc);
   input.saved = std::move(saved);
   return input;
 }
@@ -78,6 +82,38 @@ Skeleton read_angles(const std::string& path, const Skeleton& skeleton) {
   return posed;
 }
 
+namespace {
+
+// --morph MESH:TARGET=W, on top of the clip's weights.
+void apply_morph_options(const Model& model, const Arguments& arguments, MorphWeights& weights) {
+  if (!arguments.has("--morph")) return;
+  for (const std::string& option : arguments.all("--morph")) {
+    const std::size_t colon = option.rfind(':', option.find('='));
+    const std::size_t equals = option.rfind('=');
+    if (colon == std::string::npos || equals == std::string::npos || equals < colon)
+      throw UsageError("--morph expects MESH:TARGET=W, got \"" + option + "\"");
+    const std::string mesh = option.substr(0, colon), target = option.substr(colon + 1, equals - colon - 1);
+    const std::string value = option.substr(equals + 1);
+    char* end = nullptr;
+    const double w = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(w))
+      throw UsageError("--morph " + option + ": the weight \"" + value + "\" is not a finite number");
+    const int s = morph_set_index(model.morphs, mesh);
+    if (s < 0)
+      throw Error(model.path, "--morph " + option,
+                  "no mesh with morph targets is named or numbered \"" + mesh + "\" (the file has " +
+                      std::to_string(model.morphs.size()) + ")");
+    const int t = morph_target_index(model.morphs[s], target);
+    if (t < 0)
+      throw Error(model.path, "--morph " + option,
+                  "mesh " + model.morphs[s].name + " has no target named or numbered \"" + target + "\" (it has " +
+                      std::to_string(model.morphs[s].targets.size()) + ")");
+    weights[s][t] = w;
+  }
+}
+
+}  // namespace
+
 Pose pose_from_arguments(const Input& input, const Arguments& arguments) {
   const Model& model = input.model;
   Pose pose;
@@ -86,13 +122,25 @@ Pose pose_from_arguments(const Input& input, const Arguments& arguments) {
       throw UsageError("--angles gives the whole pose; it cannot be combined with --time or --clip");
     pose.skeleton = read_angles(*angles, model.skeleton);
     forward_kinematics(pose.skeleton, pose.T);
-    return pose;
+    pose.morphs = default_morph_weights(model.morphs);
+  } else if (input.saved && !arguments.has("--time") && !arguments.has("--clip")) {
+    pose = *input.saved;
+  } else {
+    pose.clip = chosen_clip(input, arguments);
+    pose.time = arguments.number("--time", 0.0);
+    pose_at(model, pose.clip, pose.time, pose.skeleton, pose.T);
+    pose.morphs = morph_weights_at(model, pose.clip, pose.time);
   }
-  if (input.saved && !arguments.has("--time") && !arguments.has("--clip")) return *input.saved;
-  pose.clip = chosen_clip(input, arguments);
-  pose.time = arguments.number("--time", 0.0);
-  pose_at(model, pose.clip, pose.time, pose.skeleton, pose.T);
+  apply_morph_options(model, arguments, pose.morphs);
   return pose;
+}
+
+void morphed_rest_mesh(const Model& model, const Pose& pose, Eigen::MatrixXd& V, Eigen::MatrixXd& N) {
+  if (model.morphs.empty()) {
+    V = model.V, N = model.N;
+    return;
+  }
+  morph_mesh(model.morphs, pose.morphs, model.V, model.N, V, N);
 }
 
 std::string required_output(const Arguments& arguments) {

@@ -13,11 +13,15 @@ namespace kinema::cli {
 // Options that every posing command accepts (pose, tips, render, ...).
 extern const std::set<std::string> kPoseOptions;  // --time --clip --angles
 
+// Options of the commands that draw or write the mesh (pose, render).
+extern const std::set<std::string> kMeshPoseOptions;  // kPoseOptions and --morph
+
 // The pose the arguments ask for: --angles A.json, or the clip at --time
 // (default 0), or a document's saved pose. --angles excludes --time and --clip.
 struct Pose {
   Skeleton skeleton;  // with the pose's angles (and a glTF clip's motion)
   Transforms T;       // rest -> pose space per bone
+  MorphWeights morphs;  // per morph set, per target: the clip's (or default) weights, then --morph
   int clip = -1;
   double time = 0.0;
 };
@@ -44,7 +48,13 @@ int chosen_clip(const Input& input, const Arguments& arguments);
 Skeleton read_angles(const std::string& path, const Skeleton& skeleton);
 
 // A document with neither --time, --clip nor --angles gives its saved pose.
+// Each --morph MESH:TARGET=W (MESH a morph set's name or index, TARGET a
+// target's name or index, W a finite weight) then sets one target's weight.
 Pose pose_from_arguments(const Input& input, const Arguments& arguments);
+
+// The mesh of a pose in rest space: the model's V and N morphed by the pose's
+// weights (V and N themselves when the model has no morph targets).
+void morphed_rest_mesh(const Model& model, const Pose& pose, Eigen::MatrixXd& V, Eigen::MatrixXd& N);
 
 // The output path given by --out, or a UsageError.
 std::string required_output(const Arguments& arguments);

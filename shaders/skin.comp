@@ -1,5 +1,5 @@
 #version 450
-// Skinning of one vertex per invocation, LBS or DQS (kinema/gpu/gpu_skinner.h).
+// Morphing and skinning of one vertex per invocation, LBS or DQS (kinema/gpu/gpu_skinner.h).
 // Influences: `influences` slots per vertex; bone indices are uint16 packed two
 // per uint32 (slot p in word p/2, low half first); the palette has #bones + 1
 // entries, the last the identity for unweighted vertices.
@@ -15,11 +15,23 @@ layout(std430, set = 0, binding = 4) readonly buffer Palette { vec4 palette[]; }
 layout(std430, set = 0, binding = 5) readonly buffer DualQuaternions { vec4 dual_quaternions[]; };
 layout(std430, set = 0, binding = 6) writeonly buffer Positions { float positions[]; };
 layout(std430, set = 0, binding = 7) writeonly buffer Normals { float normals[]; };
+// Morph targets: vertex j's entries are [morph_offsets[j], morph_offsets[j + 1]),
+// each a target's deltas for it; a weight per target (kinema/gpu/gpu_skinner.h).
+layout(std430, set = 0, binding = 8) readonly buffer MorphOffsets { uint morph_offsets[]; };
+struct MorphDelta {
+  vec3 position;
+  uint target;
+  vec3 normal;
+  float unused;
+};
+layout(std430, set = 0, binding = 9) readonly buffer MorphDeltas { MorphDelta morph_deltas[]; };
+layout(std430, set = 0, binding = 10) readonly buffer MorphWeights { float morph_weights[]; };
 
 layout(push_constant) uniform Push {
   uint vertex_count;
   uint influences;
   uint method;  // 0 LBS, 1 DQS
+  uint morphed;  // 1 when the mesh has morph targets
 } push;
 
 uint bone_of(uint slot) {
@@ -37,6 +49,15 @@ void main() {
   if (j >= push.vertex_count) return;
   vec3 v = vec3(rest_positions[3 * j], rest_positions[3 * j + 1], rest_positions[3 * j + 2]);
   vec3 n = vec3(rest_normals[3 * j], rest_normals[3 * j + 1], rest_normals[3 * j + 2]);
+  // Morph, then skin (glTF 2.0 §3.7.2.2). The normal need not be unit here:
+  // both methods normalise what they output.
+  if (push.morphed != 0u) {
+    for (uint e = morph_offsets[j]; e < morph_offsets[j + 1u]; ++e) {
+      float w = morph_weights[morph_deltas[e].target];
+      v += w * morph_deltas[e].position;
+      n += w * morph_deltas[e].normal;
+    }
+  }
   uint first = j * push.influences;
   vec3 p;
   vec3 m;

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "cli_run.h"
+#include "engine/gltf_morph_rigs.h"
 #include "kinema/document/bake_clip.h"
 #include "kinema/document/document_file.h"
 #include "kinema/offline/file_io.h"
@@ -81,6 +82,37 @@ TEST(GltfValidator, EveryExportHasNoErrorsAndNoWarnings) {
       ASSERT_EQ(result.status, 0) << inputs[i] << ": " << result.output;
       written.push_back(out);
     }
+  const auto report = validate(written);
+  EXPECT_EQ(report.status, 0) << report.output;
+  for (const std::string& file : written)
+    EXPECT_NE(report.output.find(file + ": 0 errors, 0 warnings"), std::string::npos) << report.output;
+}
+
+TEST(GltfValidator, MorphTargetExportsHaveNoErrorsAndNoWarnings) {
+  // The morph sample (assets/morph), a skinned mesh's targets with a LINEAR
+  // weights channel, and a rigid part's with STEP and CUBICSPLINE ones.
+  REQUIRE_VALIDATOR();
+  const std::string dir = kinema_test::scratch_dir("gltf_validator_morphs");
+  const std::vector<std::pair<std::string, gltf_test::GltfFile>> sources = {
+      {"face", gltf_test::morph_chain_rig()},
+      {"lid_step", gltf_test::morph_prop_rig("STEP")},
+      {"lid_cubic", gltf_test::morph_prop_rig("CUBICSPLINE")}};
+  std::vector<std::string> written;
+  std::vector<std::pair<std::string, std::string>> files = {{"blob", kinema_test::source_path("assets/morph/blob.gltf")}};
+  for (const auto& [name, file] : sources) {
+    files.push_back({name, dir + "/" + name + ".gltf"});
+    file.write_gltf(files.back().second);
+  }
+  // The sample is the project's own and must itself be valid.
+  written.push_back(files.front().second);
+  for (const auto& [name, source] : files) {
+    for (const char* extension : {".gltf", ".glb"}) {
+      const std::string out = dir + "/" + name + "_export" + extension;
+      const auto result = run_kinema("export " + quoted(source) + " --out " + quoted(out));
+      ASSERT_EQ(result.status, 0) << name << ": " << result.output;
+      written.push_back(out);
+    }
+  }
   const auto report = validate(written);
   EXPECT_EQ(report.status, 0) << report.output;
   for (const std::string& file : written)

@@ -202,7 +202,7 @@ TEST(ApplyClip, AnglesTurnABoneOnTopOfTheClipsMotion) {
   // The root is untouched by the child's angles.
   Transforms root_only;
   Skeleton plain = two_joints();
-  apply_clip(Clip{"", {}, clip.transforms, 0.0}, 0.5, plain);
+  apply_clip(Clip{"", {}, clip.transforms, 0.0, {}}, 0.5, plain);
   forward_kinematics(plain, root_only);
   EXPECT_EQ(T[0].matrix(), root_only[0].matrix());
 }

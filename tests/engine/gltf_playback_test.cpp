@@ -7,6 +7,7 @@
 
 #include "gltf_test_file.h"
 #include "kinema/offline/load_gltf.h"
+#include "kinema/runtime/error.h"
 #include "kinema/runtime/pose_at.h"
 #include "test_assets.h"
 
@@ -150,11 +151,17 @@ TEST(GltfPlayback, ScaleChannelScalesAboutTheJoint) {
   EXPECT_LT((bone0_at(model, 0.5).linear() - Eigen::Vector3d(2, 1, 1).asDiagonal().toDenseMatrix()).norm(), 1e-12);
 }
 
-TEST(GltfPlayback, MorphWeightChannelsAreIgnored) {
+TEST(GltfPlayback, AWeightsChannelOnAMeshWithoutMorphTargetsIsRefused) {
+  // glTF animates weights only of a mesh that has targets (gltf_morph_test.cpp plays those).
   GltfFile f = two_joint_rig();
   add_channel(f, 0, "translation", "LINEAR", {0, 1}, {0, 0, 0, 1, 0, 0});
   f.doc["animations"][0]["samplers"].push_back({{"input", f.floats({0, 1}, "SCALAR", 1)}, {"output", f.floats({0, 1}, "SCALAR", 1)}});
   f.doc["animations"][0]["channels"].push_back({{"sampler", 1}, {"target", {{"node", 2}, {"path", "weights"}}}});
-  const kinema::Model model = load_written(f, "weights");
-  EXPECT_EQ(model.clips[0].transforms->channels.size(), 1u);
+  try {
+    load_written(f, "weights");
+    FAIL() << "expected an error";
+  } catch (const kinema::Error& e) {
+    EXPECT_EQ(e.place(), "animations[0].channels[1]");
+    EXPECT_NE(std::string(e.what()).find("whose mesh has no morph targets"), std::string::npos) << e.what();
+  }
 }

@@ -258,7 +258,7 @@ struct ReferenceGltf {
     if (a >= 0) {
       const json& animation = doc["animations"][a];
       for (const json& channel : animation["channels"]) {
-        if (channel["target"]["node"] != node) continue;
+        if (channel["target"]["node"] != node || channel["target"]["path"] == "weights") continue;
         const json& sampler = animation["samplers"][channel["sampler"].get<int>()];
         const std::vector<double> times = floats(sampler["input"]), values = floats(sampler["output"]);
         const std::string path = channel["target"]["path"];

@@ -277,9 +277,38 @@ json limits_json(const Bone& bone) {
 
 json quaternion_json(const Eigen::Quaterniond& q) { return json::array({q.x(), q.y(), q.z(), q.w()}); }
 
+// An exported mesh with morph targets: the model's sets on it, one after
+// another, and the node that carries it (a "weights" channel's target).
+struct MorphedMesh {
+  int node = -1;
+  std::vector<int> sets;  // indices into Model::morphs, in target order
+  std::size_t targets = 0;
+};
+
+// The weights of a mesh's targets, set after set, at time t of a clip.
+std::vector<double> mesh_weights_at(const Model& model, const Clip& clip, const MorphedMesh& mesh, double t) {
+  MorphWeights weights = default_morph_weights(model.morphs);
+  apply_clip_morphs(clip, t, weights);
+  std::vector<double> out;
+  for (const int s : mesh.sets) out.insert(out.end(), weights[s].begin(), weights[s].end());
+  return out;
+}
+
+// A clip's morph channels and morph tracks as one "weights" channel per
+// exported mesh that they animate. A mesh holding one set that only a channel
+// animates gets that channel exactly as it came (sampler, times, values); a
+// mesh holding several sets, or whose targets have morph tracks (the editor's
+// keys), is sampled at the union of the channels' and tracks' key times and
+// the bone samples, LINEAR; a Catmull-Rom track adds a sample every 1/fps s
+// between its keys, and a step track one just before each key, so that the
+// LINEAR samples follow its curve.
+void add_weights_channels(const Model& model, const Clip& clip, const std::vector<MorphedMesh>& meshes,
+                          const std::vector<float>& bone_times, double fps, Buffer& buffer, json& samplers,
+                          json& channels);
+
 // Writes one clip as an animation; returns the number of sample times.
 std::size_t add_animation(const Model& model, int clip_index, double fps, const std::vector<LocalTRS>& rest,
-                          Buffer& buffer, json& animations) {
+                          const std::vector<MorphedMesh>& morphed, Buffer& buffer, json& animations) {
   const Clip& clip = model.clips[clip_index];
   const std::string place = "clips[" + std::to_string(clip_index) + "]";
   const double size = model_size(model.V);
@@ -325,6 +354,7 @@ std::size_t add_animation(const Model& model, int clip_index, double fps, const 
     if (moves_s) add_channel(i, "scale", scales, "VEC3");
     if (moves_r) add_rotation_channel(i);
   }
+  add_weights_channels(model, clip, morphed, times, fps, buffer, samplers, channels);
   // glTF needs at least one channel per animation: a clip that holds the rest
   // pose still keeps its name and time range through bone 0's rotation.
   if (channels.empty()) add_rotation_channel(0);
@@ -333,6 +363,64 @@ std::size_t add_animation(const Model& model, int clip_index, double fps, const 
   if (clip.length > 0) animation["extras"] = {{"kinema", {{"length", clip.length}}}};
   animations.push_back(animation);
   return samples;
+}
+
+const char* sampler_name(TransformChannel::Sampler sampler) {
+  switch (sampler) {
+    case TransformChannel::Sampler::Step: return "STEP";
+    case TransformChannel::Sampler::Linear: return "LINEAR";
+    case TransformChannel::Sampler::CubicSpline: return "CUBICSPLINE";
+  }
+  return "LINEAR";
+}
+
+// The times at which a morph track's LINEAR samples follow its interpolation.
+void add_morph_track_times(const MorphTrack& track, double fps, std::vector<float>& times) {
+  for (std::size_t k = 0; k < track.keys.size(); ++k) {
+    const float t = static_cast<float>(track.keys[k].first);
+    times.push_back(t);
+    if (track.interpolation == Interpolation::Step && k > 0)
+      times.push_back(std::nextafter(t, -std::numeric_limits<float>::infinity()));
+  }
+  if (track.interpolation != Interpolation::CatmullRom) return;
+  const double first = track.keys.front().first, last = track.keys.back().first;
+  for (double k = std::ceil(first * fps); k / fps < last; ++k) times.push_back(static_cast<float>(k / fps));
+}
+
+void add_weights_channels(const Model& model, const Clip& clip, const std::vector<MorphedMesh>& meshes,
+                          const std::vector<float>& bone_times, double fps, Buffer& buffer, json& samplers,
+                          json& channels) {
+  for (const MorphedMesh& mesh : meshes) {
+    auto on_mesh = [&](int set) { return std::find(mesh.sets.begin(), mesh.sets.end(), set) != mesh.sets.end(); };
+    std::vector<const MorphChannel*> animating;
+    for (const MorphChannel& channel : clip.morph_channels)
+      if (on_mesh(channel.set)) animating.push_back(&channel);
+    std::vector<const MorphTrack*> keyed;
+    for (const MorphTrack& track : clip.morph_tracks)
+      if (on_mesh(track.set) && !track.keys.empty()) keyed.push_back(&track);
+    if (animating.empty() && keyed.empty()) continue;
+    std::vector<float> times, values;
+    const char* interpolation = "LINEAR";
+    if (mesh.sets.size() == 1 && keyed.empty()) {
+      const MorphChannel& channel = *animating.front();
+      times.assign(channel.times.begin(), channel.times.end());
+      values.assign(channel.values.begin(), channel.values.end());
+      interpolation = sampler_name(channel.sampler);
+    } else {
+      times = bone_times;
+      for (const MorphChannel* channel : animating) times.insert(times.end(), channel->times.begin(), channel->times.end());
+      for (const MorphTrack* track : keyed) add_morph_track_times(*track, fps, times);
+      std::sort(times.begin(), times.end());
+      times.erase(std::unique(times.begin(), times.end()), times.end());
+      for (const float t : times)
+        for (const double w : mesh_weights_at(model, clip, mesh, t)) values.push_back(static_cast<float>(w));
+    }
+    const auto [tmin, tmax] = bounds(times, 1);
+    const int input = add_accessor(buffer, times, kFloat, "SCALAR", times.size(), 0, tmin, tmax);
+    const int output = add_accessor(buffer, values, kFloat, "SCALAR", values.size(), 0);
+    samplers.push_back({{"input", input}, {"output", output}, {"interpolation", interpolation}});
+    channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", mesh.node}, {"path", "weights"}}}});
+  }
 }
 
 }  // namespace
@@ -509,6 +597,27 @@ void GltfExportJob::Validate() const {
     for (int c = 0; c < 3; ++c)
       if (vertex_part[m.F(f, c)] != face_part[f])
         throw Error(file, "mesh", "triangle " + std::to_string(f) + " joins a rigid part to another part of the mesh");
+  validate_morphs(file, m.morphs, vertices, nullptr);
+  // A glTF mesh's targets move that mesh alone, so a set must lie in one part.
+  for (std::size_t s = 0; s < m.morphs.size(); ++s) {
+    const MorphSet& set = m.morphs[s];
+    for (int j = set.first_vertex; j < set.first_vertex + set.vertex_count; ++j)
+      if (vertex_part[j] != vertex_part[set.first_vertex])
+        throw Error(file, "morph set " + std::to_string(s) + " (" + set.name + ")",
+                    "spans a rigid part and another part of the mesh");
+  }
+  for (const int c : clips)
+    if (c >= 0 && c < static_cast<int>(m.clips.size()))
+      for (const MorphChannel& channel : m.clips[c].morph_channels)
+        if (channel.set < 0 || channel.set >= static_cast<int>(m.morphs.size()) ||
+            channel.targets != static_cast<int>(m.morphs[channel.set].targets.size()))
+          throw Error(file, "clips[" + std::to_string(c) + "]", "a morph channel does not fit the model's morph targets");
+  for (const int c : clips)
+    if (c >= 0 && c < static_cast<int>(m.clips.size()))
+      for (const MorphTrack& track : m.clips[c].morph_tracks)
+        if (track.set < 0 || track.set >= static_cast<int>(m.morphs.size()) || track.target < 0 ||
+            track.target >= static_cast<int>(m.morphs[track.set].targets.size()))
+          throw Error(file, "clips[" + std::to_string(c) + "]", "a morph track names a target the model does not have");
   if (m.UV.size() != 0 && (m.UV.rows() != vertices || m.UV.cols() != 2 || !m.UV.allFinite()))
     throw Error(file, "mesh", "texture coordinates are not #V×2 finite numbers");
   const int materials = static_cast<int>(m.materials.size()), textures = static_cast<int>(m.textures.size());
@@ -615,14 +724,58 @@ void GltfExportJob::Run() {
       groups.push_back({material, add_accessor(buffer, indices, kUnsignedInt, "SCALAR", indices.size(), kElementArrayBuffer)});
     return written;
   };
-  auto primitives_json = [](const json& attributes, const std::vector<FaceGroup>& groups) {
+  auto primitives_json = [](const json& attributes, const json& targets, const std::vector<FaceGroup>& groups) {
     json primitives = json::array();
     for (const FaceGroup& group : groups) {
       json primitive = {{"attributes", attributes}, {"indices", group.indices}, {"mode", 4}};
       if (group.material >= 0) primitive["material"] = group.material;
+      if (!targets.empty()) primitive["targets"] = targets;
       primitives.push_back(primitive);
     }
     return primitives;
+  };
+  // The morph targets of the sets on one part (-1: the skinned mesh), with
+  // their deltas mapped by to_node's linear part (a rigid part's rest_T⁻¹, a
+  // rotation, so normals map the same way), over the vertices written.
+  std::vector<MorphedMesh> morphed_meshes;
+  auto add_targets = [&](int part, const Eigen::Affine3d& to_node, const std::vector<int>& written, int node,
+                         json& mesh) {
+    MorphedMesh morphed;
+    morphed.node = node;
+    for (std::size_t s = 0; s < m.morphs.size(); ++s)
+      if (m.morphs[s].vertex_count > 0 && vertex_part[m.morphs[s].first_vertex] == part)
+        morphed.sets.push_back(static_cast<int>(s));
+    if (morphed.sets.empty()) return json::array();
+    std::vector<int> local(vertices, -1);
+    for (std::size_t w = 0; w < written.size(); ++w) local[written[w]] = static_cast<int>(w);
+    json targets = json::array(), names = json::array(), weights = json::array();
+    for (const int s : morphed.sets) {
+      const MorphSet& set = m.morphs[s];
+      for (std::size_t t = 0; t < set.targets.size(); ++t) {
+        const MorphTarget& target = set.targets[t];
+        std::vector<float> positions(3 * written.size(), 0.0f), normals;
+        if (target.normal_deltas.rows()) normals.assign(3 * written.size(), 0.0f);
+        for (std::size_t k = 0; k < target.vertices.size(); ++k) {
+          const int w = local[target.vertices[k]];
+          const Eigen::Vector3d dp = to_node.linear() * target.position_deltas.row(k).transpose();
+          for (int c = 0; c < 3; ++c) positions[3 * w + c] = static_cast<float>(dp(c));
+          if (normals.empty()) continue;
+          const Eigen::Vector3d dn = to_node.linear() * target.normal_deltas.row(k).transpose();
+          for (int c = 0; c < 3; ++c) normals[3 * w + c] = static_cast<float>(dn(c));
+        }
+        const auto [dmin, dmax] = bounds(positions, 3);
+        json attributes = {{"POSITION", add_accessor(buffer, positions, kFloat, "VEC3", written.size(), kArrayBuffer, dmin, dmax)}};
+        if (!normals.empty()) attributes["NORMAL"] = add_accessor(buffer, normals, kFloat, "VEC3", written.size(), kArrayBuffer);
+        targets.push_back(attributes);
+        names.push_back(target.name);
+        weights.push_back(set.default_weights[t]);
+        ++morphed.targets;
+      }
+    }
+    mesh["weights"] = weights;
+    mesh["extras"] = {{"targetNames", names}};
+    morphed_meshes.push_back(morphed);
+    return targets;
   };
 
   // The skinned mesh, when any vertex is not in a rigid part.
@@ -655,7 +808,13 @@ void GltfExportJob::Run() {
       attributes["JOINTS" + suffix] = add_accessor(buffer, joints, kUnsignedShort, "VEC4", written.size(), kArrayBuffer);
       attributes["WEIGHTS" + suffix] = add_accessor(buffer, weights, kFloat, "VEC4", written.size(), kArrayBuffer);
     }
-    meshes.push_back({{"name", "mesh"}, {"primitives", primitives_json(attributes, groups)}});
+    // A mesh of one morph set keeps that set's name, which --morph and the editor know it by.
+    json mesh = {{"name", "mesh"}};
+    const json targets = add_targets(-1, Eigen::Affine3d::Identity(), written, static_cast<int>(n + 1), mesh);
+    if (!morphed_meshes.empty() && morphed_meshes.back().sets.size() == 1)
+      mesh["name"] = m.morphs[morphed_meshes.back().sets.front()].name;
+    mesh["primitives"] = primitives_json(attributes, targets, groups);
+    meshes.push_back(mesh);
   }
   // Each rigid part on its bone's joint node, in that node's space (G_i = T_i ·
   // rest_T_i at rest is rest_T_i, so the points are rest_T_i⁻¹ · V).
@@ -664,9 +823,13 @@ void GltfExportJob::Run() {
     const int bone = m.rigid_parts[k].bone;
     json attributes;
     std::vector<FaceGroup> groups;
-    add_geometry(static_cast<int>(k), m.skeleton[bone].rest_T.inverse(), attributes, groups);
+    const Eigen::Affine3d to_node = m.skeleton[bone].rest_T.inverse();
+    const std::vector<int> written = add_geometry(static_cast<int>(k), to_node, attributes, groups);
+    json mesh = {{"name", m.skeleton[bone].name}};
+    const json targets = add_targets(static_cast<int>(k), to_node, written, bone, mesh);
+    mesh["primitives"] = primitives_json(attributes, targets, groups);
     bone_mesh[bone] = static_cast<int>(meshes.size());
-    meshes.push_back({{"name", m.skeleton[bone].name}, {"primitives", primitives_json(attributes, groups)}});
+    meshes.push_back(mesh);
   }
 
   // Skin: IBM_i = rest_T_i⁻¹, column-major.
@@ -717,7 +880,7 @@ void GltfExportJob::Run() {
 
   json animations = json::array();
   std::size_t sample_count = 0;
-  for (const int c : clips) sample_count += add_animation(m, c, fps, rest, buffer, animations);
+  for (const int c : clips) sample_count += add_animation(m, c, fps, rest, morphed_meshes, buffer, animations);
 
   // Materials, and each texture with its own sampler and its image as PNG
   // (lossless, so the pixels come back exactly) in a buffer view.

@@ -31,6 +31,15 @@
 // material its triangles use. Textures are written as PNG (lossless, so the
 // decoded pixels come back exactly; a JPEG source grows).
 //
+// Morph targets go back as targets of the mesh that holds their vertices
+// (the skinned mesh, or a rigid part's mesh), dense, with mesh.weights the
+// defaults and mesh.extras.targetNames the names; a skinned mesh of one set
+// keeps the set's name. A clip's morph channels and morph keys (the editor's
+// tracks) become one "weights" channel on that mesh's node: a channel exactly
+// as it came when the mesh holds one set and no keys; otherwise sampled,
+// LINEAR, at every key and bone sample time (every 1/fps s between
+// Catmull-Rom keys, and just before each step key).
+//
 // Kinema's own data, which glTF cannot express, goes in extras under
 // "kinema", where load_gltf reads it back: a joint's finite limits on its
 // node ({"limits": [{"axis": 0..2, "min": degrees, "max": degrees}]}, a free
@@ -82,6 +91,9 @@
 //   - a track whose bone is outside [0, #bones), or a transform clip whose
 //     animation drives another number of bones
 //   - a clip needing more than kMaxExportSamples sample times (duration × fps)
+//   - morph sets that validate_morphs rejects, or a set spanning a rigid part
+//     and another part; a clip's morph channel on no set or of another target
+//     count, or a morph track on a target the model does not have
 // Run() validates first and leaves the outputs untouched when invalid; it
 // also throws when a sampled pose is not finite (garbage keys, or a joint
 // scaled to zero, under which its children's local transforms are undefined).

@@ -14,6 +14,7 @@
 #include "kinema/offline/decode_image.h"
 #include "kinema/offline/gltf_accessor.h"
 #include "kinema/offline/gltf_document.h"
+#include "kinema/offline/gltf_unkept.h"
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/per_vertex_normals.h"
@@ -254,6 +255,10 @@ struct Mesh {
   std::vector<double> uv;          // #V·2, 0 where the primitive has no TEXCOORD_0
   bool any_uv = false;
   std::vector<int> face_material;  // #F, -1 for none
+  std::vector<MorphSet> morphs;    // one per mesh node whose mesh has targets
+  std::vector<int> node_morphs;    // #nodes, index into morphs or -1
+  std::size_t target_reads = 0;    // Σ targets × vertices of the primitives read so far
+  std::size_t stored_deltas = 0;   // rows of deltas kept over all targets
 };
 
 // Triangles of a primitive's index list, per the glTF 2.0 specification,
@@ -413,6 +418,92 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
   }
 }
 
+// A mesh's morph targets as one set for the node that instances it: names
+// from mesh.extras.targetNames, default weights from node.weights, else
+// mesh.weights, else 0. Targets get their vertices primitive by primitive
+// (read_primitive_targets).
+MorphSet begin_morph_set(const std::string& file, const tinygltf::Model& gltf, std::size_t node_index, int first_vertex) {
+  const tinygltf::Node& node = gltf.nodes[node_index];
+  const tinygltf::Mesh& m = gltf.meshes[node.mesh];
+  const std::string place = at("meshes", node.mesh);
+  const std::size_t targets = m.primitives.front().targets.size();
+  for (std::size_t p = 0; p < m.primitives.size(); ++p)
+    if (m.primitives[p].targets.size() != targets)
+      throw Error(file, at(place + ".primitives", p), std::to_string(m.primitives[p].targets.size()) +
+                                                         " morph targets, but primitive 0 has " + std::to_string(targets) +
+                                                         " (glTF wants the same number in every primitive)");
+  MorphSet set;
+  set.name = !m.name.empty() ? m.name : !node.name.empty() ? node.name : "mesh" + std::to_string(node.mesh);
+  set.node = static_cast<int>(node_index);
+  set.first_vertex = first_vertex;
+  set.targets.resize(targets);
+  const tinygltf::Value* names = m.extras.IsObject() && m.extras.Has("targetNames") ? &m.extras.Get("targetNames") : nullptr;
+  if (names && (!names->IsArray() || names->ArrayLen() != targets))
+    throw Error(file, place + ".extras.targetNames", "must be a list of " + std::to_string(targets) + " names, one per target");
+  for (std::size_t t = 0; t < targets; ++t) {
+    if (names && !names->Get(static_cast<int>(t)).IsString())
+      throw Error(file, at(place + ".extras.targetNames", t), "must be a string");
+    set.targets[t].name = names ? names->Get(static_cast<int>(t)).Get<std::string>() : "target" + std::to_string(t);
+    set.targets[t].position_deltas.resize(0, 3);
+  }
+  const bool from_node = !node.weights.empty();
+  const std::vector<double>& weights = from_node ? node.weights : m.weights;
+  const std::string weights_place = from_node ? at("nodes", node_index) + ".weights" : place + ".weights";
+  if (!weights.empty() && weights.size() != targets)
+    throw Error(file, weights_place, std::to_string(weights.size()) + " weights for " + std::to_string(targets) + " morph targets");
+  for (const double w : weights)
+    if (!std::isfinite(w)) throw Error(file, weights_place, "a weight is not finite");
+  set.default_weights = weights.empty() ? std::vector<double>(targets, 0.0) : weights;
+  return set;
+}
+
+// One primitive's targets added to its set: the POSITION and NORMAL deltas of
+// the vertices each target moves (a zero delta is not stored). TANGENT deltas
+// are read for their validity only: Kinema neither draws nor exports tangents.
+void read_primitive_targets(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Primitive& primitive,
+                            const std::string& place, int first_vertex, std::size_t vertices, MorphSet& set) {
+  for (std::size_t t = 0; t < primitive.targets.size(); ++t) {
+    const std::string tplace = at(place + ".targets", t);
+    std::vector<double> position(3 * vertices, 0.0), normal(3 * vertices, 0.0);
+    bool has_normal = false;
+    for (const auto& [name, accessor] : primitive.targets[t]) {
+      const bool is_position = name == "POSITION", is_normal = name == "NORMAL";
+      if (!is_position && !is_normal && name != "TANGENT")
+        throw Error(file, tplace + "." + name, "is not a morph target attribute glTF defines (POSITION, NORMAL, TANGENT)");
+      const AccessorValues deltas = read_accessor(
+          file, gltf, accessor, tplace + "." + name, {TINYGLTF_TYPE_VEC3},
+          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT}, Numbers::Reals);
+      if (deltas.count != vertices)
+        throw Error(file, tplace + "." + name, std::to_string(deltas.count) + " deltas for " + std::to_string(vertices) + " vertices");
+      if (is_position) position = deltas.values;
+      if (is_normal) normal = deltas.values, has_normal = true;
+    }
+    MorphTarget& target = set.targets[t];
+    std::vector<int> moved;
+    for (std::size_t v = 0; v < vertices; ++v)
+      for (int c = 0; c < 3; ++c)
+        if (position[3 * v + c] != 0.0 || normal[3 * v + c] != 0.0) {
+          moved.push_back(static_cast<int>(v));
+          break;
+        }
+    const Eigen::Index old_rows = target.position_deltas.rows(), rows = old_rows + Eigen::Index(moved.size());
+    const bool keep_normals = has_normal || target.normal_deltas.rows() > 0;
+    target.position_deltas.conservativeResize(rows, 3);
+    if (keep_normals) {
+      const Eigen::Index old_normal_rows = target.normal_deltas.rows();
+      target.normal_deltas.conservativeResize(rows, 3);
+      // Earlier primitives of the set had no normal deltas: theirs are zero.
+      target.normal_deltas.topRows(old_rows).bottomRows(old_rows - old_normal_rows).setZero();
+    }
+    for (std::size_t k = 0; k < moved.size(); ++k) {
+      const std::size_t v = moved[k];
+      target.vertices.push_back(first_vertex + static_cast<int>(v));
+      target.position_deltas.row(old_rows + k) << position[3 * v], position[3 * v + 1], position[3 * v + 2];
+      if (keep_normals) target.normal_deltas.row(old_rows + k) << normal[3 * v], normal[3 * v + 1], normal[3 * v + 2];
+    }
+  }
+}
+
 // A rigid part's vertices from its node's space into bind space (bind · p,
 // normals by the inverse transpose), each with weight 1 on the part's bone. A
 // mirroring bind turns the triangles inside out, so their winding is reversed,
@@ -441,16 +532,42 @@ Mesh read_mesh(const std::string& file, const tinygltf::Model& gltf, const Bones
   std::size_t buffer_bytes = 0;
   for (const tinygltf::Buffer& buffer : gltf.buffers) buffer_bytes += buffer.data.size();
   Mesh mesh;
+  mesh.node_morphs.assign(gltf.nodes.size(), -1);
   for (std::size_t i = 0; i < gltf.nodes.size(); ++i) {
     const tinygltf::Node& node = gltf.nodes[i];
     if (node.mesh < 0) continue;
     const int first_vertex = static_cast<int>(mesh.has_normal.size());
     const int first_face = static_cast<int>(mesh.faces.size() / 3);
     const tinygltf::Mesh& m = gltf.meshes[node.mesh];
+    const bool morphed = !m.primitives.empty() && !m.primitives.front().targets.empty();
+    MorphSet set;
+    if (morphed) set = begin_morph_set(file, gltf, i, first_vertex);
     for (std::size_t p = 0; p < m.primitives.size(); ++p) {
       const std::string place = at(at("meshes", node.mesh) + ".primitives", p);
+      const int primitive_vertex = static_cast<int>(mesh.has_normal.size());
       read_primitive(file, gltf, m.primitives[p], place, node.skin, node.skin >= 0 ? bones.skin_base[node.skin] : 0,
                      mesh);
+      if (morphed) {
+        // Targets may share accessors too: reading and keeping their deltas
+        // must stay within what the buffers could describe (a stored delta
+        // takes at least 3 bytes), with room for sparse targets' zeros.
+        const std::size_t vertices = mesh.has_normal.size() - primitive_vertex;
+        mesh.target_reads += m.primitives[p].targets.size() * vertices;
+        if (mesh.target_reads > 64 * buffer_bytes + (std::size_t(1) << 20))
+          throw Error(file, place + ".targets", "morph targets read " + std::to_string(mesh.target_reads) +
+                                                    " vertex deltas in all, far more than the file's buffers hold");
+        auto rows = [&] {
+          std::size_t n = 0;
+          for (const MorphTarget& target : set.targets) n += target.vertices.size();
+          return n;
+        };
+        const std::size_t before = rows();
+        read_primitive_targets(file, gltf, m.primitives[p], place, primitive_vertex, vertices, set);
+        mesh.stored_deltas += rows() - before;
+        if (mesh.stored_deltas > buffer_bytes / 3)
+          throw Error(file, place + ".targets", std::to_string(mesh.stored_deltas) +
+                                                    " non-zero morph deltas in all, more than the file's buffers could describe");
+      }
       // Primitives may share accessors, so a small file could name far more
       // vertices than it stores; a real one stores at least 4 bytes per vertex.
       if (mesh.has_normal.size() > buffer_bytes / 4)
@@ -460,6 +577,17 @@ Mesh read_mesh(const std::string& file, const tinygltf::Model& gltf, const Bones
     if (node.skin < 0) {
       const int bone = bones.node_bone[i];
       place_rigid_part(bones.bind[bone], bone, first_vertex, first_face, mesh);
+      // Morphing is linear, so the deltas move into bind space with the vertices.
+      const Eigen::Matrix3d linear = bones.bind[bone].linear(), normal_map = linear.inverse().transpose();
+      for (MorphTarget& target : set.targets) {
+        target.position_deltas = target.position_deltas * linear.transpose();
+        if (target.normal_deltas.rows()) target.normal_deltas = target.normal_deltas * normal_map.transpose();
+      }
+    }
+    if (morphed) {
+      set.vertex_count = static_cast<int>(mesh.has_normal.size()) - first_vertex;
+      mesh.node_morphs[i] = static_cast<int>(mesh.morphs.size());
+      mesh.morphs.push_back(std::move(set));
     }
   }
   if (mesh.has_normal.empty()) throw Error(file, "", "has no mesh (no node with a mesh)");
@@ -542,30 +670,83 @@ void rest_frames(const Bones& bones, const Hierarchy& h, const Eigen::MatrixXd& 
   }
 }
 
+// A channel's sampler: its interpolation and its key times, strictly increasing.
+struct SamplerKeys {
+  const tinygltf::AnimationSampler* sampler = nullptr;
+  std::string place;  // "animations[a].samplers[s]"
+  TransformChannel::Sampler interpolation = TransformChannel::Sampler::Linear;
+  AccessorValues input;
+};
+
+SamplerKeys read_sampler_keys(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Animation& animation,
+                              const tinygltf::AnimationChannel& channel, const std::string& place,
+                              const std::string& samplers_place) {
+  if (channel.sampler < 0 || channel.sampler >= static_cast<int>(animation.samplers.size()))
+    throw Error(file, place, "sampler " + std::to_string(channel.sampler) + " does not exist");
+  SamplerKeys keys;
+  keys.sampler = &animation.samplers[channel.sampler];
+  keys.place = at(samplers_place, channel.sampler);
+  const std::string& interpolation = keys.sampler->interpolation;
+  if (interpolation == "LINEAR")
+    keys.interpolation = TransformChannel::Sampler::Linear;
+  else if (interpolation == "STEP")
+    keys.interpolation = TransformChannel::Sampler::Step;
+  else if (interpolation == "CUBICSPLINE")
+    keys.interpolation = TransformChannel::Sampler::CubicSpline;
+  else
+    throw Error(file, keys.place, "interpolation \"" + interpolation + "\" is not LINEAR, STEP or CUBICSPLINE");
+  keys.input = read_accessor(file, gltf, keys.sampler->input, keys.place + ".input", {TINYGLTF_TYPE_SCALAR},
+                             {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+  const AccessorValues& input = keys.input;
+  for (std::size_t k = 1; k < input.count; ++k)
+    if (!(input.values[k] > input.values[k - 1]))
+      throw Error(file, keys.place + ".input", "key times are not strictly increasing at key " + std::to_string(k));
+  if (keys.interpolation == TransformChannel::Sampler::CubicSpline && input.count < 2)
+    throw Error(file, keys.place, "CUBICSPLINE needs at least two keys");
+  return keys;
+}
+
+// A "weights" channel: #keys × #targets weights (× 3 for CUBICSPLINE) of the
+// morph set of the node it animates.
+MorphChannel read_morph_channel(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Animation& animation,
+                                const tinygltf::AnimationChannel& channel, const std::string& place,
+                                const std::string& samplers_place, const Mesh& mesh) {
+  const int node = channel.target_node;
+  if (mesh.node_morphs[node] < 0)
+    throw Error(file, place, "animates the morph weights of node " + std::to_string(node) + ", whose mesh has no morph targets");
+  const SamplerKeys keys = read_sampler_keys(file, gltf, animation, channel, place, samplers_place);
+  MorphChannel out;
+  out.set = mesh.node_morphs[node];
+  out.targets = static_cast<int>(mesh.morphs[out.set].targets.size());
+  out.sampler = keys.interpolation;
+  const AccessorValues output = read_accessor(
+      file, gltf, keys.sampler->output, keys.place + ".output", {TINYGLTF_TYPE_SCALAR},
+      {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+       TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+      Numbers::Reals);
+  const bool cubic = out.sampler == TransformChannel::Sampler::CubicSpline;
+  const std::size_t expected = keys.input.count * out.targets * (cubic ? 3 : 1);
+  if (output.count != expected)
+    throw Error(file, keys.place + ".output", std::to_string(output.count) + " weights for " +
+                                                  std::to_string(keys.input.count) + " key times and " +
+                                                  std::to_string(out.targets) + " morph targets" +
+                                                  (cubic ? " (CUBICSPLINE needs 3 per key and target)" : ""));
+  out.times = keys.input.values;
+  out.values = output.values;
+  return out;
+}
+
 TransformChannel read_channel(const std::string& file, const tinygltf::Model& gltf, const tinygltf::Animation& animation,
                               const tinygltf::AnimationChannel& channel, const std::string& place,
                               const std::string& samplers_place, TransformChannel::Path path) {
-  if (channel.sampler < 0 || channel.sampler >= static_cast<int>(animation.samplers.size()))
-    throw Error(file, place, "sampler " + std::to_string(channel.sampler) + " does not exist");
-  const tinygltf::AnimationSampler& sampler = animation.samplers[channel.sampler];
-  const std::string sampler_place = at(samplers_place, channel.sampler);
+  const SamplerKeys keys = read_sampler_keys(file, gltf, animation, channel, place, samplers_place);
+  const tinygltf::AnimationSampler& sampler = *keys.sampler;
+  const std::string& sampler_place = keys.place;
+  const AccessorValues& input = keys.input;
   TransformChannel out;
   out.node = channel.target_node;
   out.path = path;
-  if (sampler.interpolation == "LINEAR")
-    out.sampler = TransformChannel::Sampler::Linear;
-  else if (sampler.interpolation == "STEP")
-    out.sampler = TransformChannel::Sampler::Step;
-  else if (sampler.interpolation == "CUBICSPLINE")
-    out.sampler = TransformChannel::Sampler::CubicSpline;
-  else
-    throw Error(file, sampler_place, "interpolation \"" + sampler.interpolation + "\" is not LINEAR, STEP or CUBICSPLINE");
-
-  const AccessorValues input = read_accessor(file, gltf, sampler.input, sampler_place + ".input", {TINYGLTF_TYPE_SCALAR},
-                                             {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
-  for (std::size_t k = 1; k < input.count; ++k)
-    if (!(input.values[k] > input.values[k - 1]))
-      throw Error(file, sampler_place + ".input", "key times are not strictly increasing at key " + std::to_string(k));
+  out.sampler = keys.interpolation;
   const bool rotation = path == TransformChannel::Path::Rotation;
   const AccessorValues output =
       rotation ? read_accessor(file, gltf, sampler.output, sampler_place + ".output", {TINYGLTF_TYPE_VEC4},
@@ -576,7 +757,6 @@ TransformChannel read_channel(const std::string& file, const tinygltf::Model& gl
                : read_accessor(file, gltf, sampler.output, sampler_place + ".output", {TINYGLTF_TYPE_VEC3},
                                {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
   const bool cubic = out.sampler == TransformChannel::Sampler::CubicSpline;
-  if (cubic && input.count < 2) throw Error(file, sampler_place, "CUBICSPLINE needs at least two keys");
   if (output.count != input.count * (cubic ? 3 : 1))
     throw Error(file, sampler_place + ".output", std::to_string(output.count) + " values for " +
                                                      std::to_string(input.count) + " key times" +
@@ -594,11 +774,11 @@ TransformChannel read_channel(const std::string& file, const tinygltf::Model& gl
   return out;
 }
 
-// One clip per animation. Channels on morph-target "weights" are left out:
-// Kinema has no morph targets, so they cannot change the skinned mesh; so is
-// a channel with no target node (only extensions define what it animates).
+// One clip per animation: its translation, rotation and scale channels as a
+// transform animation, its "weights" channels as morph channels. A channel
+// with no target node is left out (only extensions define what it animates).
 Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t a, const Hierarchy& h,
-               const Bones& bones) {
+               const Bones& bones, const Mesh& mesh) {
   const tinygltf::Animation& animation = gltf.animations[a];
   const std::string place = at("animations", a);
   auto transforms = std::make_shared<TransformAnimation>();
@@ -608,7 +788,9 @@ Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t
   transforms->node_has_matrix = h.has_matrix;
   transforms->bone_node = bones.node;
   transforms->inverse_bind = bones.inverse_bind;
+  Clip clip;
   std::set<std::pair<int, TransformChannel::Path>> animated;
+  std::set<int> morphed_nodes;
   for (std::size_t c = 0; c < animation.channels.size(); ++c) {
     const tinygltf::AnimationChannel& channel = animation.channels[c];
     const std::string channel_place = at(place + ".channels", c);
@@ -619,13 +801,18 @@ Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t
       path = TransformChannel::Path::Rotation;
     else if (channel.target_path == "scale")
       path = TransformChannel::Path::Scale;
-    else if (channel.target_path == "weights")
-      continue;
-    else
+    else if (channel.target_path != "weights")
       throw Error(file, channel_place + ".target.path", "\"" + channel.target_path + "\" is not translation, rotation, scale or weights");
     if (channel.target_node < 0) continue;
     if (channel.target_node >= static_cast<int>(gltf.nodes.size()))
       throw Error(file, channel_place + ".target.node", "node " + std::to_string(channel.target_node) + " does not exist");
+    if (channel.target_path == "weights") {
+      if (!morphed_nodes.insert(channel.target_node).second)
+        throw Error(file, channel_place, "animates the weights of node " + std::to_string(channel.target_node) + " a second time");
+      clip.morph_channels.push_back(
+          read_morph_channel(file, gltf, animation, channel, channel_place, place + ".samplers", mesh));
+      continue;
+    }
     if (h.has_matrix[channel.target_node])
       throw Error(file, channel_place, "animates node " + std::to_string(channel.target_node) +
                                            ", which has a matrix (glTF allows only TRS nodes to be animated)");
@@ -634,16 +821,17 @@ Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t
                                            std::to_string(channel.target_node) + " a second time");
     transforms->channels.push_back(read_channel(file, gltf, animation, channel, channel_place, place + ".samplers", path));
   }
-  if (!transforms->channels.empty()) {
-    transforms->start = transforms->channels.front().times.front();
-    transforms->end = transforms->channels.front().times.back();
-    for (const TransformChannel& channel : transforms->channels) {
-      transforms->start = std::min(transforms->start, channel.times.front());
-      transforms->end = std::max(transforms->end, channel.times.back());
-    }
-  }
+  // The range of all channels, morph channels too: an animation of weights
+  // alone still spans its keys.
+  bool first = true;
+  auto span = [&](const std::vector<double>& times) {
+    transforms->start = first ? times.front() : std::min(transforms->start, times.front());
+    transforms->end = first ? times.back() : std::max(transforms->end, times.back());
+    first = false;
+  };
+  for (const TransformChannel& channel : transforms->channels) span(channel.times);
+  for (const MorphChannel& channel : clip.morph_channels) span(channel.times);
   prepare_transform_animation(file, *transforms);
-  Clip clip;
   clip.name = animation.name.empty() ? "animation" + std::to_string(a) : animation.name;
   clip.transforms = std::move(transforms);
   return clip;
@@ -849,6 +1037,7 @@ Model load_gltf(const std::string& path) {
     if (mesh.has_normal[v] && normal.norm() > 0.0) model.N.row(v) = normal.normalized().transpose();
   }
   model.rigid_parts = std::move(mesh.parts);
+  model.morphs = mesh.morphs;
   if (mesh.any_uv)
     model.UV = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(mesh.uv.data(), n, 2);
   read_materials(path, gltf, model);
@@ -857,8 +1046,9 @@ Model load_gltf(const std::string& path) {
   rest_frames(bones, hierarchy, model.V, model.skeleton);
   model.renormalised_vertices =
       build_compact_skin(model.skeleton, model.V, mesh.vertex_bones, mesh.vertex_weights, kMaxInfluences, model.skin);
-  for (std::size_t a = 0; a < gltf.animations.size(); ++a) model.clips.push_back(read_clip(path, gltf, a, hierarchy, bones));
+  for (std::size_t a = 0; a < gltf.animations.size(); ++a) model.clips.push_back(read_clip(path, gltf, a, hierarchy, bones, mesh));
   read_kinema_extras(path, gltf, bones, model);
+  model.unkept = gltf_unkept_features(gltf);
   // The ends of the chains are what a user reaches for first.
   std::vector<char> has_child(model.skeleton.size(), 0);
   for (const Bone& bone : model.skeleton)

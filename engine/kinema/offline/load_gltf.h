@@ -40,6 +40,7 @@
 //   clips     one per animation, named after it or "animation<i>", spanning
 //             the earliest to the latest key of its channels; morph-target
 //             "weights" channels are ignored (Kinema has no morph targets)
+//   unkept    what the file holds that Kinema reads past (gltf_unkept.h)
 //   ik_effectors  the leaf bones
 //   materials every material's base colour factor (linear RGBA in [0, 1]) and
 //             texture (pbrMetallicRoughness); face_material gives each face its

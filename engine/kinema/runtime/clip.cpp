@@ -10,6 +10,9 @@ double Clip::start() const {
   double t = transforms ? transforms->start : std::numeric_limits<double>::infinity();
   for (const Track& track : tracks)
     if (!track.keys.empty()) t = std::min(t, track.keys.front().first);
+  for (const MorphChannel& channel : morph_channels) t = std::min(t, channel.times.front());
+  for (const MorphTrack& track : morph_tracks)
+    if (!track.keys.empty()) t = std::min(t, track.keys.front().first);
   return t == std::numeric_limits<double>::infinity() ? 0.0 : t;
 }
 
@@ -17,6 +20,9 @@ double Clip::end() const {
   if (length > 0) return length;
   double t = transforms ? transforms->end : -std::numeric_limits<double>::infinity();
   for (const Track& track : tracks)
+    if (!track.keys.empty()) t = std::max(t, track.keys.back().first);
+  for (const MorphChannel& channel : morph_channels) t = std::max(t, channel.times.back());
+  for (const MorphTrack& track : morph_tracks)
     if (!track.keys.empty()) t = std::max(t, track.keys.back().first);
   return t == -std::numeric_limits<double>::infinity() ? 0.0 : t;
 }
@@ -31,6 +37,12 @@ void apply_clip(const Clip& clip, double t, Skeleton& skeleton) {
   }
   for (const Track& track : clip.tracks)
     if (!track.keys.empty()) skeleton[track.bone].xzx = sample_track(track, t);
+}
+
+void apply_clip_morphs(const Clip& clip, double t, MorphWeights& weights) {
+  for (const MorphChannel& channel : clip.morph_channels) sample_morph_channel(channel, t, weights[channel.set].data());
+  for (const MorphTrack& track : clip.morph_tracks)
+    if (!track.keys.empty()) weights[track.set][track.target] = sample_morph_track(track, t);
 }
 
 }  // namespace kinema

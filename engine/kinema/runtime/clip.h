@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "kinema/runtime/keyframes.h"
+#include "kinema/runtime/morph_targets.h"
 #include "kinema/runtime/transform_animation.h"
 
 namespace kinema {
@@ -18,9 +19,11 @@ struct Clip {
   std::vector<Track> tracks;                             // at most one per bone
   std::shared_ptr<const TransformAnimation> transforms;  // set for glTF clips
   double length = 0.0;  // seconds the clip plays, from 0 (authored clips); 0: the span of its keys
+  std::vector<MorphChannel> morph_channels;  // glTF "weights" channels, at most one per morph set
+  std::vector<MorphTrack> morph_tracks = {};  // the editor's morph keys, at most one per (set, target)
 
   // Time range the clip plays: [0, length] when it has a length, else the
-  // span of its keys and channels (0, 0 for none).
+  // span of its keys and channels (morph channels and tracks too) (0, 0 for none).
   double start() const;
   double end() const;
   double duration() const { return end() - start(); }
@@ -36,5 +39,17 @@ struct Clip {
 // Outputs:
 //   skeleton  motion and angles set; forward_kinematics then gives the pose
 void apply_clip(const Clip& clip, double t, Skeleton& skeleton);
+
+// The clip's morph weights at time t: each set its channel animates takes the
+// channel's weights, then each target a morph track keys takes the track's
+// weight (keys win over the glTF channel they were made on); the others keep
+// theirs.
+//
+// Inputs:
+//   clip     a clip whose channels and tracks fit the weights (one list per set)
+//   t        seconds; each channel and track clamps to its own keys
+// Outputs:
+//   weights  the animated weights overwritten
+void apply_clip_morphs(const Clip& clip, double t, MorphWeights& weights);
 
 }  // namespace kinema

@@ -26,9 +26,26 @@ struct Track {
 // Requires at least one key.
 Eigen::Vector3d sample_track(const Track& track, double t);
 
+// (time in seconds, weight)
+using WeightKey = std::pair<double, double>;
+
+// A track of one morph target's weight (the editor's morph keys), with the
+// same key rules and interpolations as a bone's track.
+struct MorphTrack {
+  int set = -1;     // index into Model::morphs
+  int target = -1;  // index into that set's targets
+  Interpolation interpolation = Interpolation::CatmullRom;
+  std::vector<WeightKey> keys;
+};
+
+// Weight of a morph track at time t, interpolated exactly as sample_track
+// interpolates each angle. Requires at least one key.
+double sample_morph_track(const MorphTrack& track, double t);
+
 // Sorts keys by time, as loaders must (SPEC §2). Returns the index of the
 // first key whose time equals its predecessor's (a load error), or -1.
 int sort_keys_by_time(std::vector<Keyframe>& keys);
+int sort_keys_by_time(std::vector<WeightKey>& keys);
 
 // "catmull-rom", "linear", "step": the names used in files and on the command line.
 const char* interpolation_name(Interpolation interpolation);

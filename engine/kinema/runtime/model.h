@@ -11,6 +11,7 @@
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/ik_target.h"
 #include "kinema/runtime/material.h"
+#include "kinema/runtime/morph_targets.h"
 
 namespace kinema {
 
@@ -37,11 +38,15 @@ struct Model {
   std::vector<IkTarget> ik_targets;  // targets saved with the rig (a file Kinema exported)
   int renormalised_vertices = 0;  // vertices whose weights summed off 1 by > 1e-3
   std::vector<RigidPart> rigid_parts;  // glTF only; by vertex order
+  std::vector<MorphSet> morphs;        // glTF only; morph targets of each mesh node that has them
   // Appearance (glTF only; empty for course rigs, which are drawn as clay):
   Eigen::MatrixXd UV;              // #V×2 TEXCOORD_0, (0,0) the image's top left; empty when no primitive has one
   std::vector<int> face_material;  // #F index into materials, -1 for none; empty when the file has no materials
   std::vector<Material> materials;
   std::vector<Texture> textures;
+  // What the file holds that Kinema reads past and export does not write
+  // back, one line per kind with its places (glTF: gltf_unkept.h).
+  std::vector<std::string> unkept;
 };
 
 }  // namespace kinema

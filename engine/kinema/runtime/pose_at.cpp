@@ -10,4 +10,10 @@ void pose_at(const Model& model, int clip, double t, Skeleton& posed, Transforms
   forward_kinematics(posed, T);
 }
 
+MorphWeights morph_weights_at(const Model& model, int clip, double t) {
+  MorphWeights weights = default_morph_weights(model.morphs);
+  if (clip >= 0) apply_clip_morphs(model.clips[clip], t, weights);
+  return weights;
+}
+
 }  // namespace kinema

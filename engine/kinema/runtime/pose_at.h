@@ -15,4 +15,9 @@ namespace kinema {
 
 void pose_at(const Model& model, int clip, double t, Skeleton& posed, Transforms& T);
 
+// The morph weights of a model at a time of one of its clips: each set's
+// default weights, and the clip's channels where it animates a set
+// (clip -1: the defaults alone).
+MorphWeights morph_weights_at(const Model& model, int clip, double t);
+
 }  // namespace kinema

@@ -87,14 +87,7 @@ void sample_channel(const TransformChannel& channel, double t, double out[4]) {
       }
       return;
     case TransformChannel::Sampler::CubicSpline: {
-      // Layout per key: in-tangent, value, out-tangent; tangents are per second.
-      const double* out_tangent_a = a + width;
-      const double* in_tangent_b = b - width;
-      const double s2 = s * s, s3 = s2 * s;
-      const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
-      const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
-      for (int c = 0; c < width; ++c)
-        out[c] = h00 * a[c] + h10 * h * out_tangent_a[c] + h01 * b[c] + h11 * h * in_tangent_b[c];
+      cubic_spline_between(a, b, width, h, s, out);
       if (channel.path == TransformChannel::Path::Rotation) {
         const double norm = std::sqrt(out[0] * out[0] + out[1] * out[1] + out[2] * out[2] + out[3] * out[3]);
         for (int c = 0; c < 4; ++c) out[c] /= norm;
@@ -105,6 +98,15 @@ void sample_channel(const TransformChannel& channel, double t, double out[4]) {
 }
 
 }  // namespace
+
+void cubic_spline_between(const double* a, const double* b, int width, double h, double s, double* out) {
+  const double* out_tangent_a = a + width;
+  const double* in_tangent_b = b - width;
+  const double s2 = s * s, s3 = s2 * s;
+  const double h00 = 2 * s3 - 3 * s2 + 1, h10 = s3 - 2 * s2 + s;
+  const double h01 = -2 * s3 + 3 * s2, h11 = s3 - s2;
+  for (int c = 0; c < width; ++c) out[c] = h00 * a[c] + h10 * h * out_tangent_a[c] + h01 * b[c] + h11 * h * in_tangent_b[c];
+}
 
 void prepare_transform_animation(const std::string& source, TransformAnimation& animation) {
   const size_t nodes = animation.node_parent.size();

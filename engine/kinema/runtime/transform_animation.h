@@ -47,6 +47,16 @@ struct TransformAnimation {
   std::vector<Eigen::Affine3d> bind;               // #bones, inverse_bind⁻¹
 };
 
+// glTF's cubic spline (2.0, Appendix C) between two keys: a and b point at
+// the keys' values (`width` numbers each), laid out per key as glTF stores
+// CUBICSPLINE output, in-tangent, value, out-tangent, so a's out-tangent
+// follows a and b's in-tangent precedes b; tangents are per second, the keys
+// h seconds apart, s the fraction of the way from a to b.
+//
+// Outputs:
+//   out  width numbers
+void cubic_spline_between(const double* a, const double* b, int width, double h, double s, double* out);
+
 // Checks an animation's structure and fills its caches; call it once after
 // building one, before sampling.
 //

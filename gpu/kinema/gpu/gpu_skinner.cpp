@@ -2,11 +2,14 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <utility>
 
 #include "kinema/runtime/bone_palette.h"
 #include "kinema/runtime/dual_quaternion.h"
 #include "kinema/runtime/error.h"
+#include "kinema/runtime/morph_job.h"
 #include "kinema/shaders/skin_comp.h"
 
 namespace kinema::gpu {
@@ -14,14 +17,25 @@ namespace kinema::gpu {
 namespace {
 
 constexpr std::uint32_t kWorkgroupSize = 64;  // local_size_x of skin.comp
-constexpr std::uint32_t kBindings = 8;
+constexpr std::uint32_t kBindings = 11;
 const char* kFile = "gpu skinning";
 
 struct PushConstants {
   std::uint32_t vertex_count;
   std::uint32_t influences;
   std::uint32_t method;
+  std::uint32_t morphed;
 };
+
+// One entry of a vertex's morph list, as skin.comp's MorphDelta (std430: a
+// vec3 and a scalar share 16 bytes).
+struct MorphDelta {
+  float position[3];
+  std::uint32_t target;
+  float normal[3];
+  float unused;
+};
+static_assert(sizeof(MorphDelta) == 32, "skin.comp reads 32-byte morph entries");
 
 std::vector<float> to_floats(const Eigen::MatrixXd& M) {
   std::vector<float> out(M.size());
@@ -82,6 +96,26 @@ void validate_gpu_skin(const CompactSkin& skin, const Eigen::MatrixXd& V, const 
   if (groups > static_cast<std::uint64_t>(limits.maxComputeWorkGroupCount[0]) * limits.maxComputeWorkGroupCount[1])
     throw Error(kFile, "vertices",
                 std::to_string(vertices) + " vertices need more workgroups than the device can dispatch");
+}
+
+void validate_gpu_morphs(const std::vector<MorphSet>& sets, std::size_t vertex_count,
+                         const VkPhysicalDeviceLimits& limits) {
+  validate_morphs(kFile, sets, static_cast<Eigen::Index>(vertex_count), nullptr);
+  std::uint64_t entries = 0, targets = 0;
+  for (const MorphSet& set : sets) {
+    targets += set.targets.size();
+    for (const MorphTarget& target : set.targets) entries += target.vertices.size();
+  }
+  if (entries >= 0xffffffffull || targets >= 0xffffffffull)
+    throw Error(kFile, "morph targets", std::to_string(entries) + " deltas over " + std::to_string(targets) +
+                                            " targets; the shader indexes them with 32 bits");
+  for (const auto& [bytes, what] : {std::pair{(vertex_count + 1) * std::uint64_t(4), "per-vertex morph offsets"},
+                                    std::pair{entries * sizeof(MorphDelta), "morph deltas"},
+                                    std::pair{targets * std::uint64_t(4), "morph weights"}})
+    if (bytes > limits.maxStorageBufferRange)
+      throw Error(kFile, "morph targets", std::string(what) + " need " + std::to_string(bytes) +
+                                              " bytes; the device allows storage buffers of " +
+                                              std::to_string(limits.maxStorageBufferRange));
 }
 
 GpuSkinner::GpuSkinner(const Context& context) : context_(context) {
@@ -185,9 +219,67 @@ void GpuSkinner::upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const
   out_positions_ = Buffer(context_, vec3s, output, Placement::DeviceLocal);
   out_normals_ = Buffer(context_, vec3s, output, Placement::DeviceLocal);
   update_palette(Transforms(bone_count, Eigen::Affine3d::Identity()));
+  // No morphs: the bindings still need buffers, never read (morphed = 0).
+  morph_targets_.clear();
+  morph_offsets_ = Buffer(context_, 16, kStorage, Placement::DeviceLocal);
+  morph_deltas_ = Buffer(context_, sizeof(MorphDelta), kStorage, Placement::DeviceLocal);
+  morph_weights_ = Buffer(context_, 16, kStorage, Placement::HostVisible);
+  bind_buffers();
+  timestamps_written_ = false;
+}
 
-  const Buffer* buffers[kBindings] = {&rest_positions_, &rest_normals_, &bones_,         &weights_,
-                                      &palette_,        &dual_quaternions_, &out_positions_, &out_normals_};
+void GpuSkinner::upload_morphs(const std::vector<MorphSet>& sets) {
+  if (vertex_count_ == 0) throw Error(kFile, "morph targets", "upload_morphs() before upload()");
+  validate_gpu_morphs(sets, vertex_count_, context_.properties().limits);
+  // Each vertex's entries together, target after target (set after set).
+  std::vector<std::uint32_t> offsets(vertex_count_ + 1, 0);
+  for (const MorphSet& set : sets)
+    for (const MorphTarget& target : set.targets)
+      for (const int v : target.vertices) ++offsets[v + 1];
+  for (std::size_t v = 0; v < vertex_count_; ++v) offsets[v + 1] += offsets[v];
+  std::vector<MorphDelta> deltas(std::max<std::size_t>(offsets.back(), 1), MorphDelta{});
+  std::vector<std::uint32_t> next(offsets.begin(), offsets.end() - 1);
+  std::uint32_t flat = 0;
+  morph_targets_.clear();
+  for (const MorphSet& set : sets) {
+    morph_targets_.push_back(set.targets.size());
+    for (const MorphTarget& target : set.targets) {
+      for (std::size_t k = 0; k < target.vertices.size(); ++k) {
+        MorphDelta& d = deltas[next[target.vertices[k]]++];
+        for (int c = 0; c < 3; ++c) {
+          d.position[c] = static_cast<float>(target.position_deltas(k, c));
+          d.normal[c] = target.normal_deltas.rows() ? static_cast<float>(target.normal_deltas(k, c)) : 0.0f;
+        }
+        d.target = flat;
+      }
+      ++flat;
+    }
+  }
+  morph_offsets_ = Buffer(context_, offsets.size() * sizeof(std::uint32_t), kStorage, Placement::DeviceLocal);
+  morph_offsets_.upload(offsets.data(), morph_offsets_.size());
+  morph_deltas_ = Buffer(context_, deltas.size() * sizeof(MorphDelta), kStorage, Placement::DeviceLocal);
+  morph_deltas_.upload(deltas.data(), morph_deltas_.size());
+  morph_weights_ = Buffer(context_, std::max<std::size_t>(flat, 1) * sizeof(float), kStorage, Placement::HostVisible);
+  bind_buffers();
+  update_morph_weights(default_morph_weights(sets));
+}
+
+void GpuSkinner::update_morph_weights(const MorphWeights& weights) {
+  bool fits = weights.size() == morph_targets_.size();
+  for (std::size_t s = 0; fits && s < weights.size(); ++s) fits = weights[s].size() == morph_targets_[s];
+  if (!fits)
+    throw Error(kFile, "morph weights", "weights do not match the " + std::to_string(morph_targets_.size()) +
+                                            " morph sets given to upload_morphs()");
+  const std::vector<float> flat = flat_morph_weights(weights);
+  for (const float w : flat)
+    if (!std::isfinite(w)) throw Error(kFile, "morph weights", "a weight is not finite (in single precision)");
+  if (!flat.empty()) morph_weights_.upload(flat.data(), flat.size() * sizeof(float));
+}
+
+void GpuSkinner::bind_buffers() {
+  const Buffer* buffers[kBindings] = {&rest_positions_, &rest_normals_,   &bones_,         &weights_,
+                                      &palette_,        &dual_quaternions_, &out_positions_, &out_normals_,
+                                      &morph_offsets_,  &morph_deltas_,   &morph_weights_};
   VkDescriptorBufferInfo infos[kBindings];
   VkWriteDescriptorSet writes[kBindings];
   for (std::uint32_t b = 0; b < kBindings; ++b) {
@@ -201,7 +293,6 @@ void GpuSkinner::upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const
     writes[b].pBufferInfo = &infos[b];
   }
   vkUpdateDescriptorSets(context_.device(), kBindings, writes, 0, nullptr);
-  timestamps_written_ = false;
 }
 
 void GpuSkinner::update_palette(const Transforms& T) {
@@ -233,7 +324,7 @@ void GpuSkinner::record_dispatch(VkCommandBuffer cmd) {
   vkCmdBindDescriptorSets(cmd, VK_PIPELINE_BIND_POINT_COMPUTE, pipeline_layout_.get(), 0, 1, &descriptor_set_, 0,
                           nullptr);
   const PushConstants push{static_cast<std::uint32_t>(vertex_count_), static_cast<std::uint32_t>(influences_),
-                           method_ == SkinningMethod::Dqs ? 1u : 0u};
+                           method_ == SkinningMethod::Dqs ? 1u : 0u, morph_targets_.empty() ? 0u : 1u};
   vkCmdPushConstants(cmd, pipeline_layout_.get(), VK_SHADER_STAGE_COMPUTE_BIT, 0, sizeof(push), &push);
   const VkExtent2D grid = workgroup_grid((vertex_count_ + kWorkgroupSize - 1) / kWorkgroupSize,
                                          context_.properties().limits.maxComputeWorkGroupCount[0]);

@@ -3,7 +3,12 @@
 // blend (LBS) or dual quaternion (DQS), matching skin_reference() in
 // kinema/runtime/skin_job.h.
 //
-// Use: upload(skin, V, N) once; then per frame update_palette(T),
+// Morph targets (morph_targets.h) are applied in the same pass, before the
+// skin, from a per-vertex list of (target, Δp, Δn): each invocation adds
+// w·Δ for its own vertex's entries, so the cost is the non-zero deltas'.
+//
+// Use: upload(skin, V, N) once (and upload_morphs(sets) for a morphed mesh,
+// update_morph_weights(w) when the weights change); then per frame update_palette(T),
 // record_dispatch(cmd) (or skin(T), which does both and waits), and draw
 // straight from positions_buffer() / normals_buffer() (vertex buffers of
 // #V·3 floats, tightly packed) or read_back() to the CPU.
@@ -28,6 +33,7 @@
 #include "kinema/gpu/context.h"
 #include "kinema/runtime/bone.h"
 #include "kinema/runtime/compact_skin.h"
+#include "kinema/runtime/morph_targets.h"
 #include "kinema/runtime/skin_job.h"
 
 namespace kinema::gpu {
@@ -44,6 +50,12 @@ namespace kinema::gpu {
 void validate_gpu_skin(const CompactSkin& skin, const Eigen::MatrixXd& V, const Eigen::MatrixXd& N,
                        std::size_t bone_count, const VkPhysicalDeviceLimits& limits);
 
+// Checks morph sets against a mesh of vertex_count vertices (validate_morphs)
+// and the device: per-vertex lists or weights larger than maxStorageBufferRange,
+// or more than 2^32 - 1 entries or targets, are rejected.
+void validate_gpu_morphs(const std::vector<MorphSet>& sets, std::size_t vertex_count,
+                         const VkPhysicalDeviceLimits& limits);
+
 class GpuSkinner {
  public:
   explicit GpuSkinner(const Context& context);
@@ -53,6 +65,11 @@ class GpuSkinner {
   // Uploads the rest mesh and influences; bone_count = #bones of the skeleton.
   void upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const Eigen::MatrixXd& N,
               std::size_t bone_count);
+  // Uploads the morph targets of the mesh given to upload() (which clears
+  // them), with their default weights.
+  void upload_morphs(const std::vector<MorphSet>& sets);
+  // The morph weights the next dispatches use: one list per set of upload_morphs, one weight per target.
+  void update_morph_weights(const MorphWeights& weights);
   // Writes this frame's palette (and its dual quaternions); T.size() must be bone_count.
   void update_palette(const Transforms& T);
   void set_method(SkinningMethod method) { method_ = method; }
@@ -88,6 +105,10 @@ class GpuSkinner {
   Buffer rest_positions_, rest_normals_, bones_, weights_;
   Buffer palette_, dual_quaternions_;
   Buffer out_positions_, out_normals_;
+  // Morphs: per-vertex entry offsets (#V + 1), the entries, a weight per target.
+  std::vector<std::size_t> morph_targets_;  // per set, its number of targets
+  Buffer morph_offsets_, morph_deltas_, morph_weights_;
+  void bind_buffers();
 };
 
 }  // namespace kinema::gpu

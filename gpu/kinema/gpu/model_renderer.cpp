@@ -10,6 +10,7 @@ ModelRenderer::ModelRenderer(const Context& context, const Model& model, std::ui
     : context_(context), model_(model), skinner_(context), target_(context, width, height),
       scene_(context, target_.render_pass(), 0) {
   skinner_.upload(model.skin, model.V, model.N, model.skeleton.size());
+  if (!model.morphs.empty()) skinner_.upload_morphs(model.morphs);
   scene_.set_mesh(skinner_, model.F, model.skin);
   scene_.set_materials(model.UV, model.face_material, model.materials, model.textures);
 }

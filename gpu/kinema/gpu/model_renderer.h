@@ -5,7 +5,9 @@
 // Inputs:
 //   model          a loaded rig (mesh, skin, skeleton); must outlive the renderer
 //   width, height  image size in pixels
-//   posed, T       the pose: skeleton with its angles, #bones pose transforms
+//   posed, T       the pose: skeleton with its angles, #bones pose transforms;
+//                  a model's morph targets take the weights last given to
+//                  skinner().update_morph_weights() (their defaults at first)
 //   options        skinning method, camera orbit and the box it frames, toggles
 // Outputs:
 //   render()       an RGBA image; skinned_box() the box of the skinned vertices

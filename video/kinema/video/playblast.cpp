@@ -47,9 +47,15 @@ std::string playblast(const gpu::Context& context, const Model& model, int clip,
   gpu::ModelRenderer renderer(context, model, width, height);
   std::vector<Skeleton> posed(frames);
   std::vector<Transforms> T(frames);
+  std::vector<MorphWeights> morphs(frames);
+  auto set_morphs = [&](int k) {
+    if (!model.morphs.empty()) renderer.skinner().update_morph_weights(morphs[k]);
+  };
   for (int k = 0; k < frames; ++k) {
     const double t = start + (frames > 1 ? (end - start) * k / (frames - 1) : 0.0);
     pose_at(model, clip, t, posed[k], T[k]);
+    morphs[k] = morph_weights_at(model, clip, t);
+    set_morphs(k);
     // One camera for the whole clip: frame everything any frame shows.
     const gpu::Box box = renderer.skinned_box(posed[k], T[k], options.method);
     if (k == 0) options.framed = box;
@@ -57,6 +63,7 @@ std::string playblast(const gpu::Context& context, const Model& model, int clip,
   }
   char name[32];
   for (int k = 0; k < frames; ++k) {
+    set_morphs(k);
     const gpu::Image image = renderer.render(posed[k], T[k], options);
     if (writer) writer->write(image.rgba.data());
     else {
