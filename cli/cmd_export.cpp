@@ -24,6 +24,10 @@ int run_export(const std::vector<std::string>& args) {
     for (size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
   }
   const WeightClamp clamp = export_gltf(model, clips, fps, output);
+  if (!model.unkept.empty()) {
+    std::cerr << "kinema: left out of " << output << ", which Kinema reads past (kinema info lists them):\n";
+    for (const std::string& line : model.unkept) std::cerr << "  " << line << "\n";
+  }
   if (clamp.clamped)
     std::cerr << "clamped " << clamp.clamped << " negative weights (smallest " << clamp.smallest
               << ") to 0 and renormalised their vertices, as glTF wants weights >= 0: that moves the mesh by "
@@ -49,6 +53,11 @@ KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
                "that never moves, so they stay at rest. FILE may be a .kinema document:\n"
                "its clips are exported under their names, and its joint limits, IK\n"
                "targets and clip lengths go into extras.kinema, which Kinema reads back.\n"
+               "Morph targets go with their mesh, names and default weights, and each\n"
+               "clip's weights channels with it. What the source holds that Kinema reads\n"
+               "past (cameras, lights, other vertex attributes and textures, empty nodes,\n"
+               "unknown extensions; kinema info lists them as \"not kept\") is left out,\n"
+               "and each kind is named on stderr.\n"
                "  --clip K   export only clip K (index or name); default: every clip\n"
                "  --fps F    sampling rate in [1, 1000] (default 60)\n"
                "Clips are sampled at every key and at least F times a second, with more\n"

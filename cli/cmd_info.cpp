@@ -50,6 +50,17 @@ nlohmann::json info_json(const Input& input) {
   info["rigid_parts"] = nlohmann::json::array();
   for (const RigidPart& part : model.rigid_parts)
     info["rigid_parts"].push_back({{"bone", part.bone}, {"vertices", part.vertex_count}, {"faces", part.face_count}});
+  info["morph_targets"] = nlohmann::json::array();
+  for (const MorphSet& set : model.morphs) {
+    nlohmann::json targets = nlohmann::json::array();
+    for (std::size_t t = 0; t < set.targets.size(); ++t)
+      targets.push_back({{"name", set.targets[t].name},
+                         {"vertices_moved", set.targets[t].vertices.size()},
+                         {"largest_delta", largest_delta(set.targets[t])},
+                         {"default_weight", set.default_weights[t]}});
+    info["morph_targets"].push_back(
+        {{"mesh", set.name}, {"node", set.node}, {"vertices", set.vertex_count}, {"targets", targets}});
+  }
   info["materials"] = nlohmann::json::array();
   for (const Material& m : model.materials)
     info["materials"].push_back({{"name", m.name},
@@ -61,6 +72,7 @@ nlohmann::json info_json(const Input& input) {
   for (const Clip& clip : model.clips)
     info["clips"].push_back({{"name", clip.name}, {"start", clip.start()}, {"duration", clip.duration()}});
   info["ik_effectors"] = model.ik_effectors;
+  info["not_kept"] = model.unkept;
   return info;
 }
 
@@ -99,6 +111,16 @@ void print_text(const Input& input, std::ostream& out) {
   for (const RigidPart& part : model.rigid_parts)
     out << "  bone " << part.bone << "  " << model.skeleton[part.bone].name << "  " << part.vertex_count
         << " vertices, " << part.face_count << " faces\n";
+  out << "morph targets: " << model.morphs.size() << " meshes\n";
+  for (std::size_t s = 0; s < model.morphs.size(); ++s) {
+    const MorphSet& set = model.morphs[s];
+    out << "  " << s << "  " << set.name << "  " << set.vertex_count << " vertices, " << set.targets.size()
+        << " targets\n";
+    for (std::size_t t = 0; t < set.targets.size(); ++t)
+      out << "    " << t << "  " << set.targets[t].name << "  moves " << set.targets[t].vertices.size()
+          << " vertices, largest delta " << limit_text(largest_delta(set.targets[t])) << ", weight "
+          << limit_text(set.default_weights[t]) << "\n";
+  }
   out << "materials: " << model.materials.size() << ", textures: " << model.textures.size();
   for (const Texture& t : model.textures) out << " " << t.width << "x" << t.height;
   out << "\n";
@@ -109,6 +131,8 @@ void print_text(const Input& input, std::ostream& out) {
   out << "ik effectors:";
   for (const int b : model.ik_effectors) out << " " << b;
   out << "\n";
+  out << "not kept (read past; kinema export leaves these out): " << (model.unkept.empty() ? "nothing" : "") << "\n";
+  for (const std::string& line : model.unkept) out << "  " << line << "\n";
   if (!input.rig.empty()) {
     out << "ik targets: " << model.ik_targets.size() << "\n";
     for (const IkTarget& t : model.ik_targets)
@@ -139,9 +163,13 @@ KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "weights left out of the compact skin move a vertex (absolute and as a\n"
                "fraction of the bounding-box diagonal), how many vertices had weights\n"
                "summing off 1 by more than 1e-3 (renormalised), the rigid parts (glTF meshes\n"
-               "without a skin, each following its bone), the materials (base colour factor,\n"
+               "without a skin, each following its bone), the morph targets of each mesh\n"
+               "(name, vertices moved, largest delta, default weight), the materials (base colour factor,\n"
                "texture) and textures (size), the clips (name, duration)\n"
-               "and the IK effectors. --json prints the same as JSON (free limits as null).\n",
+               "and the IK effectors, and what the file holds that Kinema reads past and\n"
+               "export leaves out (cameras, lights, other vertex attributes and textures,\n"
+               "empty nodes, unknown extensions: \"not kept\"). --json prints the same as\n"
+               "JSON (free limits as null).\n",
                run_info);
 
 }  // namespace kinema::cli
