@@ -55,12 +55,13 @@ void BM_Frame(benchmark::State& state) {
   Transforms T;
   std::vector<OnionGhost> times;
   std::vector<Transforms> poses;
+  std::vector<MorphWeights> morphs;
   double skinning_ms = 0;
   for (auto _ : state) {
     shown_pose(doc, skeleton, T);
     times.clear();
     if (doc.display.onion.on) onion_ghosts(doc, 30.0, times);
-    ghost_poses(doc, times, poses);
+    ghost_poses(doc, times, poses, morphs);
     mesh.update_palette(T);
     view.ghosts.clear();
     for (std::size_t g = 0; g < times.size(); ++g) {

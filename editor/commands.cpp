@@ -136,6 +136,7 @@ void check_new_name(const DocumentState& s, const std::string& name, const std::
 void switch_to(DocumentState& s, int clip) {
   s.current = clip;
   std::fill(s.posed.begin(), s.posed.end(), 0);
+  for (std::vector<char>& set : s.morph_posed) std::fill(set.begin(), set.end(), 0);
 }
 
 }  // namespace
@@ -172,7 +173,10 @@ Command reset_pose() {
 }
 
 Command revert_to_keys() {
-  return {"Revert pose to keys", "", [](DocumentState& s) { std::fill(s.posed.begin(), s.posed.end(), 0); }};
+  return {"Revert pose to keys", "", [](DocumentState& s) {
+            std::fill(s.posed.begin(), s.posed.end(), 0);
+            for (std::vector<char>& set : s.morph_posed) std::fill(set.begin(), set.end(), 0);
+          }};
 }
 
 Command set_limits(int bone, const Eigen::Vector3d& xzx_min, const Eigen::Vector3d& xzx_max) {
@@ -382,6 +386,10 @@ Command set_clip_length(double seconds) {
             for (const Marker& m : s.clip().markers)
               if (m.time > seconds)
                 reject(label, "marker \"" + m.name + "\" lies at " + std::to_string(m.time) + " s, after the new end");
+            for (const MorphTrack& track : s.clip().morph_tracks)
+              if (track.keys.back().first > seconds)
+                reject(label, "morph " + std::to_string(track.set) + ":" + std::to_string(track.target) +
+                                  " has a key at " + std::to_string(track.keys.back().first) + " s, after the new end");
             s.clip().length = seconds;
           }};
 }

@@ -65,7 +65,7 @@ Command set_bones_angles(const std::vector<int>& bones, const std::vector<Eigen:
                          const std::string& label, const std::string& merge_key = "");
 Command reset_bone(int bone);   // to the rest angles (0, clamped into the limits)
 Command reset_pose();           // every bone to rest
-Command revert_to_keys();       // drops every pose override: tracks drive their bones again
+Command revert_to_keys();       // drops every pose override: tracks drive their bones (and morphs) again
 
 // Limits. Changing them re-clamps the bone's angles and its keys.
 Command set_limits(int bone, const Eigen::Vector3d& xzx_min, const Eigen::Vector3d& xzx_max);
@@ -103,6 +103,26 @@ Command set_key_values(const std::vector<KeyValue>& values, const std::string& l
 Command set_clip_length(double seconds);
 // Replaces every track of the current clip by the given ones (a baked clip).
 Command replace_tracks(const std::vector<Track>& tracks, const std::string& label);
+
+// Morphs, per (set, target) of the rig's morph targets (as
+// DocumentState::morph_weights lists them; morph_commands.cpp). Weights must
+// be finite; any value is allowed (0..1 is the usual range, glTF allows
+// more). Setting a weight marks it posed, so it shows over the clip's morph
+// keys and glTF channel until it is keyed; a slider drag merges per target.
+struct MorphKeyRef {
+  int set = -1, target = -1;
+  double time = 0.0;
+};
+Command set_morph_weight(int set, int target, double weight);
+// Keys a target in the current clip at `time` (replacing a key already
+// there) with `weight`, which also becomes the document's weight; clears the
+// target's override.
+Command insert_morph_key(int set, int target, double weight, double time, const std::string& label = "Key morph");
+// Every key must exist; a target whose last key goes keeps that key's weight.
+Command delete_morph_keys(const std::vector<MorphKeyRef>& keys);
+// Autokey for morphs: a weight edit followed by a key of the target at the
+// weight it gave, at `time`, as one command with the edit's merge key.
+Command autokeyed_morph(const Command& weight_edit, int set, int target, double time);
 
 // Clips. Names are unique and not empty; a document keeps at least one clip.
 // Adding, duplicating, deleting and choosing a clip make the resulting clip

@@ -1,4 +1,7 @@
-// The dope sheet: one row of keys per animated bone, scrubbing, selection and retiming drags.
+// The dope sheet: one row of keys per animated bone, scrubbing, selection and
+// retiming drags; below the bones, one row per mesh with morph targets whose
+// diamonds mark the times any of its targets is keyed (read-only: the Morphs
+// panel keys and unkeys them).
 #include "editor/panel_parts.h"
 
 #include <algorithm>
@@ -82,6 +85,22 @@ void dope_sheet(Session& s, UiState& ui, ImVec2 size) {
         ui.key_drag_applied = 0;
         s.history.end_gesture();
       }
+    }
+  }
+  ui.morph_row_y.clear();
+  for (std::size_t set = 0; set < d.rig->morphs.size(); ++set, y += kRowHeight) {
+    const float cy = y + kRowHeight * 0.5f;
+    ui.morph_row_y[static_cast<int>(set)] = cy;
+    draw->AddText(ImVec2(origin.x + 4, y + 2), IM_COL32(180, 200, 240, 255), d.rig->morphs[set].name.c_str());
+    draw->AddLine(ImVec2(x0, y + kRowHeight), ImVec2(x1, y + kRowHeight), IM_COL32(45, 45, 45, 255));
+    std::set<double> times;
+    for (const MorphTrack& track : d.state.clip().morph_tracks)
+      if (track.set == static_cast<int>(set))
+        for (const WeightKey& key : track.keys) times.insert(key.first);
+    for (const double t : times) {
+      const float x = axis.x(t), r = 4.0f;
+      draw->AddQuadFilled(ImVec2(x, cy - r), ImVec2(x + r, cy), ImVec2(x, cy + r), ImVec2(x - r, cy),
+                          IM_COL32(140, 180, 255, 255));
     }
   }
   // Clicking an empty row selects its bone and clears the key selection.

@@ -278,6 +278,7 @@ class EditorApp {
     onion_.set_mesh(has_mesh_ ? session_.doc.rig : nullptr);
     if (!has_mesh_) return;
     skinner_.upload(rig.skin, rig.V, rig.N, rig.skeleton.size());
+    if (!rig.morphs.empty()) skinner_.upload_morphs(rig.morphs);
     renderer_.set_mesh(skinner_, rig.F, rig.skin);
     renderer_.set_materials(rig.UV, rig.face_material, rig.materials, rig.textures);
     if (!rig.V.rows()) return;
@@ -352,6 +353,7 @@ class EditorApp {
     start = Clock::now();
     if (has_mesh_) {
       skinner_.set_method(session_.doc.display.skinning);
+      if (!mesh_rig_->morphs.empty()) skinner_.update_morph_weights(shown_morph_weights(session_.doc));
       skinner_.update_palette(session_.T);
     }
     gpu::SceneView view;

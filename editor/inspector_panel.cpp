@@ -1,4 +1,5 @@
-// The inspector: bone outliner, pose sliders, joint limits and IK targets.
+// The inspector: bone outliner, pose sliders, morph weights (morph_panel.cpp),
+// joint limits and IK targets.
 #include "editor/panel_parts.h"
 
 #include <algorithm>
@@ -165,6 +166,7 @@ void inspector(Session& s, UiState& ui, float height) {
   }
   const std::string pose_title = s.doc.selected_bone >= 0 ? "Pose: " + bone_label(s.doc, s.doc.selected_bone) + "###pose" : "Pose###pose";
   if (ImGui::CollapsingHeader(pose_title.c_str(), ImGuiTreeNodeFlags_DefaultOpen)) pose_panel(s, ui);
+  if (!s.doc.rig->morphs.empty() && ImGui::CollapsingHeader("Morphs", ImGuiTreeNodeFlags_DefaultOpen)) morph_panel(s, ui);
   if (ImGui::CollapsingHeader("Joint limits", ImGuiTreeNodeFlags_DefaultOpen)) limits_panel(s, ui);
   if (ImGui::CollapsingHeader("Inverse kinematics", ImGuiTreeNodeFlags_DefaultOpen)) ik_panel(s, ui);
   ImGui::End();

@@ -18,14 +18,16 @@ void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
   prepared_ = 0;
   view.ghosts.clear();
   if (!rig_ || s.ghosts.empty()) return;
-  ghost_poses(s.doc, s.ghosts, poses_);
+  ghost_poses(s.doc, s.ghosts, poses_, morphs_);
   while (skinners_.size() < s.ghosts.size()) {
     auto skinner = std::make_unique<gpu::GpuSkinner>(context_);
     skinner->upload(rig_->skin, rig_->V, rig_->N, rig_->skeleton.size());
+    if (!rig_->morphs.empty()) skinner->upload_morphs(rig_->morphs);
     skinners_.push_back(std::move(skinner));
   }
   for (std::size_t g = 0; g < s.ghosts.size(); ++g) {
     skinners_[g]->set_method(s.doc.display.skinning);
+    if (!rig_->morphs.empty()) skinners_[g]->update_morph_weights(morphs_[g]);
     skinners_[g]->update_palette(poses_[g]);
     view.ghosts.push_back({skinners_[g].get(), ghost_colour(s.doc.display.onion, s.ghosts[g])});
   }

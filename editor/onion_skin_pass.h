@@ -38,6 +38,7 @@ class OnionSkinPass {
   std::shared_ptr<const Model> rig_;
   std::vector<std::unique_ptr<gpu::GpuSkinner>> skinners_;
   std::vector<Transforms> poses_;
+  std::vector<MorphWeights> morphs_;
   std::size_t recorded_ = 0, prepared_ = 0;
 };
 

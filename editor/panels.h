@@ -79,6 +79,7 @@ struct UiState {
   // Timeline mapping: time t is at x = ruler_x0 + (t / length)·(ruler_x1 − ruler_x0).
   float ruler_x0 = 0, ruler_x1 = 1;
   std::map<int, float> row_y;  // bone -> centre y of its dope sheet row
+  std::map<int, float> morph_row_y;  // morph set -> centre y of its dope sheet row (below the bones')
   CurveViewState curves;
   std::string device_name;
   std::size_t vertices = 0;

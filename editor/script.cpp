@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "kinema/document/morph_names.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/ik_job.h"
 
@@ -159,6 +160,22 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     else if (v == "move-marker") s.execute(move_marker(m, num(1)));
     else s.execute(delete_marker(m));
   } else if (v == "autokey") s.doc.autokey = script_on_off(st, 0, file_);
+  else if (v == "set-morph" || v == "key-morph" || v == "unkey-morph") {
+    const std::vector<MorphSet>& sets = s.doc.rig->morphs;
+    const int set = morph_set_index(sets, st.args[0]);
+    if (set < 0)
+      throw Error(file_, "line " + std::to_string(st.line),
+                  "no mesh with morph targets is named or numbered \"" + st.args[0] + "\" (the rig has " +
+                      std::to_string(sets.size()) + ")");
+    const int target = morph_target_index(sets[set], st.args[1]);
+    if (target < 0)
+      throw Error(file_, "line " + std::to_string(st.line),
+                  "mesh " + sets[set].name + " has no target named or numbered \"" + st.args[1] + "\" (it has " +
+                      std::to_string(sets[set].targets.size()) + ")");
+    if (v == "set-morph") s.set_morph(set, target, num(2));
+    else if (v == "key-morph") s.key_morph(set, target);
+    else s.unkey_morph(set, target);
+  }
 }
 
 }  // namespace kinema::editor

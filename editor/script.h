@@ -33,6 +33,9 @@
 //   add-marker [NAME]             at the playhead (unnamed: F_<frame>)
 //   rename-marker NAME NEW | move-marker NAME T | delete-marker NAME
 //   autokey on|off                pose edits key their bones at the playhead
+//   set-morph MESH TARGET W       a morph target's weight (autokey keys it too); MESH
+//                                 and TARGET by name or index, as `kinema pose --morph`
+//   key-morph MESH TARGET | unkey-morph MESH TARGET   key it at the playhead / delete that key
 // parse_script() checks every line first: a kinema::Error names the file and line.
 #include <functional>
 #include <string>

@@ -300,6 +300,33 @@ bool Session::edit_pose(const Command& edit, const std::vector<int>& bones) {
   return execute(doc.autokey && !bones.empty() ? autokeyed(edit, bones, doc.time) : edit);
 }
 
+bool Session::set_morph(int set, int target, double weight) {
+  const Command edit = set_morph_weight(set, target, weight);
+  return execute(doc.autokey ? autokeyed_morph(edit, set, target, doc.time) : edit);
+}
+
+void Session::key_morph(int set, int target) {
+  const MorphWeights shown_weights = shown_morph_weights(doc);
+  if (set < 0 || set >= static_cast<int>(shown_weights.size()) || target < 0 ||
+      target >= static_cast<int>(shown_weights[set].size())) {
+    report("No morph target " + std::to_string(set) + ":" + std::to_string(target) + " to key.");
+    return;
+  }
+  execute(insert_morph_key(set, target, shown_weights[set][target], doc.time,
+                           "Key morph " + doc.rig->morphs[set].name + ":" + doc.rig->morphs[set].targets[target].name));
+}
+
+bool Session::unkey_morph(int set, int target) {
+  const MorphTrack* track = find_morph_track(doc.state, set, target);
+  const bool keyed_here = track && std::any_of(track->keys.begin(), track->keys.end(),
+                                               [&](const WeightKey& k) { return k.first == doc.time; });
+  if (!keyed_here) {
+    report("Morph " + std::to_string(set) + ":" + std::to_string(target) + " has no key at the playhead.");
+    return false;
+  }
+  return execute(delete_morph_keys({{set, target, doc.time}}));
+}
+
 void Session::add_marker_at_playhead() {
   const std::string frame = "F_" + std::to_string(std::lround(doc.time * kFrameRate));
   std::string name = frame;
@@ -481,7 +508,10 @@ bool Session::export_gltf(const std::string& path) {
     std::vector<int> clips(model.clips.size());
     for (std::size_t k = 0; k < clips.size(); ++k) clips[k] = static_cast<int>(k);
     kinema::export_gltf(model, clips, kExportRate, path);
-    report("Exported " + path + " (" + std::to_string(clips.size()) + (clips.size() == 1 ? " clip)" : " clips)"));
+    std::string left_out;
+    for (const std::string& line : model.unkept) left_out += (left_out.empty() ? "" : "; ") + line;
+    report("Exported " + path + " (" + std::to_string(clips.size()) + (clips.size() == 1 ? " clip)" : " clips)") +
+           (left_out.empty() ? "" : ". Left out, as Kinema reads past them: " + left_out));
     return true;
   } catch (const Error& e) {
     report(e.what());

@@ -107,6 +107,15 @@ class Session {
   // with autokey on, it keys them at the playhead in the same undo step.
   bool edit_pose(const Command& edit, const std::vector<int>& bones);
 
+  // Morphs: (set, target) index the rig's morph sets (Model::morphs). A
+  // slider gesture is one undo step (set_morph_weight merges per target);
+  // with autokey on, each change also keys the target at the playhead in the
+  // same step, as edit_pose does for bones.
+  bool set_morph(int set, int target, double weight);
+  void key_morph(int set, int target);  // at the playhead, with the weight shown there
+  // Deletes the target's key at the playhead; false (with a message) when it has none there.
+  bool unkey_morph(int set, int target);
+
   // Markers of the current clip. A new one lies at the playhead, named after
   // its frame as Blender names them ("F_12", "F_12.2" when that is taken).
   void add_marker_at_playhead();

@@ -85,6 +85,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
     tip_pixels.push_back({px.x(), px.y()});
   }
   root["angles"] = angles;
+  root["morph_weights"] = shown_morph_weights(d);  // per set, per target, as shown at the playhead
   root["tips"] = tips;
   json targets = json::array();
   for (const IkTarget& t : d.state.targets) {
@@ -148,8 +149,11 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   for (const auto& [name, r] : ui.rects) rects[name] = {r.x0, r.y0, r.x1, r.y1};
   json rows = json::object();
   for (const auto& [bone, y] : ui.row_y) rows[std::to_string(bone)] = y;
+  json morph_rows = json::object();
+  for (const auto& [set, y] : ui.morph_row_y) morph_rows[std::to_string(set)] = y;
   root["ui"] = {{"rects", rects}, {"ruler_x0", ui.ruler_x0}, {"ruler_x1", ui.ruler_x1},
-                {"timeline_length", timeline_length(d)}, {"rows", rows}, {"tip_pixels", tip_pixels}};
+                {"timeline_length", timeline_length(d)}, {"rows", rows}, {"morph_rows", morph_rows},
+                {"tip_pixels", tip_pixels}};
   // The curve view's axes (panels.h: CurveViewState maps time and angle to pixels) and its selected points.
   const CurveViewState& cv = ui.curves;
   json points = json::array();

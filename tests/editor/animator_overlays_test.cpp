@@ -7,8 +7,7 @@
 #include <fstream>
 
 #include "editor_harness.h"
-#include "kinema/offline/decode_image.h"
-#include "kinema/offline/file_io.h"
+#include "screenshot_pixels.h"
 
 using kinema_test::Editor;
 
@@ -26,27 +25,6 @@ void click_menu_item(const Editor& editor, const std::string& item) {
   editor.wait_frames(3);
 }
 
-std::vector<std::uint8_t> pixels(const std::string& png, int& width, int& height) {
-  const std::string bytes = kinema::read_file(png);
-  std::vector<std::uint8_t> rgba;
-  kinema::decode_image(png, "screenshot", std::vector<unsigned char>(bytes.begin(), bytes.end()), 1u << 24, width,
-                       height, rgba);
-  return rgba;
-}
-
-// Pixels inside the 3D view (x0 y0 x1 y1) that differ between two screenshots.
-int differing_in_view(const std::string& a, const std::string& b, const nlohmann::json& view) {
-  int wa = 0, ha = 0, wb = 0, hb = 0;
-  const std::vector<std::uint8_t> pa = pixels(a, wa, ha), pb = pixels(b, wb, hb);
-  if (wa != wb || ha != hb) return -1;
-  int count = 0;
-  for (int y = std::max(0, view[1].get<int>()); y < std::min(ha, view[3].get<int>()); ++y)
-    for (int x = std::max(0, view[0].get<int>()); x < std::min(wa, view[2].get<int>()); ++x) {
-      const std::size_t p = (std::size_t(y) * wa + x) * 4;
-      count += pa[p] != pb[p] || pa[p + 1] != pb[p + 1] || pa[p + 2] != pb[p + 2];
-    }
-  return count;
-}
 
 std::vector<int> keyed_frames(const nlohmann::json& path) { return path["keyed"].get<std::vector<int>>(); }
 
@@ -129,9 +107,9 @@ TEST(AnimatorOverlays, FramesWithGhostsOrAPathDifferFromTheSameFrameWithout) {
   editor.wait_frames(20);
   const nlohmann::json s = editor.state();
   EXPECT_TRUE(s["messages"].empty()) << s["messages"].dump();
-  EXPECT_EQ(differing_in_view(dir + "/plain.png", dir + "/plain-again.png", s["view_rect"]), 0);
-  EXPECT_GT(differing_in_view(dir + "/plain.png", dir + "/onion.png", s["view_rect"]), 500);
-  EXPECT_GT(differing_in_view(dir + "/plain.png", dir + "/path.png", s["view_rect"]), 80);
+  EXPECT_EQ(kinema_test::differing_in_view(dir + "/plain.png", dir + "/plain-again.png", s["view_rect"]), 0);
+  EXPECT_GT(kinema_test::differing_in_view(dir + "/plain.png", dir + "/onion.png", s["view_rect"]), 500);
+  EXPECT_GT(kinema_test::differing_in_view(dir + "/plain.png", dir + "/path.png", s["view_rect"]), 80);
   EXPECT_EQ(editor.quit(), 0) << editor.log();
   EXPECT_EQ(editor.state()["validation_messages"], 0) << editor.log();
 }

@@ -54,7 +54,8 @@ TEST_F(OnionSkinTest, EachGhostIsSkinnedAsTheCpuSkinsTheDocumentAtTheGhostsTime)
   onion_ghosts(doc, 30.0, ghosts);
   ASSERT_EQ(ghosts.size(), 4u);
   std::vector<Transforms> poses;
-  ghost_poses(doc, ghosts, poses);
+  std::vector<MorphWeights> morphs;
+  ghost_poses(doc, ghosts, poses, morphs);
   for (std::size_t g = 0; g < ghosts.size(); ++g) {
     const auto skinner = skinner_at(poses[g]);
     std::vector<float> positions, normals;
@@ -108,7 +109,8 @@ class GhostImages : public OnionSkinTest {
     scene->set_mesh(*mesh, doc.rig->F, doc.rig->skin);
     // Ghosts far enough from the playhead (1 s) that they leave its silhouette.
     std::vector<Transforms> poses;
-    ghost_poses(doc, {{0.0, false, 1}, {2.0, true, 1}}, poses);
+    std::vector<MorphWeights> morphs;
+    ghost_poses(doc, {{0.0, false, 1}, {2.0, true, 1}}, poses, morphs);
     before = skinner_at(poses[0]);
     after = skinner_at(poses[1]);
     const glm::vec3 lo(doc.rig->V.colwise().minCoeff().cast<float>()(0), doc.rig->V.colwise().minCoeff().cast<float>()(1),

@@ -28,6 +28,24 @@ bool same_track(const Track& a, const Track& b) {
   return true;
 }
 
+bool same_morph_track(const MorphTrack& a, const MorphTrack& b) {
+  if (a.set != b.set || a.target != b.target || a.interpolation != b.interpolation || a.keys.size() != b.keys.size())
+    return false;
+  for (std::size_t k = 0; k < a.keys.size(); ++k)
+    if (a.keys[k].first != b.keys[k].first || !same_bits(a.keys[k].second, b.keys[k].second)) return false;
+  return true;
+}
+
+bool same_weights(const MorphWeights& a, const MorphWeights& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t s = 0; s < a.size(); ++s) {
+    if (a[s].size() != b[s].size()) return false;
+    for (std::size_t t = 0; t < a[s].size(); ++t)
+      if (!same_bits(a[s][t], b[s][t])) return false;
+  }
+  return true;
+}
+
 bool same_markers(const std::vector<Marker>& a, const std::vector<Marker>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i)
@@ -36,13 +54,16 @@ bool same_markers(const std::vector<Marker>& a, const std::vector<Marker>& b) {
 }
 
 bool same_clip(const DocumentClip& a, const DocumentClip& b) {
-  if (a.name != b.name || a.length != b.length || a.source != b.source || a.tracks.size() != b.tracks.size())
+  if (a.name != b.name || a.length != b.length || a.source != b.source || a.tracks.size() != b.tracks.size() ||
+      a.morph_tracks.size() != b.morph_tracks.size())
     return false;
   if (a.preview.on != b.preview.on || a.preview.start != b.preview.start || a.preview.end != b.preview.end ||
       !same_markers(a.markers, b.markers))
     return false;
   for (std::size_t i = 0; i < a.tracks.size(); ++i)
     if (!same_track(a.tracks[i], b.tracks[i])) return false;
+  for (std::size_t i = 0; i < a.morph_tracks.size(); ++i)
+    if (!same_morph_track(a.morph_tracks[i], b.morph_tracks[i])) return false;
   return true;
 }
 
@@ -59,7 +80,8 @@ constexpr double kDegrees = M_PI / 180.0;
 
 bool operator==(const DocumentState& a, const DocumentState& b) {
   if (a.skeleton.size() != b.skeleton.size() || a.posed != b.posed || a.clips.size() != b.clips.size() ||
-      a.current != b.current || a.targets.size() != b.targets.size())
+      a.current != b.current || a.targets.size() != b.targets.size() || a.morph_posed != b.morph_posed ||
+      !same_weights(a.morph_weights, b.morph_weights))
     return false;
   for (std::size_t i = 0; i < a.skeleton.size(); ++i)
     if (!same_bone(a.skeleton[i], b.skeleton[i])) return false;
@@ -81,6 +103,8 @@ Document make_document(std::shared_ptr<const Model> rig) {
   doc.rig = std::move(rig);
   doc.state.skeleton = doc.rig->skeleton;
   doc.state.posed.assign(doc.state.skeleton.size(), 0);
+  doc.state.morph_weights = default_morph_weights(doc.rig->morphs);
+  for (const std::vector<double>& set : doc.state.morph_weights) doc.state.morph_posed.emplace_back(set.size(), 0);
   for (std::size_t k = 0; k < doc.rig->clips.size(); ++k) {
     const Clip& clip = doc.rig->clips[k];
     DocumentClip authored;
@@ -109,14 +133,39 @@ const Track* find_track(const DocumentState& state, int bone) {
   return nullptr;
 }
 
+const MorphTrack* find_morph_track(const DocumentState& state, int set, int target) {
+  for (const MorphTrack& track : state.clip().morph_tracks)
+    if (track.set == set && track.target == target) return &track;
+  return nullptr;
+}
+
 Clip engine_clip(const Document& doc, int k) {
   const DocumentClip& authored = doc.state.clips.at(k);
   Clip clip;
   clip.name = authored.name;
   clip.tracks = authored.tracks;
+  clip.morph_tracks = authored.morph_tracks;
   clip.length = authored.length;
-  if (authored.source >= 0) clip.transforms = doc.rig->clips.at(authored.source).transforms;
+  if (authored.source >= 0) {
+    const Clip& source = doc.rig->clips.at(authored.source);
+    clip.transforms = source.transforms;
+    clip.morph_channels = source.morph_channels;
+  }
   return clip;
+}
+
+MorphWeights animate_morphs_at(const Document& doc, const Clip& clip, double t) {
+  MorphWeights weights = doc.state.morph_weights;
+  apply_clip_morphs(clip, t, weights);
+  // Targets the user set since they were keyed show the user's weights.
+  for (std::size_t s = 0; s < weights.size(); ++s)
+    for (std::size_t i = 0; i < weights[s].size(); ++i)
+      if (doc.state.morph_posed[s][i]) weights[s][i] = doc.state.morph_weights[s][i];
+  return weights;
+}
+
+MorphWeights shown_morph_weights(const Document& doc) {
+  return animate_morphs_at(doc, engine_clip(doc, doc.state.current), doc.time);
 }
 
 void animate_skeleton(const Document& doc, Skeleton& skeleton) {

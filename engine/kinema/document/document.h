@@ -6,9 +6,9 @@
 // The rig (mesh, weights, rest frames, the file's clips) is shared and never
 // changes. Everything else is split in two:
 //   DocumentState  what edits change and undo restores exactly: pose angles
-//                  and joint limits per bone, the named clips with their
-//                  tracks and lengths, which clip is being edited, IK targets,
-//                  pose overrides
+//                  and joint limits per bone, morph weights, the named clips
+//                  with their tracks (bone and morph) and lengths, which clip
+//                  is being edited, IK targets, pose overrides
 //   the rest       view settings that are not edits: playhead, playback,
 //                  camera, display toggles, selection, IK solver settings
 //
@@ -20,7 +20,10 @@
 //
 // The shown pose is derived, never stored: a bone with keys takes its angles
 // from its track at the playhead, unless the user has posed it since it was
-// last keyed ("posed"); any other bone keeps its own angles.
+// last keyed ("posed"); any other bone keeps its own angles. Morph weights
+// follow the same rule per target: the user's weight when posed, else the
+// clip's morph track when keyed, else the source clip's glTF channel, else
+// the document's own weight (the rig's default until the user sets one).
 #include <Eigen/Core>
 #include <memory>
 #include <string>
@@ -57,11 +60,16 @@ struct DocumentClip {
   // markers with their action.
   PreviewRange preview;
   std::vector<Marker> markers;  // in the order they were added
+  // At most one per (set, target) of the rig's morphs, sorted by set then
+  // target, each with at least one key in [0, length].
+  std::vector<MorphTrack> morph_tracks = {};  // "= {}": brace lists that end before it stay complete
 };
 
 struct DocumentState {
   Skeleton skeleton;               // the rig's bones with the user's angles and limits
   std::vector<char> posed;         // #bones: 1 where the user's angles override the track
+  MorphWeights morph_weights;      // #sets lists of #targets: the user's weights (the rig's defaults at first)
+  std::vector<std::vector<char>> morph_posed;  // as morph_weights: 1 where the user's weight overrides the clip
   std::vector<DocumentClip> clips;  // at least one
   int current = 0;                 // the clip being edited and played
   std::vector<IkTarget> targets;
@@ -147,8 +155,12 @@ Document make_document(std::shared_ptr<const Model> rig);
 // The track of a bone in the current clip, or null.
 const Track* find_track(const DocumentState& state, int bone);
 
-// Clip k of the document as an engine clip (its source's animation, its
-// tracks, its length), for pose_at, the commands and export.
+// The morph track of a (set, target) in the current clip, or null.
+const MorphTrack* find_morph_track(const DocumentState& state, int set, int target);
+
+// Clip k of the document as an engine clip (its source's animation and morph
+// channels, its tracks and morph tracks, its length), for pose_at, the
+// commands and export.
 Clip engine_clip(const Document& doc, int k);
 
 // The animation step alone: the shown angles and motions at the playhead;
@@ -158,6 +170,14 @@ void animate_skeleton(const Document& doc, Skeleton& skeleton);
 // The same at any time t, with clip = engine_clip(doc, doc.state.current)
 // built once by a caller that samples many times (motion paths, onion skins).
 void animate_skeleton_at(const Document& doc, const Clip& clip, double t, Skeleton& skeleton);
+
+// The morph weights shown at time t of clip (engine_clip of the current
+// clip): the document's weights, then the clip's morph channels and tracks,
+// then the user's posed weights (see the header comment).
+MorphWeights animate_morphs_at(const Document& doc, const Clip& clip, double t);
+
+// The same at the document's playhead.
+MorphWeights shown_morph_weights(const Document& doc);
 
 // The pose shown at the document's playhead (see the header comment).
 //

@@ -181,6 +181,103 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
   return tracks;
 }
 
+// A clip's morph keys: an optional member (documents saved before morph keys
+// have none), "morph_tracks": [{"set", "target", "interpolation", "keys":
+// [{"t", "w"}]}]. Each set and target is one of the rig's, at most one track
+// per (set, target), each with at least one key, keys in [0, length] at
+// distinct times, weights finite. Sorted by set, then target.
+void write_morph_tracks(const DocumentClip& clip, json& entry) {
+  json tracks = json::array();
+  for (const MorphTrack& track : clip.morph_tracks) {
+    json keys = json::array();
+    for (const WeightKey& k : track.keys) keys.push_back({{"t", k.first}, {"w", k.second}});
+    tracks.push_back({{"set", track.set}, {"target", track.target},
+                      {"interpolation", interpolation_name(track.interpolation)}, {"keys", keys}});
+  }
+  entry["morph_tracks"] = tracks;
+}
+
+void read_morph_tracks(const Reader& r, const json& entry, const std::string& place, const std::vector<MorphSet>& sets,
+                       DocumentClip& clip) {
+  if (!entry.contains("morph_tracks")) return;
+  const std::string list = place + ".morph_tracks";
+  const json& items = r.array(entry["morph_tracks"], list);
+  std::size_t key_count = 0;
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    const std::string at = list + "[" + std::to_string(i) + "]";
+    MorphTrack track;
+    track.set = r.integer(r.member(items[i], "set", at), at + ".set");
+    if (track.set < 0 || track.set >= static_cast<int>(sets.size()))
+      r.fail(at + ".set", "no such morph set (the rig has " + std::to_string(sets.size()) + ")");
+    track.target = r.integer(r.member(items[i], "target", at), at + ".target");
+    if (track.target < 0 || track.target >= static_cast<int>(sets[track.set].targets.size()))
+      r.fail(at + ".target", "morph set " + sets[track.set].name + " has no such target (it has " +
+                                 std::to_string(sets[track.set].targets.size()) + ")");
+    const json& name = r.member(items[i], "interpolation", at);
+    if (!name.is_string() || !parse_interpolation(name.get<std::string>(), track.interpolation))
+      r.fail(at + ".interpolation", "must be \"catmull-rom\", \"linear\" or \"step\"");
+    const json& keys = r.array(r.member(items[i], "keys", at), at + ".keys");
+    if (keys.empty()) r.fail(at + ".keys", "a track needs at least one key");
+    key_count += keys.size();
+    if (key_count > kMaxKeys) r.fail(at + ".keys", "more than " + std::to_string(kMaxKeys) + " morph keys in one clip");
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      const std::string kat = at + ".keys[" + std::to_string(k) + "]";
+      const double t = r.number(r.member(keys[k], "t", kat), kat + ".t");
+      if (t < 0 || t > clip.length) r.fail(kat + ".t", "lies outside the clip [0, " + std::to_string(clip.length) + "]");
+      track.keys.push_back({t, r.number(r.member(keys[k], "w", kat), kat + ".w")});
+    }
+    if (sort_keys_by_time(track.keys) >= 0) r.fail(at + ".keys", "two keys at the same time");
+    for (const MorphTrack& other : clip.morph_tracks)
+      if (other.set == track.set && other.target == track.target)
+        r.fail(at, "a second track for the same morph target");
+    clip.morph_tracks.push_back(std::move(track));
+  }
+  std::sort(clip.morph_tracks.begin(), clip.morph_tracks.end(), [](const MorphTrack& a, const MorphTrack& b) {
+    return a.set != b.set ? a.set < b.set : a.target < b.target;
+  });
+}
+
+// The document's morph weights and overrides: an optional member (absent: the
+// rig's default weights, nothing posed), "morphs": [{"name", "weights",
+// "posed"}], one entry per morph set of the rig in its order, named as the
+// set is, with one finite weight and one true/false per target.
+void write_morph_state(const Document& doc, json& root) {
+  json sets = json::array();
+  for (std::size_t s = 0; s < doc.rig->morphs.size(); ++s) {
+    json posed = json::array();
+    for (const char p : doc.state.morph_posed[s]) posed.push_back(p != 0);
+    sets.push_back({{"name", doc.rig->morphs[s].name}, {"weights", doc.state.morph_weights[s]}, {"posed", posed}});
+  }
+  root["morphs"] = sets;
+}
+
+void read_morph_state(const Reader& r, const json& root, const Document& doc, DocumentState& s) {
+  const std::vector<MorphSet>& rig = doc.rig->morphs;
+  s.morph_weights = default_morph_weights(rig);
+  s.morph_posed.clear();
+  for (const MorphSet& set : rig) s.morph_posed.emplace_back(set.targets.size(), 0);
+  if (!root.contains("morphs")) return;
+  const json& sets = r.array(root["morphs"], "morphs");
+  if (sets.size() != rig.size())
+    r.fail("morphs", "lists " + std::to_string(sets.size()) + " morph sets but the rig " + doc.rig->path + " has " +
+                         std::to_string(rig.size()) + " (was the rig changed?)");
+  for (std::size_t i = 0; i < rig.size(); ++i) {
+    const std::string at = "morphs[" + std::to_string(i) + "]";
+    if (r.member(sets[i], "name", at) != rig[i].name)
+      r.fail(at + ".name", "does not match morph set \"" + rig[i].name + "\" of the rig " + doc.rig->path +
+                               " (was the rig changed?)");
+    const json& weights = r.array(r.member(sets[i], "weights", at), at + ".weights");
+    const json& posed = r.array(r.member(sets[i], "posed", at), at + ".posed");
+    const std::size_t targets = rig[i].targets.size();
+    if (weights.size() != targets) r.fail(at + ".weights", "needs one weight per target (" + std::to_string(targets) + ")");
+    if (posed.size() != targets) r.fail(at + ".posed", "needs one true or false per target (" + std::to_string(targets) + ")");
+    for (std::size_t t = 0; t < targets; ++t) {
+      s.morph_weights[i][t] = r.number(weights[t], at + ".weights[" + std::to_string(t) + "]");
+      s.morph_posed[i][t] = r.boolean(posed[t], at + ".posed[" + std::to_string(t) + "]");
+    }
+  }
+}
+
 // A clip's preview range and markers: optional members (documents saved
 // before they existed have neither), "preview": null or [start, end] and
 // "markers": [{"name", "t"}].
@@ -261,6 +358,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
                      {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}});
   }
   root["bones"] = bones;
+  write_morph_state(doc, root);
   json clips = json::array();
   for (const DocumentClip& clip : doc.state.clips) {
     json tracks = json::array();
@@ -272,6 +370,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
     json source = nullptr;
     if (clip.source >= 0) source = {{"index", clip.source}, {"name", doc.rig->clips[clip.source].name}};
     json entry = {{"name", clip.name}, {"length", clip.length}, {"source", source}, {"tracks", tracks}};
+    write_morph_tracks(clip, entry);
     write_timeline(clip, entry);
     clips.push_back(std::move(entry));
   }
@@ -334,6 +433,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     }
     s.posed[i] = r.boolean(r.member(b, "posed", at), at + ".posed");
   }
+  read_morph_state(r, root, doc, s);
   s.clips.clear();
   s.current = 0;
   if (version == 1) {
@@ -381,6 +481,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
                                           " (was the rig changed?)");
       }
       clip.tracks = read_tracks(r, r.member(clips[c], "tracks", at), at + ".tracks", clip.length, rig.size());
+      read_morph_tracks(r, clips[c], at, doc.rig->morphs, clip);
       read_timeline(r, clips[c], at, clip);
       s.clips.push_back(std::move(clip));
     }

@@ -1,11 +1,13 @@
 #pragma once
 // The Kinema document file (.kinema, JSON): a reference to the rig, relative
 // to the document's folder, and everything the user edited on it: pose angles,
-// joint limits, the named clips (length, the rig's clip each edits, keys with
-// their interpolation, its preview range and named markers), the clip being
+// joint limits, morph weights with their overrides, the named clips (length,
+// the rig's clip each edits, keys and morph keys with their interpolation,
+// its preview range and named markers), the clip being
 // edited, IK targets, camera, display and playback settings (autokey among
 // them). Version 2; members added to it later are optional on read (absent:
-// the default: no preview range, no markers, autokey off). Version 1 files
+// the default: no preview range, no markers, no morph keys, the rig's morph
+// weights, autokey off). Version 1 files
 // (one clip of keys) still open. Doubles are written in their shortest
 // round-trip form, so saving and reopening gives back the same bits; an
 // infinite limit is written as null.

@@ -6,6 +6,8 @@ Model document_model(const Document& doc) {
   Model model = *doc.rig;
   if (!doc.path.empty()) model.path = doc.path;
   model.skeleton = doc.state.skeleton;
+  // The document's weights are what every clip's untouched targets show.
+  for (std::size_t s = 0; s < model.morphs.size(); ++s) model.morphs[s].default_weights = doc.state.morph_weights[s];
   model.clips.clear();
   for (std::size_t k = 0; k < doc.state.clips.size(); ++k) model.clips.push_back(engine_clip(doc, static_cast<int>(k)));
   model.ik_targets = doc.state.targets;

@@ -61,14 +61,17 @@ void onion_ghosts(const Document& doc, double rate, std::vector<OnionGhost>& gho
   }
 }
 
-void ghost_poses(const Document& doc, const std::vector<OnionGhost>& ghosts, std::vector<Transforms>& T) {
+void ghost_poses(const Document& doc, const std::vector<OnionGhost>& ghosts, std::vector<Transforms>& T,
+                 std::vector<MorphWeights>& morphs) {
   T.resize(ghosts.size());
+  morphs.resize(ghosts.size());
   if (ghosts.empty()) return;
   const Clip clip = engine_clip(doc, doc.state.current);
   Skeleton skeleton;
   for (std::size_t g = 0; g < ghosts.size(); ++g) {
     animate_skeleton_at(doc, clip, ghosts[g].time, skeleton);
     forward_kinematics(skeleton, T[g]);
+    morphs[g] = animate_morphs_at(doc, clip, ghosts[g].time);
   }
 }
 

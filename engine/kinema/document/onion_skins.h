@@ -30,11 +30,14 @@ struct OnionGhost {
 void onion_ghosts(const Document& doc, double rate, std::vector<OnionGhost>& ghosts);
 
 // The pose of each ghost, as the document would show it at the ghost's time:
-// animate_skeleton_at, then forward kinematics.
+// animate_skeleton_at, then forward kinematics; and its morph weights
+// (animate_morphs_at).
 //
 // Outputs:
-//   T  #ghosts pose transforms, #bones each, rest space -> pose space
-void ghost_poses(const Document& doc, const std::vector<OnionGhost>& ghosts, std::vector<Transforms>& T);
+//   T       #ghosts pose transforms, #bones each, rest space -> pose space
+//   morphs  #ghosts morph weights, one list per morph set of the rig each
+void ghost_poses(const Document& doc, const std::vector<OnionGhost>& ghosts, std::vector<Transforms>& T,
+                 std::vector<MorphWeights>& morphs);
 
 // Checks the settings (a file's, the editor's); the problem, or empty when they are valid.
 std::string onion_settings_problem(const OnionSkins& onion);
