@@ -4,7 +4,9 @@
 # `kinema export`, imports each file into Blender (Debian's `blender`, 3.4),
 # evaluates the deformed meshes at times between the samples of every clip,
 # and compares them with `kinema pose` as point sets. Prints a table and exits
-# 1 when a deviation exceeds the bound in scripts/blender/report.py. Figures:
+# 1 when a deviation exceeds the bound in scripts/blender/report.py. The
+# morph-target sample (assets/morph/blob.gltf) checks that Blender plays the
+# exported shape keys and their weights channel as Kinema does. Figures:
 # docs/blender.md. Blender is heavy, so this is not part of CI.
 #
 # usage: scripts/check_blender.sh [OUT_DIR]   (a new or empty folder; default
@@ -68,6 +70,7 @@ declare -a sources=(
   "RiggedFigure=$assets/gltf/RiggedFigure/RiggedFigure.gltf"
   "RiggedSimple=$assets/gltf/RiggedSimple/RiggedSimple.gltf"
   "SimpleSkin=$assets/gltf/SimpleSkin/SimpleSkin.gltf"
+  "blob=$root/assets/morph/blob.gltf"
   "document=$out/doc.kinema"
 )
 declare -a planned=()

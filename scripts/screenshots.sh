@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Screenshots of the editor for docs/editor.md: posing a rig, the timeline
-# with keys, IK with a target. Each is one scripted `kinema edit` run at a
-# fixed 1280x800 whose last frame is read back from the swapchain (--screenshot).
+# with keys, morph targets with their panel, IK with a target. Each is one
+# scripted `kinema edit` run at a fixed 1280x800 whose last frame is read
+# back from the swapchain (--screenshot).
 # Runs on an Xvfb of its own when DISPLAY is unset.
 #
 # usage: scripts/screenshots.sh [BUILD_DIR]   (default: build)
@@ -47,6 +48,11 @@ frame-all"
 shoot editor-timeline "$assets/course/robot-arm.json" "select 5
 scrub 2.2
 display wireframe on"
+
+shoot editor-morphs assets/morph/blob.gltf "scrub 1.2
+set-morph blob nose 0.9
+key-morph blob nose
+select 1"
 
 shoot editor-ik "$assets/course/ikea-lamp.json" "select 4
 add-target 4

@@ -2,7 +2,7 @@
 # PLAN.json RESULTS.json`), called by scripts/check_blender.sh.
 #
 # For every file of the plan: import it with Blender's own glTF add-on, make
-# each of its animations the armature's action in turn, evaluate the deformed
+# each of its animations the armature's (and the shape keys') action in turn, evaluate the deformed
 # meshes (the depsgraph's evaluated objects, world matrix applied) at the
 # planned times, and compare them with Kinema's poses of the same times as
 # point sets: for every Blender vertex the distance to the nearest Kinema
@@ -121,8 +121,12 @@ def node_poses(glb, work_dir, fps):
     without_animations(glb, still)
     reset_scene(fps)
     bpy.ops.import_scene.gltf(filepath=still)
-    return {b.name: (b.location.copy(), b.rotation_quaternion.copy(), b.scale.copy())
-            for o in armatures() for b in o.pose.bones}
+    bones = {b.name: (b.location.copy(), b.rotation_quaternion.copy(), b.scale.copy())
+             for o in armatures() for b in o.pose.bones}
+    # Shape key values the file sets without animation (its default morph weights).
+    shapes = {(o.data.name, k.name): k.value for o in mesh_objects() if o.data.shape_keys
+              for k in o.data.shape_keys.key_blocks}
+    return bones, shapes
 
 
 def reset_scene(fps):
@@ -131,25 +135,36 @@ def reset_scene(fps):
     bpy.context.scene.render.fps_base = 1.0
 
 
+def play_track(data, track_name):
+    # The add-on stashes each animation's action on every object (and shape
+    # key set) it drives, in a muted NLA track named after the animation. Play
+    # that action directly (the strip would offset it to the scene's first
+    # frame), and nothing else: every track stays muted.
+    tracks = [t for t in data.nla_tracks if t.name == track_name] if data else []
+    for track in (data.nla_tracks if data else []):
+        track.mute = True
+    if data:
+        data.action = tracks[0].strips[0].action if tracks else None
+    return len(tracks)
+
+
 def play(armature_objects, track_name, rest):
-    # The add-on stashes each animation's action on every object it drives, in
-    # a muted NLA track named after the animation. Play that action directly
-    # (the strip would offset it to the scene's first frame), and nothing
-    # else: every track stays muted.
+    bones, shapes = rest
     played = 0
     for o in armature_objects:
-        data = o.animation_data
-        tracks = [t for t in data.nla_tracks if t.name == track_name] if data else []
-        for track in (data.nla_tracks if data else []):
-            track.mute = True
-        if data:
-            data.action = tracks[0].strips[0].action if tracks else None
-        played += len(tracks)
+        played += play_track(o.animation_data, track_name)
         # A bone that this animation leaves alone stays at its node's own
         # transform in glTF; Blender would keep whatever the previous action
         # left on it.
         for bone in o.pose.bones:
-            bone.location, bone.rotation_quaternion, bone.scale = rest[bone.name]
+            bone.location, bone.rotation_quaternion, bone.scale = bones[bone.name]
+    # Morph weights: the animation's weights channel, else the file's defaults.
+    for o in mesh_objects():
+        if not o.data.shape_keys:
+            continue
+        for k in o.data.shape_keys.key_blocks:
+            k.value = shapes[(o.data.name, k.name)]
+        play_track(o.data.shape_keys.animation_data, track_name)
     if played == 0:
         raise RuntimeError('no armature has an NLA track "%s"' % track_name)
 
