@@ -26,6 +26,9 @@ function(kinema_add_tests folder)
     get_filename_component(name ${source} NAME_WE)
     set(target ${folder}_${name})
     add_executable(${target} ${source})
+    # The test code itself is built for compile speed: the libraries and
+    # programs it tests keep the build type's optimisation (-O3 in Release).
+    target_compile_options(${target} PRIVATE -O1)
     target_link_libraries(${target} PRIVATE kinema_test_support ${ARG_LIBRARIES})
     gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
       DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
