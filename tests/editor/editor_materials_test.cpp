@@ -7,8 +7,7 @@
 
 #include "editor_harness.h"
 #include "engine/gltf_textured_quad.h"
-#include "kinema/offline/decode_image.h"
-#include "kinema/offline/file_io.h"
+#include "screenshot_pixels.h"
 
 using kinema_test::Editor;
 
@@ -17,11 +16,8 @@ namespace {
 // Pixels of a screenshot inside the 3D view (x0 y0 x1 y1, the panels left
 // out) whose channels differ by more than 40: coloured, not grey.
 int coloured_pixels(const std::string& png, const nlohmann::json& view) {
-  const std::string bytes = kinema::read_file(png);
   int width = 0, height = 0;
-  std::vector<std::uint8_t> rgba;
-  kinema::decode_image(png, "screenshot", std::vector<unsigned char>(bytes.begin(), bytes.end()), 1u << 24, width,
-                       height, rgba);
+  const std::vector<std::uint8_t> rgba = kinema_test::screenshot_pixels(png, width, height);
   int count = 0;
   for (int y = std::max(0, view[1].get<int>()); y < std::min(height, view[3].get<int>()); ++y)
     for (int x = std::max(0, view[0].get<int>()); x < std::min(width, view[2].get<int>()); ++x) {
