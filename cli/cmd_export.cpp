@@ -23,10 +23,12 @@ int run_export(const std::vector<std::string>& args) {
   } else {
     for (size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
   }
-  const WeightClamp clamp = export_gltf(model, clips, fps, output);
-  if (!model.unkept.empty()) {
-    std::cerr << "kinema: left out of " << output << ", which Kinema reads past (kinema info lists them):\n";
-    for (const std::string& line : model.unkept) std::cerr << "  " << line << "\n";
+  const GltfExportJob job = export_gltf(model, clips, fps, output, gltf_export_source(model, loaded.rig));
+  const WeightClamp& clamp = job.clamp;
+  if (!job.left_out.empty()) {
+    std::cerr << "kinema: left out of " << output << (job.source.empty() ? ", which Kinema reads past (kinema info lists them)" : "")
+              << ":\n";
+    for (const std::string& line : job.left_out) std::cerr << "  " << line << "\n";
   }
   if (clamp.clamped)
     std::cerr << "clamped " << clamp.clamped << " negative weights (smallest " << clamp.smallest
@@ -34,7 +36,8 @@ int run_export(const std::vector<std::string>& args) {
               << clamp.shift << " at most (" << clamp.shift / model.skin.size << " of its size), measured by LBS over "
               << clamp.probe_poses << " poses (each bone bent 90 degrees alone)\n";
   std::cerr << "wrote " << output << " (" << model.skeleton.size() << " joints, " << model.V.rows()
-            << " vertices, " << clips.size() << " animation" << (clips.size() == 1 ? "" : "s") << ")\n";
+            << " vertices, " << clips.size() << " animation" << (clips.size() == 1 ? "" : "s")
+            << (job.source.empty() ? "" : "; everything else as " + job.source + " holds it") << ")\n";
   return 0;
 }
 
@@ -42,7 +45,16 @@ int run_export(const std::vector<std::string>& args) {
 
 KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
                "usage: kinema export FILE [--clip K] [--fps F] --out OUT.gltf|OUT.glb\n\n"
-               "Writes glTF 2.0: the rest mesh (positions, normals, triangles), a skin\n"
+               "A glTF FILE (or a document on a glTF rig) comes back as it came: its\n"
+               "meshes with every vertex attribute and morph target, materials, textures\n"
+               "(the same image bytes), cameras, lights, nodes, scenes, extensions and\n"
+               "extras are kept, and only what Kinema owns is written: the clips as\n"
+               "animations (a clip not edited in Kinema exactly as it came; an edited or\n"
+               "authored one sampled as below on the nodes it keys, the source's other\n"
+               "channels kept), morph default weights the user changed, and Kinema's\n"
+               "extras. All buffers and images go into the one file, and data only a\n"
+               "replaced animation used is dropped.\n\n"
+               "Any other FILE is rebuilt as glTF 2.0: the rest mesh (positions, normals, triangles), a skin\n"
                "with one joint per bone (inverse bind matrix rest_T^-1), JOINTS_n/WEIGHTS_n\n"
                "from the compact influences (as many sets as needed; glTF wants weights\n"
                ">= 0, so negative weights are clamped to 0 and their vertices renormalised,\n"
@@ -54,10 +66,7 @@ KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
                "its clips are exported under their names, and its joint limits, IK\n"
                "targets and clip lengths go into extras.kinema, which Kinema reads back.\n"
                "Morph targets go with their mesh, names and default weights, and each\n"
-               "clip's weights channels with it. What the source holds that Kinema reads\n"
-               "past (cameras, lights, other vertex attributes and textures, empty nodes,\n"
-               "unknown extensions; kinema info lists them as \"not kept\") is left out,\n"
-               "and each kind is named on stderr.\n"
+               "clip's weights channels with it. What is left out is named on stderr.\n"
                "  --clip K   export only clip K (index or name); default: every clip\n"
                "  --fps F    sampling rate in [1, 1000] (default 60)\n"
                "Clips are sampled at every key and at least F times a second, with more\n"

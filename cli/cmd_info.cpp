@@ -72,7 +72,7 @@ nlohmann::json info_json(const Input& input) {
   for (const Clip& clip : model.clips)
     info["clips"].push_back({{"name", clip.name}, {"start", clip.start()}, {"duration", clip.duration()}});
   info["ik_effectors"] = model.ik_effectors;
-  info["not_kept"] = model.unkept;
+  info["not_used"] = model.unkept;
   return info;
 }
 
@@ -131,7 +131,8 @@ void print_text(const Input& input, std::ostream& out) {
   out << "ik effectors:";
   for (const int b : model.ik_effectors) out << " " << b;
   out << "\n";
-  out << "not kept (read past; kinema export leaves these out): " << (model.unkept.empty() ? "nothing" : "") << "\n";
+  out << "not used (read past; kinema export keeps them as the file has them): " << (model.unkept.empty() ? "nothing" : "")
+      << "\n";
   for (const std::string& line : model.unkept) out << "  " << line << "\n";
   if (!input.rig.empty()) {
     out << "ik targets: " << model.ik_targets.size() << "\n";
@@ -166,9 +167,9 @@ KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "without a skin, each following its bone), the morph targets of each mesh\n"
                "(name, vertices moved, largest delta, default weight), the materials (base colour factor,\n"
                "texture) and textures (size), the clips (name, duration)\n"
-               "and the IK effectors, and what the file holds that Kinema reads past and\n"
-               "export leaves out (cameras, lights, other vertex attributes and textures,\n"
-               "empty nodes, unknown extensions: \"not kept\"). --json prints the same as\n"
+               "and the IK effectors, and what the file holds that Kinema reads past, which\n"
+               "export keeps as it came (cameras, lights, other vertex attributes and\n"
+               "textures, empty nodes, unknown extensions: \"not used\"). --json prints the same as\n"
                "JSON (free limits as null).\n",
                run_info);
 

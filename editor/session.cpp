@@ -507,11 +507,11 @@ bool Session::export_gltf(const std::string& path) {
     const Model model = document_model(doc);
     std::vector<int> clips(model.clips.size());
     for (std::size_t k = 0; k < clips.size(); ++k) clips[k] = static_cast<int>(k);
-    kinema::export_gltf(model, clips, kExportRate, path);
+    const GltfExportJob job = kinema::export_gltf(model, clips, kExportRate, path, gltf_export_source(model, doc.rig->path));
     std::string left_out;
-    for (const std::string& line : model.unkept) left_out += (left_out.empty() ? "" : "; ") + line;
+    for (const std::string& line : job.left_out) left_out += (left_out.empty() ? "" : "; ") + line;
     report("Exported " + path + " (" + std::to_string(clips.size()) + (clips.size() == 1 ? " clip)" : " clips)") +
-           (left_out.empty() ? "" : ". Left out, as Kinema reads past them: " + left_out));
+           (left_out.empty() ? "" : ". Left out: " + left_out));
     return true;
   } catch (const Error& e) {
     report(e.what());

@@ -1,15 +1,26 @@
 // glTF loader, .gltf and .glb alike (parse_gltf_document tells them apart by
-// the GLB magic, not the name): the input is the whole file.
+// the GLB magic, not the name), then the export from that file as its source
+// (which reads what the loader reads past: the other attributes, materials,
+// images, extensions): the input is the whole file.
 #include <cstddef>
 #include <cstdint>
 
 #include "fuzz_support.h"
+#include "kinema/offline/export_gltf.h"
 #include "kinema/offline/load_gltf.h"
 #include "kinema/runtime/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    kinema::load_gltf(kinema::fuzz::scratch_file("fuzz.gltf", data, size));
+    const std::string path = kinema::fuzz::scratch_file("fuzz.gltf", data, size);
+    const kinema::Model model = kinema::load_gltf(path);
+    kinema::GltfExportJob job;
+    job.model = &model;
+    for (std::size_t k = 0; k < model.clips.size(); ++k) job.clips.push_back(static_cast<int>(k));
+    job.fps = 10.0;  // few samples per input: the fuzzer is after the reading, not the sampling
+    job.binary = size % 2 == 0;
+    job.source = path;
+    job.Run();
   } catch (const kinema::Error&) {
   }
   return 0;

@@ -22,9 +22,10 @@ inline std::string quoted(const std::string& arg) {
   return out + "'";
 }
 
-inline CliResult run_kinema(const std::string& arguments) {
+// Runs a shell command line.
+inline CliResult run_command(const std::string& command_line) {
   CliResult result;
-  const std::string command = quoted(KINEMA_CLI_PATH) + " " + arguments + " 2>&1";
+  const std::string command = command_line + " 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return result;
   std::array<char, 4096> buffer;
@@ -34,6 +35,8 @@ inline CliResult run_kinema(const std::string& arguments) {
   result.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   return result;
 }
+
+inline CliResult run_kinema(const std::string& arguments) { return run_command(quoted(KINEMA_CLI_PATH) + " " + arguments); }
 
 inline std::string file_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

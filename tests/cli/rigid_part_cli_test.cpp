@@ -128,10 +128,13 @@ TEST(RigidPartCli, ExportWritesThePartsBackAsMovingNodes) {
   const auto parsed = nlohmann::json::parse(info.output);
   ASSERT_EQ(parsed["rigid_parts"].size(), 1u);
   EXPECT_EQ(parsed["rigid_parts"][0]["bone"], 2);
-  const std::string posed = folder_of(rig) + "/posed.obj";
+  // The export keeps the file's nodes, so the re-import lists the vertices
+  // in the source's order and poses each where the source does.
+  const std::string posed = folder_of(rig) + "/posed.obj", source_posed = folder_of(rig) + "/source_posed.obj";
   ASSERT_EQ(run_kinema("pose " + quoted(out) + " --time 1 --out " + quoted(posed)).status, 0);
-  const auto v = obj_vertices(posed);
+  ASSERT_EQ(run_kinema("pose " + quoted(rig) + " --time 1 --out " + quoted(source_posed)).status, 0);
+  const auto v = obj_vertices(posed), expected = obj_vertices(source_posed);
   ASSERT_EQ(v.size(), 9u);
-  // Re-imported, the sword's node comes first (bone nodes before the mesh node).
-  for (int k = 0; k < 3; ++k) expect_near(v[k], sword_pose(1.0) * triangle()[k], 1e-6, "sword");
+  ASSERT_EQ(expected.size(), 9u);
+  for (std::size_t k = 0; k < v.size(); ++k) expect_near(v[k], expected[k], 1e-6, "vertex " + std::to_string(k));
 }

@@ -231,7 +231,7 @@ TEST(DocumentFile, ARigWithOtherBonesIsAnErrorNamingBothFiles) {
   saved_fox_document(dir);
   // The rig's file replaced by another rig under the same name.
   const Model figure = load_gltf(other);
-  export_gltf(figure, {}, 60.0, dir + "/Fox.glb");
+  export_gltf(figure, {}, 60.0, dir + "/Fox.glb", "");
   try {
     open_document(dir + "/fox.kinema");
     ADD_FAILURE() << "opened a document whose rig has other bones";
@@ -281,7 +281,7 @@ TEST(ExportDocument, EveryFoxClipMadeEditableSavedAndExportedPlaysBackAsTheOrigi
   for (int k = 0; k < 3; ++k) doc.state.clips[k].tracks = bake_clip(doc, k);
   save_document(doc, dir + "/fox.kinema");
   const Document reopened = open_document(dir + "/fox.kinema");
-  export_gltf(document_model(reopened), {0, 1, 2}, 60.0, dir + "/fox.glb");
+  export_gltf(document_model(reopened), {0, 1, 2}, 60.0, dir + "/fox.glb", "");
   const Model exported = load_gltf(dir + "/fox.glb");
   const Model& original = *doc.rig;
   const double size = model_size(original);
@@ -306,7 +306,7 @@ TEST(ExportDocument, JointLimitsIkTargetsAndClipLengthsComeBackFromTheExtras) {
   doc.state.targets.push_back({6, Eigen::Vector3d(1.5, 20.25, -3), true});
   doc.state.targets.push_back({9, Eigen::Vector3d(-1, 0, 1e-3), false});
   doc.state.clips.push_back({"hold", 4.25, {}, -1, {}, {}});
-  export_gltf(document_model(doc), {0, 1, 2, 3}, 60.0, dir + "/fox.gltf");
+  export_gltf(document_model(doc), {0, 1, 2, 3}, 60.0, dir + "/fox.gltf", "");
   const Document back = open_document(dir + "/fox.gltf");
   for (std::size_t b = 0; b < doc.state.skeleton.size(); ++b) {
     EXPECT_EQ(back.state.skeleton[b].xzx_min, doc.state.skeleton[b].xzx_min) << "bone " << b;
@@ -329,7 +329,7 @@ TEST(ExportDocument, MalformedKinemaExtrasAreRejectedNamingThePlace) {
   Document doc = open_document(path);
   doc.state.skeleton[3].xzx_min[0] = -30;
   doc.state.targets.push_back({6, Eigen::Vector3d(1, 2, 3), false});
-  export_gltf(document_model(doc), {0}, 60.0, dir + "/good.gltf");
+  export_gltf(document_model(doc), {0}, 60.0, dir + "/good.gltf", "");
   const std::string good = file_text_of(dir + "/good.gltf");
   const std::pair<std::string, std::string> cases[] = {
       {"\"axis\": 0", "\"axis\": 3"}, {"\"min\": -30.0", "\"min\": \"low\""}, {"\"bone\": 6", "\"bone\": 99"},

@@ -234,7 +234,7 @@ TEST(DocumentMorphs, ExportOfMorphKeysReimportsWithTheSameWeightsAtItsSamples) {
   const Model model = document_model(doc);
   const std::string out = std::filesystem::path(doc.rig->path).parent_path().string() + "/out.gltf";
   const double fps = 60.0;
-  export_gltf(model, {0}, fps, out);
+  export_gltf(model, {0}, fps, out, "");
   const Model back = load_gltf(out);
   ASSERT_EQ(back.morphs.size(), 1u);
   ASSERT_EQ(back.clips.size(), 1u);

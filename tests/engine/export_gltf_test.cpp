@@ -82,7 +82,7 @@ Model exported_and_reloaded(const Model& model, const std::vector<int>& clips, c
   const std::string path = (std::filesystem::path(kinema_test::scratch_dir("ExportGltf." + name)) /
                             std::filesystem::path(name).filename())
                                .string();
-  export_gltf(model, clips, fps, path);
+  export_gltf(model, clips, fps, path, "");
   return load_gltf(path);
 }
 
@@ -378,7 +378,7 @@ TEST(ExportGltf, GlbHasTheBinaryLayout) {
 
 TEST(ExportGltf, WritesNothingWhenTheFolderIsMissing) {
   const std::string dir = kinema_test::scratch_dir("ExportGltf.MissingFolder");
-  EXPECT_THROW(export_gltf(strip_model(), {0}, 60, dir + "/nowhere/out.gltf"), Error);
+  EXPECT_THROW(export_gltf(strip_model(), {0}, 60, dir + "/nowhere/out.gltf", ""), Error);
   EXPECT_TRUE(std::filesystem::is_empty(dir));
 }
 

@@ -24,7 +24,7 @@ kinema::Model load_quad(const GltfFile& f, const std::string& name) {
 
 kinema::Model reexported(const kinema::Model& model, const std::string& name, const std::string& extension) {
   const std::string path = kinema_test::scratch_dir("export_materials_" + name) + "/out" + extension;
-  kinema::export_gltf(model, {}, 60.0, path);
+  kinema::export_gltf(model, {}, 60.0, path, "");
   return kinema::load_gltf(path);
 }
 

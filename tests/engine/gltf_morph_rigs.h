@@ -13,6 +13,8 @@
 //   reference_posed      every mesh node's vertices, by node, primitive and
 //                        vertex: p + Σ w·Δp, then skinned (Σ w·G·IBM) or
 //                        placed by the node's global transform
+//   kinema_posed         what Kinema shows of a loaded model at a time of a
+//                        clip, to hold up against the reference
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -21,8 +23,23 @@
 #include <vector>
 
 #include "engine/gltf_test_file.h"
+#include "kinema/runtime/model.h"
+#include "kinema/runtime/pose_at.h"
+#include "kinema/runtime/skin_job.h"
 
 namespace gltf_test {
+
+// The model's vertices at time t of a clip (-1: none): morphed, then skinned
+// by LBS, in double precision.
+inline Eigen::MatrixXd kinema_posed(const kinema::Model& model, int clip, double t) {
+  kinema::Skeleton skeleton;
+  kinema::Transforms T;
+  kinema::pose_at(model, clip, t, skeleton, T);
+  Eigen::MatrixXd V, N, U, NU;
+  kinema::morph_mesh(model.morphs, kinema::morph_weights_at(model, clip, t), model.V, model.N, V, N);
+  kinema::skin_reference(kinema::SkinningMethod::Lbs, model.skin, V, N, T, U, NU);
+  return U;
+}
 
 // Two triangles, one per primitive: the first on the shoulder (joint 0), the
 // second with its vertices shared half and half, or on the hand.

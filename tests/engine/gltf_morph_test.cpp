@@ -27,15 +27,6 @@ std::string write(const GltfFile& f, const std::string& name) {
 }
 
 // The model's vertices at time t of clip 0 (-1: rest): morphed in double, then skinned.
-Eigen::MatrixXd posed(const kinema::Model& model, int clip, double t) {
-  kinema::Skeleton skeleton;
-  kinema::Transforms T;
-  kinema::pose_at(model, clip, t, skeleton, T);
-  Eigen::MatrixXd V, N, U, NU;
-  kinema::morph_mesh(model.morphs, kinema::morph_weights_at(model, clip, t), model.V, model.N, V, N);
-  kinema::skin_reference(kinema::SkinningMethod::Lbs, model.skin, V, N, T, U, NU);
-  return U;
-}
 
 
 void expect_rejected(const GltfFile& f, const std::string& name, const std::string& fragment) {
@@ -87,18 +78,18 @@ TEST(GltfMorph, ALinearWeightsChannelPosesAsTheReferenceBeforeTheSkin) {
   const kinema::Model model = kinema::load_gltf(path);
   const ReferenceGltf reference(path);
   for (const double t : {0.0, 0.3, 1.0, 1.5, 2.0, 3.0})
-    EXPECT_LT(largest_difference(posed(model, 0, t), reference_posed(reference, 0, t)), 1e-12) << "t = " << t;
+    EXPECT_LT(largest_difference(kinema_posed(model, 0, t), reference_posed(reference, 0, t)), 1e-12) << "t = " << t;
   // At 1 s the weights are (1, 0.5): the morph moves vertex 4 by (0, 0.5, 0.25) before the hand turns it.
-  const Eigen::MatrixXd at_one = posed(model, 0, 1.0), at_zero = posed(model, 0, 0.0);
+  const Eigen::MatrixXd at_one = kinema_posed(model, 0, 1.0), at_zero = kinema_posed(model, 0, 0.0);
   EXPECT_GT((at_one.row(4) - at_zero.row(4)).norm(), 0.3);
 }
 
 TEST(GltfMorph, WithoutAClipTheDefaultWeightsApply) {
   const std::string path = write(morph_chain_rig(), "defaults");
   const kinema::Model model = kinema::load_gltf(path);
-  EXPECT_LT(largest_difference(posed(model, -1, 0.0), reference_posed(ReferenceGltf(path), -1, 0.0)), 1e-12);
+  EXPECT_LT(largest_difference(kinema_posed(model, -1, 0.0), reference_posed(ReferenceGltf(path), -1, 0.0)), 1e-12);
   // smile at 0.25 lifts vertex 1 by 0.0625.
-  EXPECT_NEAR(posed(model, -1, 0.0)(1, 1), 0.0625, 1e-12);
+  EXPECT_NEAR(kinema_posed(model, -1, 0.0)(1, 1), 0.0625, 1e-12);
 }
 
 TEST(GltfMorph, StepAndCubicSplineChannelsMoveARigidPartAsTheReference) {
@@ -108,14 +99,14 @@ TEST(GltfMorph, StepAndCubicSplineChannelsMoveARigidPartAsTheReference) {
     ASSERT_EQ(model.rigid_parts.size(), 1u);
     const ReferenceGltf reference(path);
     for (const double t : {0.0, 0.5, 0.999, 1.0, 1.25, 2.0})
-      EXPECT_LT(largest_difference(posed(model, 0, t), reference_posed(reference, 0, t)), 1e-12)
+      EXPECT_LT(largest_difference(kinema_posed(model, 0, t), reference_posed(reference, 0, t)), 1e-12)
           << interpolation << " at t = " << t;
   }
   // By hand: the CUBICSPLINE weight at 1 s is h00·0 + 2·h10·1 + h01·1 + 2·h11·(-1) with s = 1/2:
   // 2·0.125 + 0.5 + 2·0.125 = 1.0; the node scales by 2, so vertex 2 rises by 2 along z.
   const kinema::Model cubic = kinema::load_gltf(write(morph_prop_rig("CUBICSPLINE"), "cubic_by_hand"));
   EXPECT_NEAR(kinema::morph_weights_at(cubic, 0, 1.0)[0][0], 1.0, 1e-12);
-  EXPECT_NEAR(posed(cubic, 0, 1.0)(2, 2), 2.0, 1e-12);
+  EXPECT_NEAR(kinema_posed(cubic, 0, 1.0)(2, 2), 2.0, 1e-12);
 }
 
 TEST(GltfMorph, ASparseTargetAccessorGivesTheSameDeltasAsADenseOne) {
@@ -239,7 +230,7 @@ TEST(GltfMorph, RefusesTargetsThatShareAccessorsBeyondWhatTheBuffersHold) {
 TEST(GltfMorph, ExportKeepsTargetsNamesDefaultsAndTheWeightsChannel) {
   const kinema::Model model = kinema::load_gltf(write(morph_chain_rig(), "export_source"));
   const std::string out = kinema_test::scratch_dir("gltf_morph_export") + "/out.gltf";
-  kinema::export_gltf(model, {0}, 60.0, out);
+  kinema::export_gltf(model, {0}, 60.0, out, "");
   const kinema::Model back = kinema::load_gltf(out);
   ASSERT_EQ(back.morphs.size(), 1u);
   EXPECT_EQ(back.morphs[0].name, "face");
@@ -251,7 +242,7 @@ TEST(GltfMorph, ExportKeepsTargetsNamesDefaultsAndTheWeightsChannel) {
   ASSERT_EQ(back.clips[0].morph_channels.size(), 1u);
   const double size = (model.V.colwise().maxCoeff() - model.V.colwise().minCoeff()).norm();
   for (double t = 0.0; t <= 2.0; t += 0.05) {
-    EXPECT_LT((posed(back, 0, t) - posed(model, 0, t)).rowwise().norm().maxCoeff(), 1e-6 * size) << "t = " << t;
+    EXPECT_LT((kinema_posed(back, 0, t) - kinema_posed(model, 0, t)).rowwise().norm().maxCoeff(), 1e-6 * size) << "t = " << t;
     EXPECT_EQ(kinema::morph_weights_at(back, 0, t), kinema::morph_weights_at(model, 0, t)) << "t = " << t;
   }
 }
@@ -259,9 +250,9 @@ TEST(GltfMorph, ExportKeepsTargetsNamesDefaultsAndTheWeightsChannel) {
 TEST(GltfMorph, ExportKeepsARigidPartsTargetsInItsNodesSpace) {
   const kinema::Model model = kinema::load_gltf(write(morph_prop_rig("CUBICSPLINE"), "export_prop"));
   const std::string out = kinema_test::scratch_dir("gltf_morph_export_prop") + "/out.glb";
-  kinema::export_gltf(model, {0}, 60.0, out);
+  kinema::export_gltf(model, {0}, 60.0, out, "");
   const kinema::Model back = kinema::load_gltf(out);
   ASSERT_EQ(back.morphs.size(), 1u);
   for (double t = 0.0; t <= 2.0; t += 0.1)
-    EXPECT_LT((posed(back, 0, t) - posed(model, 0, t)).rowwise().norm().maxCoeff(), 1e-6) << "t = " << t;
+    EXPECT_LT((kinema_posed(back, 0, t) - kinema_posed(model, 0, t)).rowwise().norm().maxCoeff(), 1e-6) << "t = " << t;
 }

@@ -204,7 +204,7 @@ TEST(GltfRigidParts, RejectsAPropOnAJointWhoseNodeIsScaledToZero) {
 void expect_same_rig_after_export(const GltfFile& f, const std::string& name) {
   const kinema::Model original = load_written(f, name);
   const std::string out = kinema_test::scratch_dir("gltf_rigid_export_" + name) + "/out.gltf";
-  kinema::export_gltf(original, {0}, 60.0, out);
+  kinema::export_gltf(original, {0}, 60.0, out, "");
   const kinema::Model back = kinema::load_gltf(out);
 
   const json document = ReferenceGltf(out).doc;

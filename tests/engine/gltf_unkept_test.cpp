@@ -40,7 +40,7 @@ TEST(GltfUnkept, AFileOfKeptPartsOnlyNamesNothing) {
 TEST(GltfUnkept, KinemasOwnExportNamesNothing) {
   const kinema::Model model = load_written(morph_chain_rig(), "own");
   const std::string out = kinema_test::scratch_dir("gltf_unkept_own_export") + "/out.gltf";
-  kinema::export_gltf(model, {0}, 60.0, out);
+  kinema::export_gltf(model, {0}, 60.0, out, "");
   const kinema::Model back = kinema::load_gltf(out);
   EXPECT_TRUE(back.unkept.empty()) << joined(back.unkept);
 }

@@ -9,9 +9,9 @@
 #include <functional>
 #include <limits>
 #include <map>
-#include <nlohmann/json.hpp>
 
 #include "kinema/offline/encode_png.h"
+#include "kinema/offline/export_gltf_parts.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
@@ -23,104 +23,7 @@ namespace kinema {
 
 namespace {
 
-using json = nlohmann::json;
-
-constexpr int kFloat = 5126, kUnsignedShort = 5123, kUnsignedInt = 5125;
-constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963;
-
-// Below these a sampled component counts as equal to the node's static value,
-// so no channel is written for it (relative to the model size for translations).
-constexpr double kSameTranslation = 1e-9, kSameRotation = 1e-9, kSameScale = 1e-9;
-
-// Adaptive sampling: an interval between samples is halved while playback at
-// its midpoint strays more than this (relative to the model size), at most
-// kMaxRefinements times (1024 times the base rate).
-constexpr double kRefineTolerance = 2e-5;
-constexpr int kMaxRefinements = 10;
-
-// The binary buffer with its views and accessors, built up together. Values
-// are stored in the host's byte order, which glTF's little-endian matches on
-// every platform Kinema builds for.
-struct Buffer {
-  std::string bin;
-  json views = json::array();
-  json accessors = json::array();
-};
-
-// A buffer view of `size` bytes appended at a 4-byte boundary.
-int add_view(Buffer& buffer, const char* data, std::size_t size, int target) {
-  while (buffer.bin.size() % 4) buffer.bin.push_back('\0');
-  json view = {{"buffer", 0}, {"byteOffset", buffer.bin.size()}, {"byteLength", size}};
-  if (target) view["target"] = target;
-  buffer.bin.append(data, size);
-  buffer.views.push_back(view);
-  return static_cast<int>(buffer.views.size()) - 1;
-}
-
-template <typename T>
-int add_accessor(Buffer& buffer, const std::vector<T>& values, int component_type, const char* type,
-                 std::size_t count, int target, const json& min = nullptr, const json& max = nullptr) {
-  const int view = add_view(buffer, reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T), target);
-  json accessor = {{"bufferView", view}, {"componentType", component_type}, {"count", count}, {"type", type}};
-  if (!min.is_null()) {
-    accessor["min"] = min;
-    accessor["max"] = max;
-  }
-  buffer.accessors.push_back(accessor);
-  return static_cast<int>(buffer.accessors.size()) - 1;
-}
-
-// Per-component bounds of `width`-wide float elements, exactly as stored.
-std::pair<json, json> bounds(const std::vector<float>& values, int width) {
-  std::vector<float> lo(width, std::numeric_limits<float>::infinity()), hi(width, -std::numeric_limits<float>::infinity());
-  for (std::size_t k = 0; k < values.size(); ++k) {
-    lo[k % width] = std::min(lo[k % width], values[k]);
-    hi[k % width] = std::max(hi[k % width], values[k]);
-  }
-  json min = json::array(), max = json::array();
-  for (int c = 0; c < width; ++c) min.push_back(double(lo[c])), max.push_back(double(hi[c]));
-  return {min, max};
-}
-
-std::string base64(const std::string& bytes) {
-  static const char* alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  out.reserve((bytes.size() + 2) / 3 * 4);
-  for (std::size_t i = 0; i < bytes.size(); i += 3) {
-    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
-    std::uint32_t v = 0;
-    for (std::size_t k = 0; k < 3; ++k)
-      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
-    for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? alphabet[(v >> (18 - 6 * k)) & 63] : '=');
-  }
-  return out;
-}
-
-void append_u32(std::string& out, std::uint32_t v) {
-  for (int k = 0; k < 4; ++k) out.push_back(static_cast<char>((v >> (8 * k)) & 0xff));
-}
-
-std::string glb(std::string json_text, std::string bin) {
-  while (json_text.size() % 4) json_text.push_back(' ');
-  while (bin.size() % 4) bin.push_back('\0');
-  std::string out = "glTF";
-  append_u32(out, 2);
-  append_u32(out, static_cast<std::uint32_t>(12 + 8 + json_text.size() + 8 + bin.size()));
-  append_u32(out, static_cast<std::uint32_t>(json_text.size()));
-  append_u32(out, 0x4E4F534Au);  // "JSON"
-  out += json_text;
-  append_u32(out, static_cast<std::uint32_t>(bin.size()));
-  append_u32(out, 0x004E4942u);  // "BIN\0"
-  out += bin;
-  return out;
-}
-
-// A joint node's local transform, decomposed as glTF stores it.
-struct LocalTRS {
-  Eigen::Vector3d translation;
-  Eigen::Quaterniond rotation;
-  Eigen::Vector3d scale;
-};
+using namespace gltf_export;
 
 // L_i = G_parent⁻¹ · G_i with G_i = T_i · rest_T_i, for every bone.
 void joint_locals(const Skeleton& skeleton, const Transforms& T, std::vector<LocalTRS>& locals) {
@@ -130,80 +33,22 @@ void joint_locals(const Skeleton& skeleton, const Transforms& T, std::vector<Loc
   locals.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     const int parent = skeleton[i].parent;
-    const Eigen::Affine3d local = parent < 0 ? G[i] : G[parent].inverse() * G[i];
-    Eigen::Matrix3d rotation, scaling;
-    local.computeRotationScaling(&rotation, &scaling);
-    locals[i] = {local.translation(), Eigen::Quaterniond(rotation).normalized(), scaling.diagonal()};
+    locals[i] = local_trs(parent < 0 ? G[i] : G[parent].inverse() * G[i]);
   }
-}
-
-double quaternion_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
-  return std::min((a.coeffs() - b.coeffs()).norm(), (a.coeffs() + b.coeffs()).norm());
-}
-
-// Key times of a clip and whether each belongs to a stepped track or channel.
-std::vector<std::pair<double, bool>> clip_key_times(const Clip& clip) {
-  std::vector<std::pair<double, bool>> keys;
-  for (const Track& track : clip.tracks)
-    for (const Keyframe& key : track.keys) keys.push_back({key.first, track.interpolation == Interpolation::Step});
-  if (clip.transforms)
-    for (const TransformChannel& channel : clip.transforms->channels)
-      for (const double t : channel.times) keys.push_back({t, channel.sampler == TransformChannel::Sampler::Step});
-  return keys;
-}
-
-double grid_steps(const Clip& clip, double fps) { return std::ceil((clip.end() - clip.start()) * fps - 1e-9); }
-
-// Every key time, a uniform grid of at least fps per second, and the float just
-// before each stepped key; as floats (what the file stores), sorted, unique.
-std::vector<float> sample_times(const Clip& clip, double fps) {
-  const double start = clip.start(), end = clip.end();
-  const std::size_t steps = static_cast<std::size_t>(std::max(1.0, grid_steps(clip, fps)));
-  std::vector<float> times;
-  for (std::size_t k = 0; k <= steps; ++k) times.push_back(static_cast<float>(start + (end - start) * k / steps));
-  for (const auto& [t, stepped] : clip_key_times(clip)) {
-    times.push_back(static_cast<float>(t));
-    if (stepped) times.push_back(std::nextafter(static_cast<float>(t), -std::numeric_limits<float>::infinity()));
-  }
-  const float first = static_cast<float>(start);
-  times.erase(std::remove_if(times.begin(), times.end(), [&](float t) { return t < first; }), times.end());
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
-  return times;
 }
 
 // Joint globals composed from locals, parents first, as a viewer composes them.
 void compose(const Skeleton& skeleton, const std::vector<int>& order, const std::vector<LocalTRS>& locals,
              std::vector<Eigen::Affine3d>& G) {
   G.resize(locals.size());
-  for (const int i : order) {
-    const LocalTRS& L = locals[i];
-    const Eigen::Affine3d local = Eigen::Translation3d(L.translation) * L.rotation * Eigen::Scaling(L.scale);
-    G[i] = skeleton[i].parent < 0 ? local : G[skeleton[i].parent] * local;
-  }
+  for (const int i : order) G[i] = skeleton[i].parent < 0 ? affine(locals[i]) : G[skeleton[i].parent] * affine(locals[i]);
 }
 
-// What glTF LINEAR playback gives a fraction s of the way from sample a to b.
-std::vector<LocalTRS> interpolate(const std::vector<LocalTRS>& a, const std::vector<LocalTRS>& b, double s) {
-  std::vector<LocalTRS> out(a.size());
-  for (std::size_t i = 0; i < a.size(); ++i)
-    out[i] = {a[i].translation + s * (b[i].translation - a[i].translation), a[i].rotation.slerp(s, b[i].rotation),
-              a[i].scale + s * (b[i].scale - a[i].scale)};
-  return out;
-}
-
-struct Sample {
-  float t;
-  std::vector<LocalTRS> locals;
-};
-
-// Samples a clip: the grid and keys of sample_times, then each interval halved
-// (up to kMaxRefinements times) while playback at its midpoint strays from the
-// true pose by more than kRefineTolerance of the model size. The stray of a
-// joint is its origin's offset plus the change of its linear part (Frobenius
-// norm, bounding how far it moves a point) times the model size.
-void sample_clip(const Model& model, int clip_index, double fps, double size, std::vector<float>& times,
-                 std::vector<std::vector<LocalTRS>>& locals) {
+// Samples a clip: the grid and keys of sample_times, refined (refined_samples)
+// where playback strays from the true pose. The stray of a joint is its
+// origin's offset plus the change of its linear part (Frobenius norm,
+// bounding how far it moves a point) times the model size.
+std::vector<Sample> sample_clip(const Model& model, int clip_index, double fps, double size) {
   const std::string place = "clips[" + std::to_string(clip_index) + "]";
   const std::vector<int> order = parents_first_order(model.skeleton);
   Skeleton posed;
@@ -218,218 +63,43 @@ void sample_clip(const Model& model, int clip_index, double fps, double size, st
     return sample;
   };
   std::vector<Eigen::Affine3d> played, truth;
-  auto stray = [&](const std::vector<LocalTRS>& interpolated, const std::vector<LocalTRS>& exact) {
+  auto stray = [&](const std::vector<LocalTRS>& interpolated, const Sample& exact) {
     compose(model.skeleton, order, interpolated, played);
-    compose(model.skeleton, order, exact, truth);
+    compose(model.skeleton, order, exact.locals, truth);
     double worst = 0.0;
     for (std::size_t i = 0; i < played.size(); ++i)
       worst = std::max(worst, (played[i].translation() - truth[i].translation()).norm() +
                                   (played[i].linear() - truth[i].linear()).norm() * size);
     return worst / size;
   };
-  std::vector<Sample> out;
-  std::function<void(const Sample&, const Sample&, int)> refine = [&](const Sample& a, const Sample& b, int depth) {
-    if (depth == kMaxRefinements || out.size() >= kMaxExportSamples) return;
-    const float mid = static_cast<float>(0.5 * (double(a.t) + double(b.t)));
-    if (!(mid > a.t && mid < b.t)) return;
-    const Sample m = sample_at(mid);
-    const double s = (double(mid) - a.t) / (double(b.t) - a.t);
-    if (stray(interpolate(a.locals, b.locals, s), m.locals) <= kRefineTolerance) return;
-    refine(a, m, depth + 1);
-    out.push_back(m);
-    refine(m, b, depth + 1);
-  };
-  for (const float t : sample_times(model.clips[clip_index], fps)) {
-    Sample next = sample_at(t);
-    if (!out.empty()) {
-      const Sample previous = out.back();
-      refine(previous, next, 0);
-    }
-    out.push_back(std::move(next));
-  }
-  times.clear();
-  locals.clear();
-  for (Sample& sample : out) {
-    times.push_back(sample.t);
-    locals.push_back(std::move(sample.locals));
-  }
+  return refined_samples(sample_times(model.clips[clip_index], fps), sample_at, stray);
 }
-
-double model_size(const Eigen::MatrixXd& V) {
-  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-  return diagonal > 0.0 ? diagonal : 1.0;
-}
-
-json vector_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
-
-// A bone's finite limits, one entry per limited angle; a free side is left
-// out (JSON has no infinity, and glTF readers may drop nulls from arrays).
-json limits_json(const Bone& bone) {
-  json out = json::array();
-  for (int c = 0; c < 3; ++c) {
-    json axis = {{"axis", c}};
-    if (std::isfinite(bone.xzx_min[c])) axis["min"] = bone.xzx_min[c];
-    if (std::isfinite(bone.xzx_max[c])) axis["max"] = bone.xzx_max[c];
-    if (axis.size() > 1) out.push_back(axis);
-  }
-  return out;
-}
-
-json quaternion_json(const Eigen::Quaterniond& q) { return json::array({q.x(), q.y(), q.z(), q.w()}); }
-
-// An exported mesh with morph targets: the model's sets on it, one after
-// another, and the node that carries it (a "weights" channel's target).
-struct MorphedMesh {
-  int node = -1;
-  std::vector<int> sets;  // indices into Model::morphs, in target order
-  std::size_t targets = 0;
-};
-
-// The weights of a mesh's targets, set after set, at time t of a clip.
-std::vector<double> mesh_weights_at(const Model& model, const Clip& clip, const MorphedMesh& mesh, double t) {
-  MorphWeights weights = default_morph_weights(model.morphs);
-  apply_clip_morphs(clip, t, weights);
-  std::vector<double> out;
-  for (const int s : mesh.sets) out.insert(out.end(), weights[s].begin(), weights[s].end());
-  return out;
-}
-
-// A clip's morph channels and morph tracks as one "weights" channel per
-// exported mesh that they animate. A mesh holding one set that only a channel
-// animates gets that channel exactly as it came (sampler, times, values); a
-// mesh holding several sets, or whose targets have morph tracks (the editor's
-// keys), is sampled at the union of the channels' and tracks' key times and
-// the bone samples, LINEAR; a Catmull-Rom track adds a sample every 1/fps s
-// between its keys, and a step track one just before each key, so that the
-// LINEAR samples follow its curve.
-void add_weights_channels(const Model& model, const Clip& clip, const std::vector<MorphedMesh>& meshes,
-                          const std::vector<float>& bone_times, double fps, Buffer& buffer, json& samplers,
-                          json& channels);
 
 // Writes one clip as an animation; returns the number of sample times.
 std::size_t add_animation(const Model& model, int clip_index, double fps, const std::vector<LocalTRS>& rest,
                           const std::vector<MorphedMesh>& morphed, Buffer& buffer, json& animations) {
   const Clip& clip = model.clips[clip_index];
-  const std::string place = "clips[" + std::to_string(clip_index) + "]";
   const double size = model_size(model.V);
+  const std::vector<Sample> samples = sample_clip(model, clip_index, fps, size);
   std::vector<float> times;
-  std::vector<std::vector<LocalTRS>> locals;  // [sample][bone]
-  sample_clip(model, clip_index, fps, size, times, locals);
-  const std::size_t n = model.skeleton.size(), samples = times.size();
+  for (const Sample& sample : samples) times.push_back(sample.t);
 
   json samplers = json::array(), channels = json::array();
   const auto [tmin, tmax] = bounds(times, 1);
-  const int input = add_accessor(buffer, times, kFloat, "SCALAR", samples, 0, tmin, tmax);
-  auto add_channel = [&](std::size_t bone, const char* path, const std::vector<float>& values, const char* type) {
-    const int output = add_accessor(buffer, values, kFloat, type, samples, 0);
-    samplers.push_back({{"input", input}, {"output", output}, {"interpolation", "LINEAR"}});
-    channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", bone}, {"path", path}}}});
-  };
-  auto add_rotation_channel = [&](std::size_t bone) {
-    std::vector<float> rotations;
-    Eigen::Quaterniond previous = locals[0][bone].rotation;
-    for (std::size_t k = 0; k < samples; ++k) {
-      Eigen::Quaterniond q = locals[k][bone].rotation;
-      if (q.coeffs().dot(previous.coeffs()) < 0.0) q.coeffs() = -q.coeffs();
-      previous = q;
-      for (int c = 0; c < 4; ++c) rotations.push_back(static_cast<float>(q.coeffs()(c)));  // x y z w
-    }
-    add_channel(bone, "rotation", rotations, "VEC4");
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    bool moves_t = false, moves_r = false, moves_s = false;
-    for (std::size_t k = 0; k < samples; ++k) {
-      const LocalTRS& L = locals[k][i];
-      moves_t |= (L.translation - rest[i].translation).norm() > kSameTranslation * size;
-      moves_r |= quaternion_distance(L.rotation, rest[i].rotation) > kSameRotation;
-      moves_s |= (L.scale - rest[i].scale).norm() > kSameScale;
-    }
-    std::vector<float> translations, scales;
-    for (std::size_t k = 0; k < samples; ++k)
-      for (int c = 0; c < 3; ++c) {
-        translations.push_back(static_cast<float>(locals[k][i].translation(c)));
-        scales.push_back(static_cast<float>(locals[k][i].scale(c)));
-      }
-    if (moves_t) add_channel(i, "translation", translations, "VEC3");
-    if (moves_s) add_channel(i, "scale", scales, "VEC3");
-    if (moves_r) add_rotation_channel(i);
-  }
+  const int input = add_accessor(buffer, times, kFloat, "SCALAR", times.size(), 0, tmin, tmax);
+  for (std::size_t i = 0; i < model.skeleton.size(); ++i)
+    add_node_channels(samples, i, static_cast<int>(i), rest[i], size, false, input, buffer, samplers, channels);
   add_weights_channels(model, clip, morphed, times, fps, buffer, samplers, channels);
   // glTF needs at least one channel per animation: a clip that holds the rest
   // pose still keeps its name and time range through bone 0's rotation.
-  if (channels.empty()) add_rotation_channel(0);
+  if (channels.empty()) add_node_channels(samples, 0, 0, rest[0], size, true, input, buffer, samplers, channels);
   json animation = {{"samplers", samplers}, {"channels", channels}};
   if (!clip.name.empty()) animation["name"] = clip.name;
   if (clip.length > 0) animation["extras"] = {{"kinema", {{"length", clip.length}}}};
   animations.push_back(animation);
-  return samples;
+  return times.size();
 }
 
-const char* sampler_name(TransformChannel::Sampler sampler) {
-  switch (sampler) {
-    case TransformChannel::Sampler::Step: return "STEP";
-    case TransformChannel::Sampler::Linear: return "LINEAR";
-    case TransformChannel::Sampler::CubicSpline: return "CUBICSPLINE";
-  }
-  return "LINEAR";
-}
-
-// The times at which a morph track's LINEAR samples follow its interpolation.
-void add_morph_track_times(const MorphTrack& track, double fps, std::vector<float>& times) {
-  for (std::size_t k = 0; k < track.keys.size(); ++k) {
-    const float t = static_cast<float>(track.keys[k].first);
-    times.push_back(t);
-    if (track.interpolation == Interpolation::Step && k > 0)
-      times.push_back(std::nextafter(t, -std::numeric_limits<float>::infinity()));
-  }
-  if (track.interpolation != Interpolation::CatmullRom) return;
-  const double first = track.keys.front().first, last = track.keys.back().first;
-  for (double k = std::ceil(first * fps); k / fps < last; ++k) times.push_back(static_cast<float>(k / fps));
-}
-
-void add_weights_channels(const Model& model, const Clip& clip, const std::vector<MorphedMesh>& meshes,
-                          const std::vector<float>& bone_times, double fps, Buffer& buffer, json& samplers,
-                          json& channels) {
-  for (const MorphedMesh& mesh : meshes) {
-    auto on_mesh = [&](int set) { return std::find(mesh.sets.begin(), mesh.sets.end(), set) != mesh.sets.end(); };
-    std::vector<const MorphChannel*> animating;
-    for (const MorphChannel& channel : clip.morph_channels)
-      if (on_mesh(channel.set)) animating.push_back(&channel);
-    std::vector<const MorphTrack*> keyed;
-    for (const MorphTrack& track : clip.morph_tracks)
-      if (on_mesh(track.set) && !track.keys.empty()) keyed.push_back(&track);
-    if (animating.empty() && keyed.empty()) continue;
-    std::vector<float> times, values;
-    const char* interpolation = "LINEAR";
-    if (mesh.sets.size() == 1 && keyed.empty()) {
-      const MorphChannel& channel = *animating.front();
-      times.assign(channel.times.begin(), channel.times.end());
-      values.assign(channel.values.begin(), channel.values.end());
-      interpolation = sampler_name(channel.sampler);
-    } else {
-      times = bone_times;
-      for (const MorphChannel* channel : animating) times.insert(times.end(), channel->times.begin(), channel->times.end());
-      for (const MorphTrack* track : keyed) add_morph_track_times(*track, fps, times);
-      std::sort(times.begin(), times.end());
-      times.erase(std::unique(times.begin(), times.end()), times.end());
-      for (const float t : times)
-        for (const double w : mesh_weights_at(model, clip, mesh, t)) values.push_back(static_cast<float>(w));
-    }
-    const auto [tmin, tmax] = bounds(times, 1);
-    const int input = add_accessor(buffer, times, kFloat, "SCALAR", times.size(), 0, tmin, tmax);
-    const int output = add_accessor(buffer, values, kFloat, "SCALAR", values.size(), 0);
-    samplers.push_back({{"input", input}, {"output", output}, {"interpolation", interpolation}});
-    channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", mesh.node}, {"path", "weights"}}}});
-  }
-}
-
-}  // namespace
-
-// The compact influences as glTF wants them: weights ≥ 0 (negatives clamped,
-// each vertex renormalised), in as many sets of four as the busiest vertex
-// needs. Measures how far the clamp moves each touched vertex, by LBS, under
-// every probe pose: each bone bent by 90° alone (a bound over all poses would
-// be the compact_skin.h one; these are what a user does first).
 // glTF's sampler codes for a texture's modes, as load_gltf reads them.
 int wrap_code(TextureWrap wrap) {
   switch (wrap) {
@@ -461,6 +131,11 @@ json material_json(const Material& m) {
   return material;
 }
 
+// The compact influences as glTF wants them: weights ≥ 0 (negatives clamped,
+// each vertex renormalised), in as many sets of four as the busiest vertex
+// needs. Measures how far the clamp moves each touched vertex, by LBS, under
+// every probe pose: each bone bent by 90° alone (a bound over all poses would
+// be the compact_skin.h one; these are what a user does first).
 void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vector<float>& weights, int& stride,
                      WeightClamp& clamp) {
   const CompactSkin& skin = m.skin;
@@ -529,6 +204,8 @@ void gltf_influences(const Model& m, std::vector<std::uint16_t>& bones, std::vec
   }
   clamp.probe_poses = static_cast<int>(n);
 }
+
+}  // namespace
 
 void GltfExportJob::Validate() const {
   if (!model) throw Error("<export>", "", "no model to export");
@@ -670,6 +347,10 @@ void GltfExportJob::Validate() const {
 
 void GltfExportJob::Run() {
   Validate();
+  if (!source.empty()) {
+    run_source_export(*this);
+    return;
+  }
   const Model& m = *model;
   const std::size_t n = m.skeleton.size();
   const std::size_t vertices = static_cast<std::size_t>(m.V.rows());
@@ -919,9 +600,11 @@ void GltfExportJob::Run() {
   bytes = binary ? glb(document.dump(), buffer.bin) : document.dump(1) + "\n";
   samples = sample_count;
   clamp = weight_clamp;
+  left_out = m.unkept;
 }
 
-WeightClamp export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path) {
+GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path,
+                          const std::string& source) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -930,9 +613,16 @@ WeightClamp export_gltf(const Model& model, const std::vector<int>& clips, doubl
   job.clips = clips;
   job.fps = fps;
   job.binary = extension == ".glb";
+  job.source = source;
   job.Run();
   write_file_atomically(path, job.bytes);
-  return job.clamp;
+  job.bytes.clear();
+  return job;
+}
+
+std::string gltf_export_source(const Model& model, const std::string& rig) {
+  if (model.format != "gltf") return "";
+  return rig.empty() ? model.path : rig;
 }
 
 }  // namespace kinema

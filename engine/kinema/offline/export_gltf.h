@@ -1,7 +1,40 @@
 #pragma once
-// Writes a model as glTF 2.0 for other tools: the rest mesh (positions,
-// normals, triangles), a skin with one joint node per bone, and the chosen
-// clips as animations, in a .gltf with its buffer embedded (base64) or a .glb.
+// Writes a model as glTF 2.0 for other tools, in a .gltf with its buffer
+// embedded (base64) or a .glb, in one of two ways.
+//
+// From the source (`source` set: the glTF file the model was loaded from, a
+// document's rig). The file comes back as it came, with only what Kinema
+// owns replaced (SPEC §4: a round trip keeps the file), so every part Kinema
+// does not edit is kept: vertex attributes, morph targets, materials,
+// textures, cameras, lights, nodes and their names, scenes, extensions and
+// extras, all as the source's JSON holds them.
+//   - animations: the chosen clips, in order. A clip that is a source
+//     animation not edited in Kinema (no keys, no morph keys) is that
+//     animation, copied as it came. An edited one keeps every channel of the
+//     source animation but those of the nodes whose bones it keys, which are
+//     sampled (below) from the pose Kinema plays, G(node) = T_bone · bind; a
+//     clip authored in Kinema samples every bone's node. A node stored as a
+//     matrix becomes the TRS it equals when it gets channels. The weights of
+//     each morph set the clip keys are sampled too; its other weights
+//     channels are kept. Source animations not chosen are left out.
+//   - node.weights: a morph set's default weights, where the user changed them.
+//   - extras.kinema: joint limits on the bones' nodes, IK targets on the
+//     default scene, a clip's length on its animation where the animation's
+//     own span [0, end] does not say it; other extras are kept.
+//   - buffers: one, the file's own (the BIN chunk of a .glb). Images kept as
+//     files or data URIs are moved into it as the bytes they came as. Buffer
+//     views and accessors nothing uses any more (a replaced animation's) are
+//     dropped and the rest packed once each, so shared data stays shared;
+//     when the file uses an extension Kinema does not know, which may
+//     reference data by its own means, every byte stays instead.
+// Run() throws when the file changed since the model was loaded from it
+// (another bone list or morph target count, a clip's animation missing) and
+// when a node to animate has a sheared matrix.
+//
+// Rebuilt from the model (no source: a course rig, a PLY; what the rest of
+// this comment describes): the rest mesh (positions, normals, triangles), a
+// skin with one joint node per bone, and the chosen clips as animations;
+// left_out is then what the model read past (Model::unkept).
 //
 // Joints. For bone i, the joint's global transform is G_i(t) = T_i(t) · rest_T_i
 // and its inverse bind matrix is IBM_i = rest_T_i⁻¹, so G_i · IBM_i = T_i and
@@ -122,18 +155,26 @@ struct GltfExportJob {
   std::vector<int> clips;  // indices into model->clips, each written as one animation
   double fps = 60.0;       // samples per second between keys
   bool binary = false;     // .glb instead of .gltf
+  std::string source;      // the glTF file the model was loaded from, or "" to rebuild the file
 
   // Outputs
   std::string bytes;     // the whole file
   std::size_t samples = 0;  // sample times written, over all animations
-  WeightClamp clamp;        // the negative weights clamped on the way out
+  WeightClamp clamp;        // the negative weights clamped on the way out (none from a source)
+  std::vector<std::string> left_out;  // what the file held that the export does not, one line per kind
 
   void Validate() const;
   void Run();
 };
 
 // Runs the job (.glb when the path ends in .glb, any case, else .gltf) and
-// writes the result with write_file_atomically; returns the job's clamp.
-WeightClamp export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path);
+// writes the result with write_file_atomically; returns the job, its bytes
+// cleared.
+GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path,
+                          const std::string& source);
+
+// The glTF file to export a model from: its own file for a glTF model, else
+// "" (rebuild it). `rig` is a document's rig file, "" for a rig.
+std::string gltf_export_source(const Model& model, const std::string& rig);
 
 }  // namespace kinema

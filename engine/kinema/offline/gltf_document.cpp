@@ -113,14 +113,32 @@ std::string trimmed(std::string s) {
   return s;
 }
 
+// The file's bytes and, within them, its JSON, both checked.
+struct GltfBytes {
+  std::string bytes;
+  bool binary = false;
+  std::string_view json;
+};
+
+GltfBytes read_gltf_bytes(const std::string& path) {
+  GltfBytes out;
+  out.bytes = read_file(path, has_glb_magic(path) ? kMaxInputBytes : kMaxGltfTextBytes);
+  out.binary = out.bytes.size() >= 4 && out.bytes.compare(0, 4, "glTF") == 0;
+  if (out.binary) check_glb_layout(path, out.bytes);
+  out.json = out.binary ? std::string_view(out.bytes).substr(20, word(out.bytes, 12)) : std::string_view(out.bytes);
+  // tinygltf copies "extras" and "extensions" recursively (json_limits.h).
+  check_json_limits(path, out.json);
+  return out;
+}
+
 }  // namespace
 
+std::string read_gltf_json(const std::string& path) { return std::string(read_gltf_bytes(path).json); }
+
 tinygltf::Model parse_gltf_document(const std::string& path) {
-  const std::string bytes = read_file(path, has_glb_magic(path) ? kMaxInputBytes : kMaxGltfTextBytes);
-  const bool binary = bytes.size() >= 4 && bytes.compare(0, 4, "glTF") == 0;
-  if (binary) check_glb_layout(path, bytes);
-  // tinygltf copies "extras" and "extensions" recursively (json_limits.h).
-  check_json_limits(path, binary ? std::string_view(bytes).substr(20, word(bytes, 12)) : std::string_view(bytes));
+  const GltfBytes file = read_gltf_bytes(path);
+  const std::string& bytes = file.bytes;
+  const bool binary = file.binary;
 
   FileAccess access{path, "", ""};
   tinygltf::TinyGLTF parser;

@@ -25,4 +25,9 @@ namespace kinema {
 
 tinygltf::Model parse_gltf_document(const std::string& path);
 
+// The file's JSON text exactly as stored (a .glb's JSON chunk), under the same
+// size, layout and JSON limits as parse_gltf_document: what export edits when
+// it writes a glTF source back.
+std::string read_gltf_json(const std::string& path);
+
 }  // namespace kinema

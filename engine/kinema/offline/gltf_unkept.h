@@ -1,8 +1,9 @@
 #pragma once
-// What a glTF file holds that Kinema reads past: the parts that neither the
-// editor shows nor `kinema export` writes back (SPEC §4: what cannot be kept
-// is named, never dropped silently). `kinema info` lists them, `kinema export`
-// and the editor's export say they were left out.
+// What a glTF file holds that Kinema reads past: the parts the editor neither
+// shows nor edits. `kinema info` lists them as not used; an export from the
+// file keeps them as they came, and an export rebuilt from the model
+// (export_gltf.h), which cannot hold them, names each kind it leaves out
+// (SPEC §4: never dropped silently).
 //
 // Inputs:
 //   gltf  a parsed document (load_gltf has accepted it)
@@ -17,9 +18,9 @@
 // deltas; material parts other than the base colour factor and texture and
 // the metallic and roughness factors (normal, occlusion, emissive and
 // metallic-roughness textures, an emissive factor, doubleSided, alpha modes,
-// material extensions); empty nodes (no mesh, not a joint: the export bakes
-// their transforms into the joints and parts below them); names of skinned
-// mesh nodes and meshes (the export merges skinned meshes into one); scenes
+// material extensions); empty nodes (no mesh, not a joint: a rebuilt export
+// bakes their transforms into the joints and parts below them); names of
+// skinned mesh nodes and meshes (a rebuilt export merges skinned meshes into one); scenes
 // past the first; extensions used that Kinema does not honour; and extras
 // other than Kinema's own and mesh.extras.targetNames.
 #include <string>

@@ -14,6 +14,7 @@
 #include "kinema/offline/decode_image.h"
 #include "kinema/offline/gltf_accessor.h"
 #include "kinema/offline/gltf_document.h"
+#include "kinema/offline/gltf_rig_nodes.h"
 #include "kinema/offline/gltf_unkept.h"
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/error.h"
@@ -774,6 +775,18 @@ TransformChannel read_channel(const std::string& file, const tinygltf::Model& gl
   return out;
 }
 
+// The node tree and the bones' nodes as a transform animation without channels.
+TransformAnimation still_nodes(const Hierarchy& h, const Bones& bones) {
+  TransformAnimation nodes;
+  nodes.node_parent = h.parent;
+  nodes.node_rest = h.rest;
+  nodes.node_matrix = h.matrix;
+  nodes.node_has_matrix = h.has_matrix;
+  nodes.bone_node = bones.node;
+  nodes.inverse_bind = bones.inverse_bind;
+  return nodes;
+}
+
 // One clip per animation: its translation, rotation and scale channels as a
 // transform animation, its "weights" channels as morph channels. A channel
 // with no target node is left out (only extensions define what it animates).
@@ -781,13 +794,8 @@ Clip read_clip(const std::string& file, const tinygltf::Model& gltf, std::size_t
                const Bones& bones, const Mesh& mesh) {
   const tinygltf::Animation& animation = gltf.animations[a];
   const std::string place = at("animations", a);
-  auto transforms = std::make_shared<TransformAnimation>();
-  transforms->node_parent = h.parent;
-  transforms->node_rest = h.rest;
-  transforms->node_matrix = h.matrix;
-  transforms->node_has_matrix = h.has_matrix;
-  transforms->bone_node = bones.node;
-  transforms->inverse_bind = bones.inverse_bind;
+  auto transforms = std::make_shared<TransformAnimation>(still_nodes(h, bones));
+  transforms->animation = static_cast<int>(a);
   Clip clip;
   std::set<std::pair<int, TransformChannel::Path>> animated;
   std::set<int> morphed_nodes;
@@ -1013,6 +1021,15 @@ void read_kinema_extras(const std::string& file, const tinygltf::Model& gltf, co
 }
 
 }  // namespace
+
+TransformAnimation gltf_rig_nodes(const std::string& path, const tinygltf::Model& gltf) {
+  const Hierarchy hierarchy = read_hierarchy(path, gltf);
+  Bones bones = read_bones(path, gltf, hierarchy);
+  add_rigid_bones(path, gltf, hierarchy, bones);
+  TransformAnimation nodes = still_nodes(hierarchy, bones);
+  prepare_transform_animation(path, nodes);
+  return nodes;
+}
 
 Model load_gltf(const std::string& path) {
   const tinygltf::Model gltf = parse_gltf_document(path);

@@ -38,8 +38,8 @@
 //   skin      all JOINTS_n/WEIGHTS_n sets, up to kMaxInfluences per vertex,
 //             renormalised (renormalised_vertices counts sums off 1 by > 1e-3)
 //   clips     one per animation, named after it or "animation<i>", spanning
-//             the earliest to the latest key of its channels; morph-target
-//             "weights" channels are ignored (Kinema has no morph targets)
+//             the earliest to the latest key of its channels; its "weights"
+//             channels become the clip's morph channels
 //   unkept    what the file holds that Kinema reads past (gltf_unkept.h)
 //   ik_effectors  the leaf bones
 //   materials every material's base colour factor (linear RGBA in [0, 1]) and

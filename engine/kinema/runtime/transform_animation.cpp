@@ -162,27 +162,31 @@ void prepare_transform_animation(const std::string& source, TransformAnimation& 
 
 namespace {
 
+// Node i's local transform at time t.
+Eigen::Affine3d node_local_at(const TransformAnimation& animation, int i, double t) {
+  if (animation.node_has_matrix[i]) return animation.node_matrix[i];
+  const NodeTRS& rest = animation.node_rest[i];
+  const std::array<int, 3>& channel = animation.node_channels[i];
+  double v[4];
+  Eigen::Vector3d translation = rest.translation, scale = rest.scale;
+  Eigen::Quaterniond rotation = rest.rotation;
+  if (channel[0] >= 0) sample_channel(animation.channels[channel[0]], t, v), translation = {v[0], v[1], v[2]};
+  if (channel[1] >= 0) sample_channel(animation.channels[channel[1]], t, v), rotation = Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
+  if (channel[2] >= 0) sample_channel(animation.channels[channel[2]], t, v), scale = {v[0], v[1], v[2]};
+  Eigen::Affine3d local;
+  local.linear() = rotation.toRotationMatrix() * scale.asDiagonal();
+  local.translation() = translation;
+  local.makeAffine();
+  return local;
+}
+
 // Local and global transforms of the nodes the bones depend on, at time t.
 void sample_nodes(const TransformAnimation& animation, double t, std::vector<Eigen::Affine3d>& local,
                   std::vector<Eigen::Affine3d>& global) {
   local.resize(animation.node_parent.size());
   global.resize(animation.node_parent.size());
   for (const int i : animation.evaluation_order) {
-    if (animation.node_has_matrix[i]) {
-      local[i] = animation.node_matrix[i];
-    } else {
-      const NodeTRS& rest = animation.node_rest[i];
-      const std::array<int, 3>& channel = animation.node_channels[i];
-      double v[4];
-      Eigen::Vector3d translation = rest.translation, scale = rest.scale;
-      Eigen::Quaterniond rotation = rest.rotation;
-      if (channel[0] >= 0) sample_channel(animation.channels[channel[0]], t, v), translation = {v[0], v[1], v[2]};
-      if (channel[1] >= 0) sample_channel(animation.channels[channel[1]], t, v), rotation = Eigen::Quaterniond(v[3], v[0], v[1], v[2]);
-      if (channel[2] >= 0) sample_channel(animation.channels[channel[2]], t, v), scale = {v[0], v[1], v[2]};
-      local[i].linear() = rotation.toRotationMatrix() * scale.asDiagonal();
-      local[i].translation() = translation;
-      local[i].makeAffine();
-    }
+    local[i] = node_local_at(animation, i, t);
     const int parent = animation.node_parent[i];
     global[i] = parent < 0 ? local[i] : global[parent] * local[i];
   }
@@ -197,6 +201,11 @@ void sample_transform_animation(const TransformAnimation& animation, double t, T
   sample_nodes(animation, t, node_local, node_global);
   T.resize(animation.bone_node.size());
   for (size_t b = 0; b < T.size(); ++b) T[b] = node_global[animation.bone_node[b]] * animation.inverse_bind[b];
+}
+
+void sample_node_locals(const TransformAnimation& animation, double t, std::vector<Eigen::Affine3d>& local) {
+  local.resize(animation.node_parent.size());
+  for (std::size_t i = 0; i < local.size(); ++i) local[i] = node_local_at(animation, static_cast<int>(i), t);
 }
 
 void sample_bone_motion(const TransformAnimation& animation, const Skeleton& skeleton, double t, Transforms& motion) {

@@ -40,6 +40,7 @@ struct TransformAnimation {
   std::vector<int> bone_node;                 // #bones, the node of each bone
   std::vector<Eigen::Affine3d> inverse_bind;  // #bones
   double start = 0.0, end = 0.0;              // range of all channels' times
+  int animation = -1;  // the glTF animation it was read from, or -1 (export keeps that one as it came)
 
   // Caches filled by prepare_transform_animation, so sampling allocates nothing:
   std::vector<int> evaluation_order;               // nodes the bones depend on, parents first
@@ -81,6 +82,16 @@ void prepare_transform_animation(const std::string& source, TransformAnimation& 
 // Outputs:
 //   T          #bones maps from bind space to pose space
 void sample_transform_animation(const TransformAnimation& animation, double t, Transforms& T);
+
+// Every node's local transform at time t: its channels where it has them,
+// its rest TRS (or matrix) elsewhere.
+//
+// Inputs:
+//   animation  as for sample_transform_animation
+//   t          seconds
+// Outputs:
+//   local      #nodes local transforms
+void sample_node_locals(const TransformAnimation& animation, double t, std::vector<Eigen::Affine3d>& local);
 
 // Each bone's motion relative to its parent bone at time t, T_parent⁻¹ · T_b
 // (T_b for a root), so that forward kinematics with these as Bone::motion and
