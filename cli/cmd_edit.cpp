@@ -1,4 +1,4 @@
-// kinema edit [FILE]: the interactive editor (editor/editor_app.h).
+// kinema edit [FILE]: the interactive editor (editor/app/editor_app.h).
 #include <filesystem>
 
 #include "arguments.h"
@@ -6,7 +6,7 @@
 #include "common.h"
 #include "kinema/runtime/error.h"
 #ifdef KINEMA_HAVE_EDITOR
-#include "editor/editor_app.h"
+#include "editor/app/editor_app.h"
 #endif
 
 namespace kinema::cli {

@@ -13,7 +13,7 @@ target_compile_definitions(kinema_fuzz_support PUBLIC KINEMA_SOURCE_DIR="${CMAKE
 # would pull in the GPU and the window).
 function(kinema_fuzz_target_inputs name sources libraries)
   if(name STREQUAL "script")
-    set(${sources} ${CMAKE_SOURCE_DIR}/editor/script_parse.cpp ${CMAKE_SOURCE_DIR}/engine/kinema/runtime/error.cpp PARENT_SCOPE)
+    set(${sources} ${CMAKE_SOURCE_DIR}/editor/script/script_parse.cpp ${CMAKE_SOURCE_DIR}/engine/kinema/runtime/error.cpp PARENT_SCOPE)
     set(${libraries} "" PARENT_SCOPE)
   elseif(name STREQUAL "arguments")
     set(${sources} ${CMAKE_SOURCE_DIR}/cli/arguments.cpp PARENT_SCOPE)

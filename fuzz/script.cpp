@@ -2,7 +2,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "editor/script_parse.h"
+#include "editor/script/script_parse.h"
 #include "kinema/runtime/error.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

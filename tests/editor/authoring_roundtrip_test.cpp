@@ -11,8 +11,8 @@
 
 #include "cli_run.h"
 #include "obj_file.h"
-#include "editor/script.h"
-#include "editor/session.h"
+#include "editor/script/script.h"
+#include "editor/session/session.h"
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
 #include "kinema/offline/load_gltf.h"

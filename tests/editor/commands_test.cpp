@@ -1,4 +1,4 @@
-#include "editor/commands.h"
+#include "editor/session/commands.h"
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // The curve view's selection narrows the dope sheet's key selection (curve_selection.h).
-#include "editor/curve_selection.h"
+#include "editor/session/curve_selection.h"
 
 #include <gtest/gtest.h>
 
-#include "editor/commands.h"
+#include "editor/session/commands.h"
 #include "editor_test_rig.h"
 
 using namespace kinema;

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "editor/commands.h"
+#include "editor/session/commands.h"
 #include "kinema/document/document_file.h"
 #include "editor_test_rig.h"
 #include "kinema/offline/file_io.h"

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "editor/recovery_store.h"
+#include "editor/recovery/recovery_store.h"
 #include "editor_harness.h"
 #include "kinema/document/document_file.h"
 #include "kinema/offline/file_io.h"

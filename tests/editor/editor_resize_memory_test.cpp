@@ -2,7 +2,7 @@
 // resident memory: the soak (scripts/soak.sh) found RSS growing about 1 MB a
 // resize, without end, as glibc's moving mmap threshold let lavapipe's
 // swapchain images fragment the heap (keep_large_blocks_mapped in
-// editor/editor_app.cpp).
+// editor/app/editor_app.cpp).
 #include <fstream>
 #include <string>
 

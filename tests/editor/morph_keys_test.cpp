@@ -7,9 +7,9 @@
 // with a LINEAR channel: (0, 0) at 0 s, (1, 0.5) at 1 s, (0.2, 1) at 2 s.
 #include <gtest/gtest.h>
 
-#include "editor/commands.h"
-#include "editor/script.h"
-#include "editor/session.h"
+#include "editor/session/commands.h"
+#include "editor/script/script.h"
+#include "editor/session/session.h"
 #include "engine/gltf_morph_rigs.h"
 #include "kinema/offline/load_gltf.h"
 #include "kinema/runtime/error.h"

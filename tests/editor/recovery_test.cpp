@@ -1,7 +1,7 @@
 // Crash recovery without a window: where recovery files go and what they are
 // called, the atomic write and its read back, damaged files, the
 // once-a-second throttle, and the session keeper writing and removing them.
-#include "editor/recovery.h"
+#include "editor/recovery/recovery.h"
 
 #include <gtest/gtest.h>
 #include <sys/resource.h>
@@ -13,7 +13,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "editor/recovery_store.h"
+#include "editor/recovery/recovery_store.h"
 #include "kinema/document/document_file.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/runtime/error.h"

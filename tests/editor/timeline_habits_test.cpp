@@ -4,9 +4,9 @@
 // verbs that drive them.
 #include <gtest/gtest.h>
 
-#include "editor/commands.h"
-#include "editor/script.h"
-#include "editor/session.h"
+#include "editor/session/commands.h"
+#include "editor/script/script.h"
+#include "editor/session/session.h"
 #include "editor_test_rig.h"
 #include "kinema/runtime/error.h"
 

@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
-#include "editor/camera.h"
-#include "editor/picking.h"
-#include "editor/script.h"
+#include "editor/viewport/camera.h"
+#include "editor/viewport/picking.h"
+#include "editor/script/script.h"
 #include "editor_test_rig.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"

@@ -1,0 +1,115 @@
+// The timeline window: clip controls, transport, and the dope sheet beside the curves.
+#include "editor/panels/panel_parts.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace kinema::editor {
+
+// The clip being edited, and the clip edits: choose, add, duplicate, rename, delete, bake.
+void clip_controls(Session& s, UiState& ui) {
+  const DocumentState& state = s.doc.state;
+  const DocumentClip& clip = state.clip();
+  ImGui::SetNextItemWidth(120);
+  if (ImGui::BeginCombo("clip", clip.name.c_str())) {
+    for (std::size_t k = 0; k < state.clips.size(); ++k) {
+      const std::string label = state.clips[k].name + "##clip" + std::to_string(k);
+      if (ImGui::Selectable(label.c_str(), static_cast<int>(k) == state.current)) s.choose_clip(static_cast<int>(k));
+    }
+    ImGui::EndCombo();
+  }
+  note(ui, "clip.combo");
+  auto unused_name = [&](const std::string& stem) {
+    for (int n = 1;; ++n) {
+      const std::string name = stem + " " + std::to_string(n);
+      if (std::none_of(state.clips.begin(), state.clips.end(), [&](const DocumentClip& c) { return c.name == name; }))
+        return name;
+    }
+  };
+  ImGui::SameLine();
+  if (ImGui::Button("+##clip") && s.execute(add_clip(unused_name("clip"), clip.length))) s.after_clip_change();
+  note(ui, "clip.add");
+  ImGui::SameLine();
+  if (ImGui::Button("dup##clip") && s.execute(duplicate_clip(state.current, unused_name(clip.name)))) s.after_clip_change();
+  note(ui, "clip.duplicate");
+  ImGui::SameLine();
+  if (ImGui::Button("del##clip") && s.execute(delete_clip(state.current))) s.after_clip_change();
+  note(ui, "clip.delete");
+  ImGui::SameLine();
+  if (ImGui::Button("rename##clip")) {
+    std::snprintf(ui.clip_name, sizeof ui.clip_name, "%s", clip.name.c_str());
+    ImGui::OpenPopup("Rename clip");
+  }
+  if (ImGui::BeginPopup("Rename clip")) {
+    if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
+    if (ImGui::InputText("name", ui.clip_name, sizeof ui.clip_name, ImGuiInputTextFlags_EnterReturnsTrue)) {
+      s.execute(rename_clip(state.current, ui.clip_name));
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::EndPopup();
+  }
+  if (clip.source >= 0) {
+    ImGui::SameLine();
+    if (ImGui::Button("Bake")) s.bake_current_clip();
+    note(ui, "clip.bake");
+    if (ImGui::IsItemHovered())
+      ImGui::SetTooltip("Keys on every bone the glTF motion moves, at its key times: playback stays exact");
+  }
+}
+
+void transport(Session& s, UiState& ui) {
+  Document& d = s.doc;
+  if (ImGui::Button("|<")) s.jump_to_start();
+  ImGui::SameLine();
+  if (ImGui::Button("<")) s.step_frames(-1);
+  ImGui::SameLine();
+  if (ImGui::Button(d.playing ? "pause" : "play")) s.toggle_play();
+  note(ui, "timeline.play");
+  ImGui::SameLine();
+  if (ImGui::Button(">")) s.step_frames(1);
+  ImGui::SameLine();
+  if (ImGui::Button(">|")) s.jump_to_end();
+  ImGui::SameLine();
+  ImGui::Checkbox("loop", &d.loop);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(60);
+  ImGui::DragScalar("speed", ImGuiDataType_Double, &d.speed, 0.01f, nullptr, nullptr, "%.2f");
+  ImGui::SameLine();
+  ImGui::Text("t = %.3f s (frame %d)", d.time, static_cast<int>(std::lround(d.time * kFrameRate)));
+  ImGui::SameLine();
+  double length = d.state.clip().length;
+  ImGui::SetNextItemWidth(70);
+  if (ImGui::InputDouble("length", &length, 0, 0, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue))
+    s.execute(set_clip_length(length));
+  note(ui, "timeline.length");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110);
+  clip_controls(s, ui);
+  // Interpolation of the selected bone's track.
+  const Track* track = d.selected_bone >= 0 ? find_track(d.state, d.selected_bone) : nullptr;
+  if (track) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(100);
+    if (ImGui::BeginCombo("interp.", interpolation_name(track->interpolation))) {
+      for (Interpolation i : {Interpolation::CatmullRom, Interpolation::Linear, Interpolation::Step})
+        if (ImGui::Selectable(interpolation_name(i), i == track->interpolation)) s.execute(set_interpolation(d.selected_bone, i));
+      ImGui::EndCombo();
+    }
+  }
+}
+
+void timeline(Session& s, UiState& ui, float width, float height) {
+  ImGui::SetNextWindowPos(ImVec2(0, height - kTimelineHeight - kStatusHeight), ImGuiCond_Always);
+  ImGui::SetNextWindowSize(ImVec2(width, kTimelineHeight), ImGuiCond_Always);
+  ImGui::Begin("Timeline", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse);
+  transport(s, ui);
+  timeline_tools(s, ui);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  dope_sheet(s, ui, ImVec2(avail.x * 0.62f, avail.y));
+  ImGui::SameLine();
+  curve_view(s, ui, ImVec2(0, avail.y));
+  ImGui::End();
+}
+
+}  // namespace kinema::editor
