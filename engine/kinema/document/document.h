@@ -120,7 +120,7 @@ struct KeyRef {
   bool operator==(const KeyRef& o) const { return bone == o.bone && time == o.time; }
 };
 
-// One angle of one key: what the curve view selects (editor/curve_selection.h).
+// One angle of one key: what the curve view selects (editor/session/curve_selection.h).
 struct CurveKeyRef {
   KeyRef key;
   int channel = 0;  // 0..2: twist 1, bend, twist 2

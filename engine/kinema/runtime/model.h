@@ -44,8 +44,8 @@ struct Model {
   std::vector<int> face_material;  // #F index into materials, -1 for none; empty when the file has no materials
   std::vector<Material> materials;
   std::vector<Texture> textures;
-  // What the file holds that Kinema reads past and export does not write
-  // back, one line per kind with its places (glTF: gltf_unkept.h).
+  // What the file holds that Kinema reads past (an export from the file keeps
+  // it as it came), one line per kind with its places (glTF: gltf_unkept.h).
   std::vector<std::string> unkept;
 };
 
