@@ -45,23 +45,27 @@ def times_of(document, binary, accessor_index):
 
 
 def planned_times(samples, count):
-    # `count` times spread over the clip, each inside the sampling interval
-    # nearest to its even share of the clip, at a fraction 1/2 or 1/2 ± √3/6 of
-    # it: the middle is where playback strays furthest from a curved motion,
-    # and 1/2 ± √3/6 is where a viewer's nlerp of quaternions (Blender's
-    # linear fcurves) strays furthest from glTF's slerp. The intervals are
-    # those of the union of every channel's times, so no time is a sample of
-    # any channel; intervals under 1e-4 s (the float time before a step key)
-    # are left out, as their inside would test float rounding only.
+    # `count` times spread over the clip, each in the middle of the sampling
+    # interval nearest to its even share of the clip. The middle is where
+    # LINEAR playback strays furthest from a curved motion (what Kinema's
+    # sampling bounds), and where a viewer's nlerp of quaternions (Blender keys
+    # each component as its own linear fcurve) meets glTF's slerp exactly: off
+    # the middle, nlerp parts from slerp by up to √3/432·θ³ for a joint turning
+    # θ between keys, which says how Blender plays the file's keys, not whether
+    # the file is Kinema's pose (an export keeps a source animation as it came,
+    # the Fox's Run turning some joints by more than a radian between its keys).
+    # The intervals are those of the union of every channel's times, so no
+    # time is a sample of any channel; intervals under 1e-4 s (the float time
+    # before a step key) are left out, as their inside would test float
+    # rounding only.
     samples = numpy.unique(samples)
     gaps = numpy.diff(samples) > 1e-4
     lows, highs = samples[:-1][gaps], samples[1:][gaps]
-    fractions = (0.5, 0.5 - 3 ** 0.5 / 6, 0.5 + 3 ** 0.5 / 6)
     times = []
     for j in range(count):
         target = samples[0] + (samples[-1] - samples[0]) * (j + 0.5) / count
         k = int(numpy.argmin(numpy.abs((lows + highs) / 2 - target)))
-        times.append(float(lows[k] + fractions[j % 3] * (highs[k] - lows[k])))
+        times.append(float(lows[k] + 0.5 * (highs[k] - lows[k])))
     return sorted(set(times))
 
 

@@ -11,17 +11,16 @@ import json
 import sys
 
 # Kinema's export keeps joints within 2e-5 of the model size of the source's
-# pose between samples, assuming that the viewer slerps (glTF's LINEAR
-# rotation). Blender keys each quaternion component as its own linear fcurve
-# and normalises the result: nlerp, which parts from slerp by at most
-# √3/432·θ³ radians (at 1/2 ± √3/6 of the interval; not at all in its middle)
-# for a joint turning θ between samples. The fastest joint here, node 12 of
-# the Fox's Walk, turns 0.43 rad in one 1/60 s interval: 3e-4 rad on a short
-# bone, measured as 9e-6 of size. The bound allows the export's 2e-5 plus
-# 1e-5 for nlerp and float storage (about 1e-7). A rig with faster joints
-# would need a higher `kinema export --fps` for Blender: nlerp's part falls
-# as the cube of the sample interval.
-BOUND = 3e-5
+# pose between samples (a source animation it keeps is the source's pose
+# exactly), for a viewer that slerps (glTF's LINEAR rotation). Blender nlerps
+# (each quaternion component its own linear fcurve, normalised), which meets
+# slerp at the middle of each interval, where plan.py puts every time, but
+# only for unit keys: files store rounded keys, which glTF viewers normalise
+# first (SPEC §4, as the Khronos Sample Viewer does) and Blender interpolates
+# raw. SimpleSkin's keys are off unit by up to 2.3e-4, which Blender shows as
+# 3.8e-5 of size at mid-interval; an export keeps those keys as they came.
+# The bound is the issue's: 1e-4 of size.
+BOUND = 1e-4
 
 
 def main():
