@@ -1,17 +1,14 @@
-// The curve view: the selected bone's angles over the clip, edited where they
-// are drawn. Click a key's point to select it (Shift: toggle it), drag on
+// The curve view: the selected bone's angles over the clip (or a morph set's
+// weights, morph_curves.cpp, chosen above the plot), edited where they are
+// drawn. Click a key's point to select it (Shift: toggle it), drag on
 // empty space to box-select (Shift: add); drag selected points up and down to
 // change their values and sideways to retime their keys, snapped to frames
 // (Ctrl: free). The wheel zooms time, Ctrl+wheel the angles, middle-drag
 // pans, Home frames. The angles a joint limit forbids are shaded.
-#include "editor/panels/panel_parts.h"
-
-#define GLFW_INCLUDE_NONE
-#include <GLFW/glfw3.h>
+#include "editor/panels/curve_plot.h"
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
 #include "editor/session/curve_selection.h"
 #include "kinema/runtime/error.h"
@@ -20,8 +17,6 @@ namespace kinema::editor {
 
 namespace {
 
-constexpr int kSamples = 200;
-constexpr float kPickRadius = 6.0f;
 const ImU32 kColours[3] = {IM_COL32(240, 90, 90, 255), IM_COL32(90, 220, 90, 255), IM_COL32(100, 140, 255, 255)};
 
 // A bit per shown channel.
@@ -38,33 +33,9 @@ void frame_curves(CurveViewState& cv, const Track& track, double length) {
         hi = std::max(hi, v[c]);
       }
   };
-  for (int i = 0; i <= kSamples; ++i) take(sample_track(track, length * i / kSamples));
+  for (int i = 0; i <= kCurveSamples; ++i) take(sample_track(track, length * i / kCurveSamples));
   for (const Keyframe& k : track.keys) take(k.second);
-  if (hi - lo < 1e-6) {
-    lo -= 1;
-    hi += 1;
-  }
-  const double pad = 0.1 * (hi - lo);
-  cv.v0 = lo - pad;
-  cv.v1 = hi + pad;
-  cv.t0 = -0.03 * length;
-  cv.t1 = length * 1.03;
-}
-
-// Scales [a0, a1] about `at`, keeping the span where doubles stay meaningful.
-void zoom_axis(double& a0, double& a1, double at, double factor) {
-  const double span = (a1 - a0) * factor;
-  if (span < 1e-4 || span > 1e6) return;
-  a0 = at + (a0 - at) * factor;
-  a1 = at + (a1 - at) * factor;
-}
-
-// A grid step of 1, 2 or 5 × 10^k that leaves at least min_px pixels between lines.
-double grid_step(double span, float pixels, float min_px) {
-  double step = std::pow(10.0, std::floor(std::log10(span * min_px / std::max(pixels, 1.0f))));
-  for (double m : {1.0, 2.0, 5.0, 10.0})
-    if (m * step * pixels / span >= min_px) return m * step;
-  return 10 * step;
+  fit_curve_axes(cv, lo, hi, length);
 }
 
 double value_of(const Track& track, const CurveKeyRef& p) {
@@ -156,6 +127,32 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   CurveViewState& cv = ui.curves;
   ImGui::BeginChild("curves", size, true, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   cv.hovered = ImGui::IsWindowHovered();
+  // What the curves show: the selected bone's angles, or one morph set's weights.
+  const int sets = static_cast<int>(d.rig->morphs.size());
+  if (cv.morph_set >= sets) cv.morph_set = -1;
+  if (sets > 0) {
+    if (ImGui::RadioButton("angles##curves", cv.morph_set < 0)) cv.morph_set = -1;
+    note(ui, "curves.source.angles");
+    for (int set = 0; set < sets; ++set) {
+      ImGui::SameLine();
+      if (ImGui::RadioButton((d.rig->morphs[set].name + " weights##curves" + std::to_string(set)).c_str(),
+                             cv.morph_set == set)) {
+        cv.morph_set = set;
+        cv.framed_morph = -1;
+      }
+      note(ui, "curves.source." + std::to_string(set));
+    }
+  }
+  if (cv.morph_set >= 0) {
+    if (cv.dragging) s.history.end_gesture();
+    cv.dragging = false;
+    morph_curves(s, ui);
+    ImGui::EndChild();
+    note(ui, "timeline.curves");
+    return;
+  }
+  if (cv.morph_dragging) s.history.end_gesture();
+  cv.morph_dragging = false;
   const int bone = d.selected_bone;
   const Track* track = bone >= 0 ? find_track(d.state, bone) : nullptr;
   if (!track) {
@@ -185,28 +182,10 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   note(ui, "curves.plot");
   const bool hovered = ImGui::IsItemHovered();
   const ImVec2 mouse = io.MousePos;
-  auto x_of = [&](double t) { return static_cast<float>(cv.plot.x0 + (t - cv.t0) / (cv.t1 - cv.t0) * (cv.plot.x1 - cv.plot.x0)); };
-  auto y_of = [&](double v) { return static_cast<float>(cv.plot.y1 - (v - cv.v0) / (cv.v1 - cv.v0) * (cv.plot.y1 - cv.plot.y0)); };
-  auto t_of = [&](float x) { return cv.t0 + (x - cv.plot.x0) / (cv.plot.x1 - cv.plot.x0) * (cv.t1 - cv.t0); };
-  auto v_of = [&](float y) { return cv.v0 + (cv.plot.y1 - y) / (cv.plot.y1 - cv.plot.y0) * (cv.v1 - cv.v0); };
-
-  // View: Home frames, the wheel zooms time (Ctrl: the angles) about the mouse, middle-drag pans.
-  if (cv.hovered && !typing() && ImGui::IsKeyPressed(GLFW_KEY_HOME, false)) frame_curves(cv, *track, length);
-  if (hovered && io.MouseWheel != 0) {
-    const double factor = std::pow(0.8, io.MouseWheel);
-    if (io.KeyCtrl)
-      zoom_axis(cv.v0, cv.v1, v_of(mouse.y), factor);
-    else
-      zoom_axis(cv.t0, cv.t1, t_of(mouse.x), factor);
-  }
-  if (ImGui::IsItemActive() && ImGui::IsMouseDown(ImGuiMouseButton_Middle)) {
-    const double dt = io.MouseDelta.x * (cv.t1 - cv.t0) / (cv.plot.x1 - cv.plot.x0);
-    const double dv = io.MouseDelta.y * (cv.v1 - cv.v0) / (cv.plot.y1 - cv.plot.y0);
-    cv.t0 -= dt;
-    cv.t1 -= dt;
-    cv.v0 += dv;
-    cv.v1 += dv;
-  }
+  const CurvePlot plot{cv};
+  auto x_of = [&](double t) { return plot.x_of(t); };
+  auto y_of = [&](double v) { return plot.y_of(v); };
+  navigate_curve_plot(cv, hovered, [&] { frame_curves(cv, *track, length); });
 
   // Left press: on a point, select it and start dragging; elsewhere, a box.
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
@@ -254,8 +233,8 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
       s.history.end_gesture();
     }
   }
-  const ImVec2 box0(std::min(cv.press_x, mouse.x), std::min(cv.press_y, mouse.y));
-  const ImVec2 box1(std::max(cv.press_x, mouse.x), std::max(cv.press_y, mouse.y));
+  ImVec2 box0, box1;
+  curve_box(cv, mouse, box0, box1);
   if (cv.boxing && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
     cv.boxing = false;
     std::vector<CurveKeyRef> inside;
@@ -272,22 +251,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   ImDrawList* draw = ImGui::GetWindowDrawList();
   const ImVec2 p0(cv.plot.x0, cv.plot.y0), p1(cv.plot.x1, cv.plot.y1);
   draw->PushClipRect(p0, p1, true);
-  draw->AddRectFilled(p0, p1, IM_COL32(28, 28, 32, 255));
-  draw->AddRectFilled(p0, ImVec2(x_of(0), p1.y), IM_COL32(18, 18, 20, 255));       // before the clip
-  draw->AddRectFilled(ImVec2(x_of(length), p0.y), p1, IM_COL32(18, 18, 20, 255));  // after it
-  char text[48];
-  const double tstep = grid_step(cv.t1 - cv.t0, p1.x - p0.x, 60);
-  for (double t = std::ceil(cv.t0 / tstep) * tstep; t <= cv.t1; t += tstep) {
-    draw->AddLine(ImVec2(x_of(t), p0.y), ImVec2(x_of(t), p1.y), IM_COL32(50, 50, 56, 255));
-    std::snprintf(text, sizeof text, "%.3g", std::abs(t) < 1e-9 ? 0.0 : t);
-    draw->AddText(ImVec2(x_of(t) + 2, p1.y - 14), IM_COL32(120, 120, 120, 255), text);
-  }
-  const double vstep = grid_step(cv.v1 - cv.v0, p1.y - p0.y, 30);
-  for (double v = std::ceil(cv.v0 / vstep) * vstep; v <= cv.v1; v += vstep) {
-    draw->AddLine(ImVec2(p0.x, y_of(v)), ImVec2(p1.x, y_of(v)), IM_COL32(50, 50, 56, 255));
-    std::snprintf(text, sizeof text, "%.4g", std::abs(v) < 1e-9 ? 0.0 : v);
-    draw->AddText(ImVec2(p0.x + 2, y_of(v) - 13), IM_COL32(120, 120, 120, 255), text);
-  }
+  draw_curve_grid(draw, cv, length);
   // Limits: the angles beyond them shaded in the channel's colour; a locked angle is a line.
   const Bone& limits = d.state.skeleton[bone];
   for (int c = 0; c < 3; ++c) {
@@ -309,13 +273,13 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   }
   // The curves over the visible part of the clip, then the keys.
   const double from = std::clamp(cv.t0, 0.0, length), to = std::clamp(cv.t1, 0.0, length);
-  std::vector<Eigen::Vector3d> values(kSamples + 1);
-  for (int i = 0; i <= kSamples; ++i) values[i] = sample_track(*track, from + (to - from) * i / kSamples);
+  std::vector<Eigen::Vector3d> values(kCurveSamples + 1);
+  for (int i = 0; i <= kCurveSamples; ++i) values[i] = sample_track(*track, from + (to - from) * i / kCurveSamples);
   for (int c = 0; c < 3; ++c) {
     if (!(channels >> c & 1)) continue;
-    for (int i = 0; i < kSamples; ++i)
-      draw->AddLine(ImVec2(x_of(from + (to - from) * i / kSamples), y_of(values[i][c])),
-                    ImVec2(x_of(from + (to - from) * (i + 1) / kSamples), y_of(values[i + 1][c])), kColours[c], 1.5f);
+    for (int i = 0; i < kCurveSamples; ++i)
+      draw->AddLine(ImVec2(x_of(from + (to - from) * i / kCurveSamples), y_of(values[i][c])),
+                    ImVec2(x_of(from + (to - from) * (i + 1) / kCurveSamples), y_of(values[i + 1][c])), kColours[c], 1.5f);
   }
   for (const Keyframe& k : track->keys)
     for (int c = 0; c < 3; ++c) {

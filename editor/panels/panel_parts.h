@@ -44,6 +44,7 @@ void transport(Session& s, UiState& ui);
 void clip_controls(Session& s, UiState& ui);
 void dope_sheet(Session& s, UiState& ui, ImVec2 size);
 void curve_view(Session& s, UiState& ui, ImVec2 size);
+void morph_curves(Session& s, UiState& ui);  // morph_curves.cpp, the curve view's weights of ui.curves.morph_set
 void status_bar(Session& s, UiState& ui, float width, float height);
 
 // The dope sheet's time axis: time t at x = x0 + (t / length)·(x1 − x0).

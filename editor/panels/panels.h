@@ -38,6 +38,12 @@ struct CurveViewState {
   std::vector<KeyRef> origin_keys;        // the key selection then
   std::vector<CurveKeyRef> origin_points; // and the curve selection
   double applied_dt = 0, applied_dv = 0;  // the drag the history holds
+  // A morph set's weights instead of the bone's angles (morph_curves.cpp).
+  int morph_set = -1;                        // the set shown, or -1 for the angles
+  int framed_morph = -1;                     // the set t0..v1 were framed for
+  std::vector<MorphKeyRef> morph_selected;   // its selected weight keys
+  bool morph_dragging = false;
+  std::vector<MorphKeyEdit> morph_drag_origin;  // the dragged keys as they were (time, weight)
 };
 
 enum class RecoveryAnswer { None, Recover, Discard };

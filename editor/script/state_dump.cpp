@@ -159,8 +159,12 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   json points = json::array();
   for (const CurveKeyRef& p : selected_curve_points(d, d.selected_bone, 7))
     points.push_back({{"bone", p.key.bone}, {"time", p.key.time}, {"channel", p.channel}});
+  json morph_points = json::array();
+  for (const MorphKeyRef& k : cv.morph_selected)
+    morph_points.push_back({{"set", k.set}, {"target", k.target}, {"time", k.time}});
   root["ui"]["curves"] = {{"plot", {cv.plot.x0, cv.plot.y0, cv.plot.x1, cv.plot.y1}}, {"t0", cv.t0}, {"t1", cv.t1},
-                          {"v0", cv.v0}, {"v1", cv.v1}, {"channel", cv.channel}, {"selected", points}};
+                          {"v0", cv.v0}, {"v1", cv.v1}, {"channel", cv.channel}, {"selected", points},
+                          {"morph_set", cv.morph_set}, {"morph_selected", morph_points}};
   return root.dump(1) + "\n";
 }
 

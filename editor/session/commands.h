@@ -120,6 +120,16 @@ Command set_morph_weight(int set, int target, double weight);
 Command insert_morph_key(int set, int target, double weight, double time, const std::string& label = "Key morph");
 // Every key must exist; a target whose last key goes keeps that key's weight.
 Command delete_morph_keys(const std::vector<MorphKeyRef>& keys);
+// Moves morph keys and sets their weights (the curve view's edits): each key
+// must exist, its new time lie in [0, the clip's length] and its weight be
+// finite, and no two keys of a track may end at one time; a drag passes a
+// merge key.
+struct MorphKeyEdit {
+  MorphKeyRef key;  // the key as it is
+  double time = 0.0, weight = 0.0;  // what it becomes
+};
+Command edit_morph_keys(const std::vector<MorphKeyEdit>& edits, const std::string& label,
+                        const std::string& merge_key = "");
 // Autokey for morphs: a weight edit followed by a key of the target at the
 // weight it gave, at `time`, as one command with the edit's merge key.
 Command autokeyed_morph(const Command& weight_edit, int set, int target, double time);

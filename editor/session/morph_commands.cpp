@@ -103,6 +103,37 @@ Command delete_morph_keys(const std::vector<MorphKeyRef>& keys) {
           }};
 }
 
+Command edit_morph_keys(const std::vector<MorphKeyEdit>& edits, const std::string& label, const std::string& merge_key) {
+  return {label, merge_key, [=](DocumentState& s) {
+            // Every edit is checked against the keys as they are, then all are made at once.
+            std::vector<std::pair<WeightKey*, WeightKey>> changes;
+            for (const MorphKeyEdit& edit : edits) {
+              check_morph(s, edit.key.set, edit.key.target, label);
+              check_weight(edit.weight, label);
+              if (!std::isfinite(edit.time) || edit.time < 0 || edit.time > s.clip().length)
+                reject(label, "time " + std::to_string(edit.time) + " s lies outside the clip [0, " +
+                                  std::to_string(s.clip().length) + "]");
+              MorphTrack* track = morph_track_of(s, edit.key.set, edit.key.target);
+              auto at = track ? std::find_if(track->keys.begin(), track->keys.end(),
+                                             [&](const WeightKey& k) { return k.first == edit.key.time; })
+                              : std::vector<WeightKey>::iterator();
+              if (!track || at == track->keys.end())
+                reject(label, morph_name(edit.key.set, edit.key.target) + " has no key at " +
+                                  std::to_string(edit.key.time) + " s");
+              changes.push_back({&*at, {edit.time, edit.weight}});
+            }
+            for (auto& [key, value] : changes) *key = value;
+            for (MorphTrack& track : s.clip().morph_tracks) {
+              std::sort(track.keys.begin(), track.keys.end(),
+                        [](const WeightKey& a, const WeightKey& b) { return a.first < b.first; });
+              for (std::size_t k = 1; k < track.keys.size(); ++k)
+                if (track.keys[k].first == track.keys[k - 1].first)
+                  reject(label, morph_name(track.set, track.target) + " would have two keys at " +
+                                    std::to_string(track.keys[k].first) + " s");
+            }
+          }};
+}
+
 Command autokeyed_morph(const Command& weight_edit, int set, int target, double time) {
   const std::string label = weight_edit.label + " (autokey)";
   return {label, weight_edit.merge_key, [=](DocumentState& s) {

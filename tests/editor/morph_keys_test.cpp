@@ -7,6 +7,8 @@
 // with a LINEAR channel: (0, 0) at 0 s, (1, 0.5) at 1 s, (0.2, 1) at 2 s.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "editor/session/commands.h"
 #include "editor/script/script.h"
 #include "editor/session/session.h"
@@ -202,4 +204,37 @@ TEST(MorphKeys, ScriptVerbsRejectUnknownMeshesTargetsAndWeights) {
   EXPECT_THROW(parse_script("set-morph face blink\n", "test.txt"), Error);
   EXPECT_THROW(parse_script("set-morph face blink half\n", "test.txt"), Error);
   EXPECT_EQ(s.history.undo_depth(), 0u);
+}
+
+TEST(MorphKeys, EditingKeysMovesAndReweightsThemTogetherAndRefusesACollision) {
+  Document doc = morph_document("edit");
+  History h;
+  h.execute(doc.state, insert_morph_key(kFace, kBlink, 0.2, 0.0));
+  h.execute(doc.state, insert_morph_key(kFace, kBlink, 0.8, 0.5));
+  h.execute(doc.state, insert_morph_key(kFace, kBlink, 0.4, 1.0));
+  const DocumentState keyed = doc.state;
+  // The middle key to 0.7 s at weight 1.1 (more than 1 is allowed, as glTF allows it).
+  h.execute(doc.state, edit_morph_keys({{{kFace, kBlink, 0.5}, 0.7, 1.1}}, "Drag", "morph-curve-drag"));
+  const MorphTrack* track = find_morph_track(doc.state, kFace, kBlink);
+  ASSERT_NE(track, nullptr);
+  EXPECT_EQ(track->keys, (std::vector<WeightKey>{{0.0, 0.2}, {0.7, 1.1}, {1.0, 0.4}}));
+  // A drag's frames merge: the next one replaces it, from the keys as they were.
+  h.execute(doc.state, edit_morph_keys({{{kFace, kBlink, 0.5}, 0.25, 0.9}}, "Drag", "morph-curve-drag"));
+  EXPECT_EQ(find_morph_track(doc.state, kFace, kBlink)->keys, (std::vector<WeightKey>{{0.0, 0.2}, {0.25, 0.9}, {1.0, 0.4}}));
+  h.end_gesture();
+  // Past the next key the order follows the times.
+  h.execute(doc.state, edit_morph_keys({{{kFace, kBlink, 0.25}, 1.5, 0.9}}, "Retime"));
+  EXPECT_EQ(find_morph_track(doc.state, kFace, kBlink)->keys, (std::vector<WeightKey>{{0.0, 0.2}, {1.0, 0.4}, {1.5, 0.9}}));
+  h.undo(doc.state);
+  h.undo(doc.state);
+  EXPECT_EQ(doc.state, keyed);
+  // Onto another key, off the clip, a key that is not there, a weight that is not finite: nothing changes.
+  expect_rejected(doc.state, edit_morph_keys({{{kFace, kBlink, 0.5}, 1.0, 0.5}}, "Onto"));
+  expect_rejected(doc.state, edit_morph_keys({{{kFace, kBlink, 0.5}, 9.0, 0.5}}, "Off"));
+  expect_rejected(doc.state, edit_morph_keys({{{kFace, kBlink, 0.6}, 0.5, 0.5}}, "Missing"));
+  expect_rejected(doc.state, edit_morph_keys({{{kFace, kSmile, 0.5}, 0.5, 0.5}}, "Unkeyed target"));
+  expect_rejected(doc.state, edit_morph_keys({{{kFace, kBlink, 0.5}, 0.5, std::nan("")}}, "NaN"));
+  // Two keys swapped in one edit is no collision.
+  h.execute(doc.state, edit_morph_keys({{{kFace, kBlink, 0.0}, 0.5, 0.2}, {{kFace, kBlink, 0.5}, 0.0, 0.8}}, "Swap"));
+  EXPECT_EQ(find_morph_track(doc.state, kFace, kBlink)->keys, (std::vector<WeightKey>{{0.0, 0.8}, {0.5, 0.2}, {1.0, 0.4}}));
 }
