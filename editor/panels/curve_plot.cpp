@@ -92,6 +92,14 @@ void draw_curve_grid(ImDrawList* draw, const CurveViewState& cv, double length) 
   }
 }
 
+void curve_drag_delta(const CurveViewState& cv, ImVec2 mouse, double first, double last, double clip_length,
+                      double& dt, double& dv) {
+  dt = (mouse.x - cv.press_x) * (cv.t1 - cv.t0) / (cv.plot.x1 - cv.plot.x0);
+  if (!ImGui::GetIO().KeyCtrl) dt = snap(cv.grab_time + dt) - cv.grab_time;  // the grabbed key lands on a frame
+  dt = std::clamp(dt, -first, clip_length - last);
+  dv = (cv.press_y - mouse.y) * (cv.v1 - cv.v0) / (cv.plot.y1 - cv.plot.y0);
+}
+
 void curve_box(const CurveViewState& cv, ImVec2 mouse, ImVec2& lo, ImVec2& hi) {
   lo = ImVec2(std::min(cv.press_x, mouse.x), std::min(cv.press_y, mouse.y));
   hi = ImVec2(std::max(cv.press_x, mouse.x), std::max(cv.press_y, mouse.y));

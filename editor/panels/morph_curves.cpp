@@ -184,15 +184,12 @@ void morph_curves(Session& s, UiState& ui) {
   }
   if (cv.morph_dragging) {
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
-      double dt = (mouse.x - cv.press_x) * (cv.t1 - cv.t0) / (cv.plot.x1 - cv.plot.x0);
-      if (!io.KeyCtrl) dt = snap(cv.grab_time + dt) - cv.grab_time;  // the grabbed key lands on a frame
-      double first = length, last = 0;
+      double first = length, last = 0, dt = 0, dv = 0;
       for (const MorphKeyEdit& origin : cv.morph_drag_origin) {
         first = std::min(first, origin.time);
         last = std::max(last, origin.time);
       }
-      dt = std::clamp(dt, -first, d.state.clip().length - last);
-      const double dv = (cv.press_y - mouse.y) * (cv.v1 - cv.v0) / (cv.plot.y1 - cv.plot.y0);
+      curve_drag_delta(cv, mouse, first, last, d.state.clip().length, dt, dv);
       if (dt != cv.applied_dt || dv != cv.applied_dv) apply_drag(s, cv, dt, dv);
       tracks = set_tracks(d, set);
     } else {

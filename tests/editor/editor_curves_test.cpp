@@ -8,6 +8,10 @@
 #include "editor_harness.h"
 
 using kinema_test::Editor;
+using kinema_test::curve_x;
+using kinema_test::curve_y;
+using kinema_test::curve_seconds_per_pixel;
+using kinema_test::curve_values_per_pixel;
 using nlohmann::json;
 
 namespace {
@@ -25,26 +29,6 @@ std::vector<std::string> setup_args(const std::string& dir) {
 }
 
 const json& axes(const json& s) { return s["ui"]["curves"]; }
-
-// Pixel of time t and angle v in the curve view, rounded as the mouse lands.
-double curve_x(const json& s, double t) {
-  const json& c = axes(s);
-  const double x0 = c["plot"][0], x1 = c["plot"][2], t0 = c["t0"], t1 = c["t1"];
-  return std::round(x0 + (t - t0) / (t1 - t0) * (x1 - x0));
-}
-double curve_y(const json& s, double v) {
-  const json& c = axes(s);
-  const double y0 = c["plot"][1], y1 = c["plot"][3], v0 = c["v0"], v1 = c["v1"];
-  return std::round(y1 - (v - v0) / (v1 - v0) * (y1 - y0));
-}
-double seconds_per_pixel(const json& s) {
-  const json& c = axes(s);
-  return (c["t1"].get<double>() - c["t0"].get<double>()) / (c["plot"][2].get<double>() - c["plot"][0].get<double>());
-}
-double degrees_per_pixel(const json& s) {
-  const json& c = axes(s);
-  return (c["v1"].get<double>() - c["v0"].get<double>()) / (c["plot"][3].get<double>() - c["plot"][1].get<double>());
-}
 
 // Bone 2's keys as (time, bend) pairs.
 std::vector<std::pair<double, double>> bends(const json& s) {
@@ -96,9 +80,9 @@ TEST(EditorCurves, DraggingAKeyChangesItsValueAndRetimesItToAFrameInOneUndoStep)
   s = editor.state();
   const auto keys = bends(s);
   ASSERT_EQ(keys.size(), 3u);
-  EXPECT_NEAR(keys[1].second, 60 + 40 * degrees_per_pixel(s), 1e-6);
+  EXPECT_NEAR(keys[1].second, 60 + 40 * curve_values_per_pixel(s), 1e-6);
   EXPECT_TRUE(on_a_frame(keys[1].first)) << keys[1].first;
-  EXPECT_NEAR(keys[1].first, 0.5 + 37 * seconds_per_pixel(s), 0.5 / 30 + 1e-9);
+  EXPECT_NEAR(keys[1].first, 0.5 + 37 * curve_seconds_per_pixel(s), 0.5 / 30 + 1e-9);
   EXPECT_NE(keys[1].first, 0.5);
   EXPECT_EQ(keys[0], (std::pair<double, double>{0.0, 30.0}));
   EXPECT_EQ(keys[2], (std::pair<double, double>{0.8, 40.0}));
@@ -132,7 +116,7 @@ TEST(EditorCurves, CtrlDragRetimesFreelyBetweenFrames) {
   s = editor.state();
   const auto keys = bends(s);
   ASSERT_EQ(keys.size(), 3u);
-  EXPECT_NEAR(keys[1].first, 0.5 + 37 * seconds_per_pixel(s), 1e-6);
+  EXPECT_NEAR(keys[1].first, 0.5 + 37 * curve_seconds_per_pixel(s), 1e-6);
   EXPECT_FALSE(on_a_frame(keys[1].first)) << keys[1].first;
   EXPECT_EQ(keys[1].second, 60.0);  // no vertical motion: the value stays exact
   EXPECT_EQ(editor.quit(), 0) << editor.log();
@@ -146,7 +130,7 @@ TEST(EditorCurves, DraggingPastAJointLimitStopsTheValueAtTheLimit) {
   json s = editor.state();
   const double x = curve_x(s, 0.5), y = curve_y(s, 60);
   ASSERT_GT(y - 400, 0);
-  ASSERT_GT(60 + 400 * degrees_per_pixel(s), 120);  // the mouse goes well past the bend's maximum
+  ASSERT_GT(60 + 400 * curve_values_per_pixel(s), 120);  // the mouse goes well past the bend's maximum
   editor.click(x, y);
   editor.drag(x, y, x, y - 400, 10);
   s = editor.state();
@@ -253,8 +237,8 @@ TEST(EditorCurves, WheelZoomsEachAxisMiddleDragPansAndHomeFramesTheCurvesNotTheV
   editor.xdotool("mouseup 2");
   editor.wait_frames(2);
   c = axes(editor.state());
-  EXPECT_NEAR(c["t0"].get<double>() - zoomed["t0"].get<double>(), 50 * seconds_per_pixel(editor.state()), 1e-9);
-  EXPECT_NEAR(c["v0"].get<double>() - zoomed["v0"].get<double>(), -20 * degrees_per_pixel(editor.state()), 1e-9);
+  EXPECT_NEAR(c["t0"].get<double>() - zoomed["t0"].get<double>(), 50 * curve_seconds_per_pixel(editor.state()), 1e-9);
+  EXPECT_NEAR(c["v0"].get<double>() - zoomed["v0"].get<double>(), -20 * curve_values_per_pixel(editor.state()), 1e-9);
 
   // Zoom the 3D view, then Home over the curves: the curves are framed again, the camera stays.
   editor.key("KP_Add");

@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -267,6 +268,28 @@ inline double ruler_x(const nlohmann::json& s, double t) {
 inline double ruler_y(const nlohmann::json& s) {
   const auto& r = s["ui"]["rects"]["timeline.ruler"];
   return 0.5 * (r[1].get<double>() + r[3].get<double>());
+}
+
+// The curve view's pixel of time t and value v (an angle, or a weight),
+// rounded as the mouse lands, and its scales, through the axes the state
+// dump reports (ui.curves).
+inline double curve_x(const nlohmann::json& s, double t) {
+  const nlohmann::json& c = s["ui"]["curves"];
+  const double x0 = c["plot"][0], x1 = c["plot"][2], t0 = c["t0"], t1 = c["t1"];
+  return std::round(x0 + (t - t0) / (t1 - t0) * (x1 - x0));
+}
+inline double curve_y(const nlohmann::json& s, double v) {
+  const nlohmann::json& c = s["ui"]["curves"];
+  const double y0 = c["plot"][1], y1 = c["plot"][3], v0 = c["v0"], v1 = c["v1"];
+  return std::round(y1 - (v - v0) / (v1 - v0) * (y1 - y0));
+}
+inline double curve_seconds_per_pixel(const nlohmann::json& s) {
+  const nlohmann::json& c = s["ui"]["curves"];
+  return (c["t1"].get<double>() - c["t0"].get<double>()) / (c["plot"][2].get<double>() - c["plot"][0].get<double>());
+}
+inline double curve_values_per_pixel(const nlohmann::json& s) {
+  const nlohmann::json& c = s["ui"]["curves"];
+  return (c["v1"].get<double>() - c["v0"].get<double>()) / (c["plot"][3].get<double>() - c["plot"][1].get<double>());
 }
 
 }  // namespace kinema_test

@@ -14,30 +14,15 @@
 #include "engine/gltf_morph_rigs.h"
 
 using kinema_test::Editor;
+using kinema_test::curve_x;
+using kinema_test::curve_y;
+using kinema_test::curve_seconds_per_pixel;
+using kinema_test::curve_values_per_pixel;
 using nlohmann::json;
 
 namespace {
 
 const json& axes(const json& s) { return s["ui"]["curves"]; }
-
-double curve_x(const json& s, double t) {
-  const json& c = axes(s);
-  const double x0 = c["plot"][0], x1 = c["plot"][2], t0 = c["t0"], t1 = c["t1"];
-  return std::round(x0 + (t - t0) / (t1 - t0) * (x1 - x0));
-}
-double curve_y(const json& s, double v) {
-  const json& c = axes(s);
-  const double y0 = c["plot"][1], y1 = c["plot"][3], v0 = c["v0"], v1 = c["v1"];
-  return std::round(y1 - (v - v0) / (v1 - v0) * (y1 - y0));
-}
-double weight_per_pixel(const json& s) {
-  const json& c = axes(s);
-  return (c["v1"].get<double>() - c["v0"].get<double>()) / (c["plot"][3].get<double>() - c["plot"][1].get<double>());
-}
-double seconds_per_pixel(const json& s) {
-  const json& c = axes(s);
-  return (c["t1"].get<double>() - c["t0"].get<double>()) / (c["plot"][2].get<double>() - c["plot"][0].get<double>());
-}
 
 // Blink's keys as (time, weight) pairs.
 std::vector<std::pair<double, double>> blink_keys(const json& s) {
@@ -83,8 +68,8 @@ TEST(EditorMorphCurves, WeightKeysAreDraggedBoxedAndTypedInTheCurveView) {
   s = editor.state();
   auto keys = blink_keys(s);
   ASSERT_EQ(keys.size(), 3u);
-  EXPECT_NEAR(keys[1].second, 0.8 + 30 * weight_per_pixel(s), 1e-6);
-  EXPECT_NEAR(keys[1].first, 1.0 + 23 * seconds_per_pixel(s), 0.5 / 30 + 1e-9);
+  EXPECT_NEAR(keys[1].second, 0.8 + 30 * curve_values_per_pixel(s), 1e-6);
+  EXPECT_NEAR(keys[1].first, 1.0 + 23 * curve_seconds_per_pixel(s), 0.5 / 30 + 1e-9);
   EXPECT_NE(keys[1].first, 1.0);
   EXPECT_NEAR(keys[1].first * 30, std::round(keys[1].first * 30), 1e-6) << "lands on a frame";
   EXPECT_EQ(keys[0], (std::pair<double, double>{0.0, 0.2}));
