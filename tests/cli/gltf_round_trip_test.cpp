@@ -5,8 +5,9 @@
 // cameras, lights, nodes and names, scenes, skins, animations, extensions,
 // extras), checks that the .glb is no larger than its source, and runs the
 // Khronos validator on it. The files: one small glTF per feature
-// (scripts/make_feature_gltfs.py), the project's assets, the fuzz seeds and
-// the shared rigs.
+// (scripts/make_feature_gltfs.py), the rigs the C++ tests write
+// (tests/engine/gltf_*.h), the project's assets, the fuzz seeds and the
+// shared rigs.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,9 @@
 #include <fstream>
 
 #include "cli_run.h"
+#include "engine/gltf_morph_rigs.h"
+#include "engine/gltf_rigid_rigs.h"
+#include "engine/gltf_textured_quad.h"
 #include "gltf_validator.h"
 #include "test_assets.h"
 
@@ -47,13 +51,23 @@ TEST(GltfRoundTrip, EveryFeatureOfEveryTestFileComesBackOutOfExport) {
   for (const auto& entry : std::filesystem::directory_iterator(dir + "/features"))
     if (entry.path().extension() != ".bin" && entry.path().extension() != ".png") files.push_back(entry.path().string());
   std::sort(files.begin(), files.end());
+  const std::vector<std::pair<std::string, gltf_test::GltfFile>> written = {
+      {"morph_chain", gltf_test::morph_chain_rig()},         {"morph_prop_step", gltf_test::morph_prop_rig("STEP")},
+      {"morph_prop_cubic", gltf_test::morph_prop_rig("CUBICSPLINE")}, {"mechanical", gltf_test::mechanical_rig()},
+      {"character_with_prop", gltf_test::character_with_prop()}, {"two_joint", gltf_test::two_joint_rig()},
+      {"textured_quad", gltf_test::textured_quad()}};
+  std::filesystem::create_directories(dir + "/rigs");
+  for (const auto& [name, file] : written) {
+    files.push_back(dir + "/rigs/" + name + ".gltf");
+    file.write_gltf(files.back());
+  }
   for (const char* folder : {"assets", "fuzz/seeds/gltf"})
     for (const std::string& file : gltf_files(folder)) files.push_back(file);
   files.push_back(fox);
   for (const char* rig : {"gltf/RiggedFigure/RiggedFigure.gltf", "gltf/RiggedSimple/RiggedSimple.gltf",
                           "gltf/SimpleSkin/SimpleSkin.gltf"})
     files.push_back(kinema_test::shared_asset(rig));
-  ASSERT_GE(files.size(), 15u);
+  ASSERT_GE(files.size(), 25u);
 
   std::string command = "python3 " + quoted(kinema_test::source_path("scripts/gltf_round_trip.py")) + " --kinema " +
                         quoted(KINEMA_CLI_PATH) + " --work " + quoted(dir + "/exports") + " --validator " +
