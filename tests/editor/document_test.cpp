@@ -143,6 +143,13 @@ TEST(DocumentFile, RejectsTextThatIsNotJson) { expect_rejected("{\"format\": ", 
 
 TEST(DocumentFile, RejectsAnotherFormat) { expect_rejected(edited("kinema-document", "something-else"), "format"); }
 
+// Found by the kinema_document fuzz target: a format that is not a string threw
+// the JSON library's type error instead of Kinema's.
+TEST(DocumentFile, RejectsAFormatThatIsNotAString) {
+  expect_rejected(edited("\"kinema-document\"", "false"), "format");
+  expect_rejected("{\"version\": 2}", "format");
+}
+
 TEST(DocumentFile, RejectsABoneNameTheRigLacks) { expect_rejected(edited("\"bone1\"", "\"elbow\""), "bones[1].name"); }
 
 TEST(DocumentFile, RejectsAnglesOutsideTheirLimits) {

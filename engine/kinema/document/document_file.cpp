@@ -402,7 +402,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
 void document_from_json(const std::string& text, const std::string& path, Document& doc) {
   const Reader r(path);
   const json root = parse(text, path);
-  if (!root.is_object() || root.value("format", "") != "kinema-document")
+  if (!root.is_object() || !root.contains("format") || root["format"] != "kinema-document")
     r.fail("format", "not a Kinema document (expected \"format\": \"kinema-document\")");
   const int version = r.integer(r.member(root, "version", ""), "version");
   if (version != 1 && version != 2) r.fail("version", "only versions 1 and 2 are known");
