@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli_run.h"
@@ -27,12 +28,13 @@ inline CliResult validate(const std::vector<std::string>& files) {
   return run_command(command);
 }
 
-// The number of warnings the report gives a file with no errors, or -1.
-inline int warnings_without_errors(const CliResult& report, const std::string& file) {
-  const std::size_t line = report.output.find(file + ": 0 errors, ");
-  int warnings = -1;
-  if (line != std::string::npos) std::sscanf(report.output.c_str() + line + file.size(), ": 0 errors, %d warnings", &warnings);
-  return warnings;
+// The errors and warnings the report gives a file, or (-1, -1) when it has no line for it.
+inline std::pair<int, int> validator_counts(const CliResult& report, const std::string& file) {
+  const std::size_t line = report.output.find(file + ": ");
+  int errors = -1, warnings = -1;
+  if (line != std::string::npos)
+    std::sscanf(report.output.c_str() + line + file.size(), ": %d errors, %d warnings", &errors, &warnings);
+  return {errors, warnings};
 }
 
 }  // namespace kinema_test

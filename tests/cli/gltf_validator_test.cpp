@@ -6,7 +6,6 @@
 // scripts/test.sh; without it the test fails in CI and skips elsewhere.
 #include <gtest/gtest.h>
 
-#include <cstdio>
 #include <filesystem>
 
 #include "cli_run.h"
@@ -61,7 +60,7 @@ TEST(GltfValidator, EveryExportHasNoErrorsAndNoWarnings) {
   // node, joints with zero weights) and adds none.
   const auto sources = validate(inputs);
   std::vector<std::string> written;
-  std::vector<int> expected;
+  std::vector<std::pair<int, int>> expected;  // errors, warnings
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     const bool gltf = inputs[i].find(".gl") != std::string::npos;
     for (const char* extension : {".gltf", ".glb"}) {
@@ -69,12 +68,12 @@ TEST(GltfValidator, EveryExportHasNoErrorsAndNoWarnings) {
       const auto result = run_kinema("export " + quoted(inputs[i]) + " --out " + quoted(out));
       ASSERT_EQ(result.status, 0) << inputs[i] << ": " << result.output;
       written.push_back(out);
-      expected.push_back(gltf ? kinema_test::warnings_without_errors(sources, inputs[i]) : 0);
+      expected.push_back({0, gltf ? kinema_test::validator_counts(sources, inputs[i]).second : 0});
     }
   }
   const auto report = validate(written);
   for (std::size_t k = 0; k < written.size(); ++k)
-    EXPECT_EQ(kinema_test::warnings_without_errors(report, written[k]), expected[k]) << written[k] << "\n" << report.output;
+    EXPECT_EQ(kinema_test::validator_counts(report, written[k]), expected[k]) << written[k] << "\n" << report.output;
 }
 
 TEST(GltfValidator, MorphTargetExportsHaveNoErrorsAndNoWarnings) {
@@ -117,12 +116,7 @@ TEST(GltfValidator, MorphTargetExportsHaveNoErrorsAndNoWarnings) {
   for (const auto& [name, source] : files) all.push_back(source);
   all.insert(all.end(), from_source.begin(), from_source.end());
   const auto kept = validate(all);
-  auto counts = [&](const std::string& file) {
-    const std::size_t line = kept.output.find(file + ": ");
-    int errors = -1, warnings = -1;
-    if (line != std::string::npos) std::sscanf(kept.output.c_str() + line + file.size(), ": %d errors, %d warnings", &errors, &warnings);
-    return std::make_pair(errors, warnings);
-  };
+  auto counts = [&](const std::string& file) { return kinema_test::validator_counts(kept, file); };
   for (std::size_t k = 0; k < from_source.size(); ++k) {
     const auto [errors, warnings] = counts(from_source[k]);
     const auto [source_errors, source_warnings] = counts(files[k / 2].second);

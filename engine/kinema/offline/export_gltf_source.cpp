@@ -3,6 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstring>
+#include <limits>
+#include <string_view>
 #include <set>
 #include <tiny_gltf.h>
 
@@ -42,7 +44,9 @@ Source read_source(const std::string& path, const Model& m) {
   } catch (const json::exception& e) {
     throw Error(path, "", std::string("not valid JSON: ") + e.what());
   }
-  src.nodes = gltf_rig_nodes(path, src.gltf);
+  GltfRigNodes rig = gltf_rig_nodes(path, src.gltf);
+  src.nodes = std::move(rig.nodes);
+  src.order = std::move(rig.order);
   const std::size_t nodes = src.nodes.node_parent.size(), bones = src.nodes.bone_node.size();
   // The rig was loaded from this file; if the file changed since, its bones
   // are no longer the model's, and writing the model into it would misplace them.
@@ -51,11 +55,9 @@ Source read_source(const std::string& path, const Model& m) {
   };
   if (bones != m.skeleton.size())
     throw changed("it has " + std::to_string(bones) + " bones, the rig " + std::to_string(m.skeleton.size()));
-  for (std::size_t b = 0; b < bones; ++b) {
-    const std::string& name = src.gltf.nodes[src.nodes.bone_node[b]].name;
-    const std::string expected = name.empty() ? "node" + std::to_string(src.nodes.bone_node[b]) : name;
-    if (expected != m.skeleton[b].name) throw changed("bone " + std::to_string(b) + " is " + expected + ", not " + m.skeleton[b].name);
-  }
+  for (std::size_t b = 0; b < bones; ++b)
+    if (rig.bone_names[b] != m.skeleton[b].name)
+      throw changed("bone " + std::to_string(b) + " is " + rig.bone_names[b] + ", not " + m.skeleton[b].name);
   for (std::size_t s = 0; s < m.morphs.size(); ++s) {
     const MorphSet& set = m.morphs[s];
     const bool fits = set.node >= 0 && set.node < static_cast<int>(nodes) && src.gltf.nodes[set.node].mesh >= 0 &&
@@ -65,28 +67,15 @@ Source read_source(const std::string& path, const Model& m) {
   }
   src.node_bone.assign(nodes, -1);
   for (std::size_t b = bones; b-- > 0;) src.node_bone[src.nodes.bone_node[b]] = static_cast<int>(b);
-  // Depth-first from the roots; the loader has ruled out cycles.
-  std::vector<std::vector<int>> children(nodes);
-  for (std::size_t i = 0; i < nodes; ++i)
-    if (src.nodes.node_parent[i] >= 0) children[src.nodes.node_parent[i]].push_back(static_cast<int>(i));
-  std::vector<int> stack;
-  for (std::size_t i = nodes; i-- > 0;)
-    if (src.nodes.node_parent[i] < 0) stack.push_back(static_cast<int>(i));
-  while (!stack.empty()) {
-    const int i = stack.back();
-    stack.pop_back();
-    src.order.push_back(i);
-    for (auto c = children[i].rbegin(); c != children[i].rend(); ++c) stack.push_back(*c);
-  }
   return src;
 }
 
 // Sets extras.kinema[key] on a glTF object, or removes it (null value), and
 // removes what that leaves empty.
 void set_kinema_extra(json& object, const std::string& key, const json& value) {
-  if (value.is_null() && !(object.contains("extras") && object["extras"].is_object() &&
-                           object["extras"].contains("kinema") && object["extras"]["kinema"].is_object()))
-    return;
+  const bool has_kinema = object.contains("extras") && object["extras"].is_object() &&
+                          object["extras"].contains("kinema") && object["extras"]["kinema"].is_object();
+  if (value.is_null() && !has_kinema) return;  // nothing to remove, and nothing to add
   json& extras = object["extras"];
   if (!extras.is_object()) extras = json::object();  // another tool's non-object extras cannot hold Kinema's
   json& kinema = extras["kinema"];
@@ -192,10 +181,15 @@ std::size_t add_clip(const GltfExportJob& job, int clip_index, const Source& src
       Skeleton posed;
       Transforms T;
       std::vector<Eigen::Affine3d> local, G;
+      // refined_samples judges each new sample right after taking it: the
+      // node transforms of that time are still here.
+      float posed_at = std::numeric_limits<float>::quiet_NaN();
       auto exact_globals = [&](float t) {
+        if (t == posed_at) return;
         pose_at(m, clip_index, t, posed, T);
         sample_node_locals(motion, t, local);
         node_globals(src, local, T, G);
+        posed_at = t;
       };
       auto sample_at = [&](float t) {
         exact_globals(t);
@@ -338,7 +332,7 @@ void for_each_view_reference(json& doc, F f) {
 // Every buffer into one, the file's own: with `compact`, only the views that
 // something uses (of the accessors something uses), each copied once, so data
 // the file shared stays shared; otherwise every buffer whole, views shifted.
-std::string merge_buffers(const Source& src, const std::vector<const std::string*>& data, bool compact, json& doc) {
+std::string merge_buffers(const Source& src, const std::vector<std::string_view>& data, bool compact, json& doc) {
   auto list = [&](const char* key) -> json& {
     if (!doc.contains(key)) doc[key] = json::array();
     return doc[key];
@@ -376,7 +370,7 @@ std::string merge_buffers(const Source& src, const std::vector<const std::string
   };
   std::vector<std::size_t> base(data.size(), 0);
   if (!compact)
-    for (std::size_t b = 0; b < data.size(); ++b) align(), base[b] = bin.size(), bin += *data[b];
+    for (std::size_t b = 0; b < data.size(); ++b) align(), base[b] = bin.size(), bin += data[b];
   json kept_views = json::array();
   for (std::size_t v = 0; v < views.size(); ++v) {
     if (view_map[v] < 0) continue;
@@ -385,12 +379,12 @@ std::string merge_buffers(const Source& src, const std::vector<const std::string
     const long long buffer = view.value("buffer", -1LL), offset = view.value("byteOffset", 0LL),
                     length = view.value("byteLength", -1LL);
     if (buffer < 0 || buffer >= static_cast<long long>(data.size()) || offset < 0 || length < 0 ||
-        static_cast<unsigned long long>(offset) + static_cast<unsigned long long>(length) > data[buffer]->size())
+        static_cast<unsigned long long>(offset) + static_cast<unsigned long long>(length) > data[buffer].size())
       throw Error(src.path, place, "lies outside its buffer");
     if (compact) {
       align();
       view["byteOffset"] = bin.size();
-      bin.append(*data[buffer], static_cast<std::size_t>(offset), static_cast<std::size_t>(length));
+      bin += data[buffer].substr(static_cast<std::size_t>(offset), static_cast<std::size_t>(length));
     } else {
       view["byteOffset"] = base[buffer] + static_cast<std::size_t>(offset);
     }
@@ -499,13 +493,10 @@ void write_into_source(GltfExportJob& job) {
   // so with one every byte stays, where it was relative to its buffer.
   bool compact = true;
   for (const std::string& name : src.gltf.extensionsUsed) compact &= known_extension(name);
-  std::vector<std::string> buffer_bytes(buffer_count);
-  std::vector<const std::string*> data;
-  for (std::size_t b = 0; b < buffer_count; ++b) {
-    buffer_bytes[b].assign(src.gltf.buffers[b].data.begin(), src.gltf.buffers[b].data.end());
-    data.push_back(&buffer_bytes[b]);
-  }
-  data.push_back(&buffer.bin);
+  std::vector<std::string_view> data;
+  for (const tinygltf::Buffer& source_buffer : src.gltf.buffers)
+    data.push_back({reinterpret_cast<const char*>(source_buffer.data.data()), source_buffer.data.size()});
+  data.push_back(buffer.bin);
   const std::string bin = merge_buffers(src, data, compact, out);
   if (bin.empty()) {
     out.erase("buffers");

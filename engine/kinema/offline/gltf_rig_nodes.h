@@ -9,17 +9,26 @@
 //   path  the file, for errors
 //   gltf  its parsed document
 // Outputs:
-//   returns  a transform animation without channels (node_parent, node_rest,
-//            node_matrix, node_has_matrix, bone_node, inverse_bind, bind),
-//            prepared for sample_node_locals
+//   returns  nodes: a transform animation without channels (node_parent,
+//            node_rest, node_matrix, node_has_matrix, bone_node,
+//            inverse_bind, bind), prepared for sample_node_locals; order:
+//            every node, parents first (depth-first, children in file
+//            order); bone_names: each bone's name as load_gltf gives it
 // Throws what load_gltf throws for a malformed node tree or skin.
 #include <string>
 #include <tiny_gltf.h>
+#include <vector>
 
 #include "kinema/runtime/transform_animation.h"
 
 namespace kinema {
 
-TransformAnimation gltf_rig_nodes(const std::string& path, const tinygltf::Model& gltf);
+struct GltfRigNodes {
+  TransformAnimation nodes;
+  std::vector<int> order;
+  std::vector<std::string> bone_names;
+};
+
+GltfRigNodes gltf_rig_nodes(const std::string& path, const tinygltf::Model& gltf);
 
 }  // namespace kinema

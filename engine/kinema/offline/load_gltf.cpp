@@ -1022,13 +1022,16 @@ void read_kinema_extras(const std::string& file, const tinygltf::Model& gltf, co
 
 }  // namespace
 
-TransformAnimation gltf_rig_nodes(const std::string& path, const tinygltf::Model& gltf) {
+GltfRigNodes gltf_rig_nodes(const std::string& path, const tinygltf::Model& gltf) {
   const Hierarchy hierarchy = read_hierarchy(path, gltf);
   Bones bones = read_bones(path, gltf, hierarchy);
   add_rigid_bones(path, gltf, hierarchy, bones);
-  TransformAnimation nodes = still_nodes(hierarchy, bones);
-  prepare_transform_animation(path, nodes);
-  return nodes;
+  GltfRigNodes out;
+  out.nodes = still_nodes(hierarchy, bones);
+  prepare_transform_animation(path, out.nodes);
+  out.order = nodes_parents_first(hierarchy);
+  for (const Bone& bone : bones.skeleton) out.bone_names.push_back(bone.name);
+  return out;
 }
 
 Model load_gltf(const std::string& path) {
