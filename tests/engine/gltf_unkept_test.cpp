@@ -72,13 +72,13 @@ TEST(GltfUnkept, EachPartKinemaReadsPastIsNamedWithItsPlace) {
   EXPECT_TRUE(has_line(lines, "normal textures (materials[0] \"skin\")")) << joined(lines);
   EXPECT_TRUE(has_line(lines, "doubleSided materials (materials[0] \"skin\")")) << joined(lines);
   EXPECT_TRUE(has_line(lines, "material extension KHR_materials_emissive_strength (materials[0] \"skin\")")) << joined(lines);
-  EXPECT_TRUE(has_line(lines, "empty nodes (their transforms are baked into what they hold) (nodes[3] \"Armature\")"))
+  EXPECT_TRUE(has_line(lines, "empty nodes (Kinema's rig bakes their transforms into what they hold) (nodes[3] \"Armature\")"))
       << joined(lines);
   EXPECT_TRUE(has_line(lines, "extras (nodes[3] \"Armature\")")) << joined(lines);
   EXPECT_TRUE(has_line(lines, "scenes past the first (scenes[1] \"Other\")")) << joined(lines);
   EXPECT_TRUE(has_line(lines, "extension KHR_texture_transform (extensionsUsed)")) << joined(lines);
-  EXPECT_TRUE(has_line(lines, "names of skinned mesh nodes and meshes (export merges skinned meshes into one node "
-                              "\"mesh\") (nodes[2] \"face\" with meshes[0] \"face\")"))
+  EXPECT_TRUE(has_line(lines, "names of skinned mesh nodes and meshes (Kinema's rig merges skinned meshes into one) "
+                              "(nodes[2] \"face\" with meshes[0] \"face\")"))
       << joined(lines);
   EXPECT_EQ(lines.size(), 13u) << joined(lines);
 }
@@ -89,6 +89,6 @@ TEST(GltfUnkept, ManyPlacesOfOneKindMakeOneLine) {
   const kinema::Model model = load_written(f, "many");
   ASSERT_EQ(model.unkept.size(), 1u) << joined(model.unkept);
   EXPECT_EQ(model.unkept[0],
-            "4 × empty nodes (their transforms are baked into what they hold) (nodes[3] \"empty0\", nodes[4] \"empty1\" "
+            "4 × empty nodes (Kinema's rig bakes their transforms into what they hold) (nodes[3] \"empty0\", nodes[4] \"empty1\" "
             "and 2 more)");
 }

@@ -84,17 +84,17 @@ std::vector<std::string> gltf_unkept_features(const tinygltf::Model& gltf) {
   for (std::size_t i = 0; i < gltf.nodes.size(); ++i) {
     const tinygltf::Node& node = gltf.nodes[i];
     const std::string place = named(at("nodes", i), node.name);
-    // The root node Kinema's export adds comes back with every export.
+    // The root node an export rebuilt by Kinema adds comes back with every such file.
     if (node.mesh < 0 && !joints.count(static_cast<int>(i)) && node.name != "kinema_root")
-      found.add("empty nodes (their transforms are baked into what they hold)", place);
+      found.add("empty nodes (Kinema's rig bakes their transforms into what they hold)", place);
     if (node.mesh >= 0 && node.skin >= 0) {
-      // The export writes one skinned node "mesh", its mesh named "mesh", or
+      // A rebuilt export writes one skinned node "mesh", its mesh named "mesh", or
       // after its morph targets' set when it is the only one.
       const tinygltf::Mesh& mesh = gltf.meshes[node.mesh];
       const bool mesh_name_kept = mesh.name.empty() || mesh.name == "mesh" ||
                                   (skinned_nodes == 1 && !mesh.primitives.empty() && !mesh.primitives[0].targets.empty());
       if ((!node.name.empty() && node.name != "mesh") || !mesh_name_kept)
-        found.add("names of skinned mesh nodes and meshes (export merges skinned meshes into one node \"mesh\")",
+        found.add("names of skinned mesh nodes and meshes (Kinema's rig merges skinned meshes into one)",
                   place + " with " + named(at("meshes", node.mesh), mesh.name));
     }
     if (foreign_extras(node.extras)) found.add("extras", place);
