@@ -485,7 +485,7 @@ void Session::bake_current_clip() {
 
 void Session::choose_clip(int clip) {
   if (clip == doc.state.current) return;
-  if (execute(kinema::editor::choose_clip(clip))) after_clip_change();
+  if (execute(kinema::choose_clip(clip))) after_clip_change();
 }
 
 int Session::clip_index(const std::string& text) const {

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 #include "editor/viewport/motion_path_cache.h"
 #include "kinema/document/document.h"
 #include "kinema/document/onion_skins.h"

@@ -1,4 +1,4 @@
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,6 @@
 #include "kinema/runtime/error.h"
 
 using namespace kinema;
-using namespace kinema::editor;
 
 namespace {
 

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 #include "editor_test_rig.h"
 
 using namespace kinema;

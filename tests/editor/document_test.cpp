@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 #include "kinema/document/document_file.h"
 #include "editor_test_rig.h"
 #include "kinema/offline/file_io.h"
@@ -14,7 +14,6 @@
 #include "test_assets.h"
 
 using namespace kinema;
-using namespace kinema::editor;
 
 namespace {
 

@@ -9,7 +9,7 @@
 
 #include <cmath>
 
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 #include "editor/script/script.h"
 #include "editor/session/session.h"
 #include "engine/gltf_morph_rigs.h"

@@ -221,13 +221,13 @@ TEST(RecoveryKeeper, WritesAfterAnEditAndRemovesTheFileOnSave) {
   recovery.frame(s, 0.0);
   recovery.flush();
   EXPECT_FALSE(fs::exists(recovery.file())) << "no unsaved edits, no file";
-  ASSERT_TRUE(s.execute(kinema::editor::set_angles(1, Eigen::Vector3d(0, 40, 0))));
+  ASSERT_TRUE(s.execute(kinema::set_angles(1, Eigen::Vector3d(0, 40, 0))));
   recovery.frame(s, 10.0);
   recovery.flush();
   ASSERT_TRUE(fs::exists(recovery.file()));
   EXPECT_EQ(document_json(kinema::editor::read_recovery(recovery.file())), document_json(s.doc));
   // A second edit within the second is held back, then written.
-  ASSERT_TRUE(s.execute(kinema::editor::set_angles(1, Eigen::Vector3d(0, 50, 0))));
+  ASSERT_TRUE(s.execute(kinema::set_angles(1, Eigen::Vector3d(0, 50, 0))));
   recovery.frame(s, 10.5);
   recovery.flush();
   EXPECT_NE(document_json(kinema::editor::read_recovery(recovery.file())), document_json(s.doc));
@@ -244,7 +244,7 @@ TEST(RecoveryKeeper, SavingUnderANewNameRemovesTheOldFile) {
   const std::string dir = kinema_test::scratch_dir("recovery_keeper_save_as");
   Session s(kinema::open_document(figure()));  // untitled
   Recovery recovery(dir + "/state");
-  ASSERT_TRUE(s.execute(kinema::editor::set_angles(1, Eigen::Vector3d(0, 40, 0))));
+  ASSERT_TRUE(s.execute(kinema::set_angles(1, Eigen::Vector3d(0, 40, 0))));
   recovery.frame(s, 0.0);
   recovery.flush();
   const std::string untitled = recovery.file();
@@ -260,14 +260,14 @@ TEST(RecoveryKeeper, ACleanQuitRemovesTheFileAndUndoingToTheSavedStateToo) {
   const std::string dir = kinema_test::scratch_dir("recovery_keeper_quit");
   Session s(kinema::open_document(figure()));
   Recovery recovery(dir + "/state");
-  ASSERT_TRUE(s.execute(kinema::editor::set_angles(1, Eigen::Vector3d(0, 40, 0))));
+  ASSERT_TRUE(s.execute(kinema::set_angles(1, Eigen::Vector3d(0, 40, 0))));
   recovery.frame(s, 0.0);
   recovery.flush();
   ASSERT_TRUE(fs::exists(recovery.file()));
   s.undo();
   recovery.frame(s, 0.2);
   EXPECT_FALSE(fs::exists(recovery.file())) << "the document is its file again";
-  ASSERT_TRUE(s.execute(kinema::editor::set_angles(1, Eigen::Vector3d(0, 30, 0))));
+  ASSERT_TRUE(s.execute(kinema::set_angles(1, Eigen::Vector3d(0, 30, 0))));
   recovery.frame(s, 2.0);
   recovery.close();
   EXPECT_FALSE(fs::exists(recovery.file()));
@@ -281,7 +281,7 @@ TEST(RecoveryKeeper, AnOfferRecoversTheLastEditAsUnsavedWithoutHistory) {
   {  // a session that never quits cleanly: its keeper is never closed
     Session s(kinema::open_document(path));
     Recovery recovery(dir + "/state");
-    ASSERT_TRUE(s.execute(kinema::editor::set_angles(2, Eigen::Vector3d(0, -20, 0))));
+    ASSERT_TRUE(s.execute(kinema::set_angles(2, Eigen::Vector3d(0, -20, 0))));
     recovery.frame(s, 0.0);
     recovery.flush();
     edited = document_json(s.doc);
@@ -295,7 +295,7 @@ TEST(RecoveryKeeper, AnOfferRecoversTheLastEditAsUnsavedWithoutHistory) {
   EXPECT_EQ(recovery.offered_file(), file);
   // An edit before the answer (a script's) never overwrites the file on offer.
   const std::string on_offer = kinema::read_file(file);
-  ASSERT_TRUE(s.execute(kinema::editor::set_angles(1, Eigen::Vector3d(0, 33, 0))));
+  ASSERT_TRUE(s.execute(kinema::set_angles(1, Eigen::Vector3d(0, 33, 0))));
   recovery.frame(s, 5.0);
   recovery.flush();
   EXPECT_EQ(kinema::read_file(file), on_offer);

@@ -4,7 +4,7 @@
 // verbs that drive them.
 #include <gtest/gtest.h>
 
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 #include "editor/script/script.h"
 #include "editor/session/session.h"
 #include "editor_test_rig.h"
@@ -78,7 +78,7 @@ TEST(PreviewRange, BelongsToItsClip) {
   h.execute(doc.state, set_preview_range(0.5, 1.5));
   h.execute(doc.state, add_clip("jump", 1.0));
   EXPECT_FALSE(doc.state.clip().preview.on);
-  h.execute(doc.state, kinema::editor::choose_clip(0));
+  h.execute(doc.state, kinema::choose_clip(0));
   EXPECT_TRUE(doc.state.clip().preview.on);
 }
 

@@ -1,4 +1,4 @@
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include "kinema/runtime/error.h"
 
-namespace kinema::editor {
+namespace kinema {
 
 void History::execute(DocumentState& state, const Command& command) {
   const bool merge = open_gesture_ && !command.merge_key.empty() && !done_.empty() &&
@@ -553,4 +553,4 @@ Command combine(const std::string& label, const std::string& merge_key, const st
           }};
 }
 
-}  // namespace kinema::editor
+}  // namespace kinema

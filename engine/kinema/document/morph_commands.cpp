@@ -2,10 +2,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "editor/session/commands.h"
+#include "kinema/document/commands.h"
 #include "kinema/runtime/error.h"
 
-namespace kinema::editor {
+namespace kinema {
 
 namespace {
 
@@ -143,4 +143,4 @@ Command autokeyed_morph(const Command& weight_edit, int set, int target, double 
           }};
 }
 
-}  // namespace kinema::editor
+}  // namespace kinema

@@ -1,5 +1,6 @@
 #pragma once
-// Edits of a document, as commands, and the undo history that applies them.
+// Edits of a document, as commands, and the undo history that applies them:
+// what the editor and the Python module (kinema.Document) change documents by.
 //
 // A command changes only the undoable DocumentState. Every one validates its
 // arguments against the state first and throws kinema::Error (file "edit",
@@ -17,7 +18,7 @@
 
 #include "kinema/document/document.h"
 
-namespace kinema::editor {
+namespace kinema {
 
 struct Command {
   std::string label;      // for menus and the history list
@@ -163,4 +164,4 @@ Command autokeyed(const Command& pose_edit, const std::vector<int>& bones, doubl
 // target and poses the bones IK solved for).
 Command combine(const std::string& label, const std::string& merge_key, const std::vector<Command>& commands);
 
-}  // namespace kinema::editor
+}  // namespace kinema
