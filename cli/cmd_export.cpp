@@ -15,7 +15,7 @@ int run_export(const std::vector<std::string>& args) {
   const double fps = arguments.number("--fps", 60.0);
   if (fps < 1.0 || fps > 1000.0) throw UsageError("--fps expects a rate in [1, 1000], got " + std::to_string(fps));
 
-  const Input loaded = load_input(input);
+  const OpenedFile loaded = open_rig_or_document(input);
   const Model& model = loaded.model;
   std::vector<int> clips;
   if (arguments.has("--clip")) {

@@ -74,7 +74,7 @@ int run_ik(const std::vector<std::string>& args) {
   const std::string input = single_input(arguments);
   const std::string output = required_output(arguments);
   if (arguments.all("--target").empty()) throw UsageError("at least one --target BONE=x,y,z is required");
-  const Input loaded = load_input(input);
+  const OpenedFile loaded = open_rig_or_document(input);
   const Model& model = loaded.model;
 
   const Skeleton start =

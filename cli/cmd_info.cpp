@@ -16,7 +16,7 @@ nlohmann::json limits_json(const Eigen::Vector3d& limits) {
   return out;
 }
 
-nlohmann::json info_json(const Input& input) {
+nlohmann::json info_json(const OpenedFile& input) {
   const Model& model = input.model;
   nlohmann::json info;
   info["file"] = model.path;
@@ -82,7 +82,7 @@ std::string limit_text(double value) {
   return text;
 }
 
-void print_text(const Input& input, std::ostream& out) {
+void print_text(const OpenedFile& input, std::ostream& out) {
   const Model& model = input.model;
   out << "file: " << model.path << "\nformat: " << model.format << "\n";
   if (!input.rig.empty()) out << "document of rig: " << input.rig << "\n";
@@ -143,7 +143,7 @@ void print_text(const Input& input, std::ostream& out) {
 
 int run_info(const std::vector<std::string>& args) {
   const Arguments arguments = parse_arguments(args, {}, {"--json"});
-  const Input input = load_input(single_input(arguments));
+  const OpenedFile input = open_rig_or_document(single_input(arguments));
   if (arguments.has("--json"))
     std::cout << dump_json(info_json(input));
   else

@@ -6,7 +6,6 @@
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/gpu_skinner.h"
 #include "kinema/offline/file_io.h"
-#include "kinema/runtime/linear_blend_skinning.h"
 #include "kinema/runtime/skin_job.h"
 
 namespace kinema::cli {
@@ -22,33 +21,24 @@ int run_pose(const std::vector<std::string>& args) {
   if (const auto name = arguments.value("--skinning"); name && !parse_skinning_method(*name, method))
     throw UsageError("--skinning expects lbs or dqs, got \"" + *name + "\"");
 
-  const Input loaded = load_input(input);
+  const OpenedFile loaded = open_rig_or_document(input);
   const Model& model = loaded.model;
-  const Pose pose = pose_from_arguments(loaded, arguments);
-  Eigen::MatrixXd U, NU;
+  const ModelPose pose = pose_from_arguments(loaded, arguments);
+  Eigen::MatrixXd U;
   if (arguments.has("--gpu")) {
     gpu::Context context;  // throws kinema::Error when no Vulkan device is usable: no CPU fallback
     std::cerr << "kinema: skinning on " << context.device_name() << "\n";
     gpu::GpuSkinner skinner(context);
-    skinner.upload(model.skin, model.V, model.N, model.skeleton.size());
-    if (!model.morphs.empty()) {
-      skinner.upload_morphs(model.morphs);
-      skinner.update_morph_weights(pose.morphs);
-    }
+    skinner.upload_model(model);
+    if (!model.morphs.empty()) skinner.update_morph_weights(pose.morphs);
     skinner.set_method(method);
     skinner.skin(pose.T);
     std::vector<float> positions, normals;
     skinner.read_back(positions, normals);
     U = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(positions.data(), model.V.rows(), 3)
             .cast<double>();
-  } else if (method == SkinningMethod::Lbs && model.W.size() > 0) {
-    // Course rigs: the dense weights exactly as SPEC §1 writes LBS.
-    linear_blend_skinning(model.V, pose.skeleton, pose.T, model.W, U);
   } else {
-    // Morph targets first, then the skin (glTF 2.0 §3.7.2.2), in double precision.
-    Eigen::MatrixXd V, N;
-    morphed_rest_mesh(model, pose, V, N);
-    skin_reference(method, model.skin, V, N, pose.T, U, NU);
+    posed_mesh(model, pose, method, U);
   }
   write_file_atomically(output, obj_text(U, model.F));
   std::cerr << "wrote " << output << " (" << U.rows() << " vertices, " << model.F.rows() << " faces)\n";

@@ -58,13 +58,13 @@ int run_render(const std::vector<std::string>& args) {
   const double fps = arguments.number("--fps", kFrameRate);
   if (!(fps > 0.0 && fps <= 1000.0)) throw UsageError("--fps must lie in (0, 1000]");
 
-  const Input loaded = load_input(input);
+  const OpenedFile loaded = open_rig_or_document(input);
   const Model& model = loaded.model;
   gpu::Context context;
   std::cerr << "kinema: rendering on " << context.device_name() << "\n";
   if (!animation) {
     gpu::ModelRenderer renderer(context, model, std::uint32_t(width), std::uint32_t(height));
-    const Pose pose = pose_from_arguments(loaded, arguments);
+    const ModelPose pose = pose_from_arguments(loaded, arguments);
     if (!model.morphs.empty()) renderer.skinner().update_morph_weights(pose.morphs);
     options.framed = renderer.skinned_box(pose.skeleton, pose.T, options.method);
     gpu::write_png(output, renderer.render(pose.skeleton, pose.T, options));

@@ -10,9 +10,9 @@ namespace {
 
 int run_tips(const std::vector<std::string>& args) {
   const Arguments arguments = parse_arguments(args, kPoseOptions, {});
-  const Input input = load_input(single_input(arguments));
+  const OpenedFile input = open_rig_or_document(single_input(arguments));
   const Model& model = input.model;
-  const Pose pose = pose_from_arguments(input, arguments);
+  const ModelPose pose = pose_from_arguments(input, arguments);
   // One [x, y, z] per line: readable, and still one JSON document.
   std::cout << "[";
   for (size_t i = 0; i < model.skeleton.size(); ++i)

@@ -4,41 +4,17 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "kinema/document/document_file.h"
-#include "kinema/document/document_model.h"
 #include "kinema/document/morph_names.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/json_limits.h"
-#include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
-#include "kinema/runtime/forward_kinematics.h"
-#include "kinema/runtime/pose_at.h"
 
 namespace kinema::cli {
 
 const std::set<std::string> kPoseOptions = {"--time", "--clip", "--angles"};
 const std::set<std::string> kMeshPoseOptions = {"--time", "--clip", "--angles", "--morph"};
 
-Input load_input(const std::string& path) {
-  Input input;
-  if (!is_document_path(path)) {
-    input.model = load_model(path);
-    return input;
-  }
-  const Document doc = open_document(path);
-  input.model = document_model(doc);
-  input.rig = doc.rig->path;
-  input.current_clip = doc.state.current;
-  Pose saved;
-  shown_pose(doc, saved.skeleton, saved.T);
-  saved.clip = doc.state.current;
-  saved.time = doc.time;
-  saved.morphs = shown_morph_weights(doc);
-  input.saved = std::move(saved);
-  return input;
-}
-
-int chosen_clip(const Input& input, const Arguments& arguments) {
+int chosen_clip(const OpenedFile& input, const Arguments& arguments) {
   const Model& model = input.model;
   const auto requested = arguments.value("--clip");
   if (!requested) return input.current_clip >= 0 ? input.current_clip : model.clips.empty() ? -1 : 0;
@@ -114,33 +90,20 @@ void apply_morph_options(const Model& model, const Arguments& arguments, MorphWe
 
 }  // namespace
 
-Pose pose_from_arguments(const Input& input, const Arguments& arguments) {
+ModelPose pose_from_arguments(const OpenedFile& input, const Arguments& arguments) {
   const Model& model = input.model;
-  Pose pose;
+  ModelPose pose;
   if (const auto angles = arguments.value("--angles")) {
     if (arguments.has("--time") || arguments.has("--clip"))
       throw UsageError("--angles gives the whole pose; it cannot be combined with --time or --clip");
-    pose.skeleton = read_angles(*angles, model.skeleton);
-    forward_kinematics(pose.skeleton, pose.T);
-    pose.morphs = default_morph_weights(model.morphs);
+    pose = model_pose_of(model, read_angles(*angles, model.skeleton));
   } else if (input.saved && !arguments.has("--time") && !arguments.has("--clip")) {
     pose = *input.saved;
   } else {
-    pose.clip = chosen_clip(input, arguments);
-    pose.time = arguments.number("--time", 0.0);
-    pose_at(model, pose.clip, pose.time, pose.skeleton, pose.T);
-    pose.morphs = morph_weights_at(model, pose.clip, pose.time);
+    pose = model_pose_at(model, chosen_clip(input, arguments), arguments.number("--time", 0.0));
   }
   apply_morph_options(model, arguments, pose.morphs);
   return pose;
-}
-
-void morphed_rest_mesh(const Model& model, const Pose& pose, Eigen::MatrixXd& V, Eigen::MatrixXd& N) {
-  if (model.morphs.empty()) {
-    V = model.V, N = model.N;
-    return;
-  }
-  morph_mesh(model.morphs, pose.morphs, model.V, model.N, V, N);
 }
 
 std::string required_output(const Arguments& arguments) {

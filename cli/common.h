@@ -6,7 +6,7 @@
 #include <string>
 
 #include "arguments.h"
-#include "kinema/runtime/model.h"
+#include "kinema/document/opened_file.h"
 
 namespace kinema::cli {
 
@@ -16,32 +16,11 @@ extern const std::set<std::string> kPoseOptions;  // --time --clip --angles
 // Options of the commands that draw or write the mesh (pose, render).
 extern const std::set<std::string> kMeshPoseOptions;  // kPoseOptions and --morph
 
-// The pose the arguments ask for: --angles A.json, or the clip at --time
-// (default 0), or a document's saved pose. --angles excludes --time and --clip.
-struct Pose {
-  Skeleton skeleton;  // with the pose's angles (and a glTF clip's motion)
-  Transforms T;       // rest -> pose space per bone
-  MorphWeights morphs;  // per morph set, per target: the clip's (or default) weights, then --morph
-  int clip = -1;
-  double time = 0.0;
-};
-
-// What a command works on: a rig file (course .json, .gltf, .glb) as loaded,
-// or a Kinema document (.kinema) seen as a model (document_model: the rig
-// with the document's bones, clips and IK targets) with the pose its editor
-// showed when it was saved.
-struct Input {
-  Model model;
-  std::string rig;            // a document's rig file; empty for a rig
-  int current_clip = -1;      // a document's clip being edited; -1 for a rig
-  std::optional<Pose> saved;  // a document's shown pose
-};
-Input load_input(const std::string& path);
 
 // The clip chosen by --clip K (an index or a name): by default a document's
 // current clip, else clip 0 (none when the file has no animation: the bind
 // pose). Returns -1 for no clip.
-int chosen_clip(const Input& input, const Arguments& arguments);
+int chosen_clip(const OpenedFile& input, const Arguments& arguments);
 
 // Pose angles from an A.json file: {"angles": [[θ1,θ2,θ3], ...]}, one entry
 // per bone in file order, degrees. Throws kinema::Error naming the file.
@@ -50,11 +29,7 @@ Skeleton read_angles(const std::string& path, const Skeleton& skeleton);
 // A document with neither --time, --clip nor --angles gives its saved pose.
 // Each --morph MESH:TARGET=W (MESH a morph set's name or index, TARGET a
 // target's name or index, W a finite weight) then sets one target's weight.
-Pose pose_from_arguments(const Input& input, const Arguments& arguments);
-
-// The mesh of a pose in rest space: the model's V and N morphed by the pose's
-// weights (V and N themselves when the model has no morph targets).
-void morphed_rest_mesh(const Model& model, const Pose& pose, Eigen::MatrixXd& V, Eigen::MatrixXd& N);
+ModelPose pose_from_arguments(const OpenedFile& input, const Arguments& arguments);
 
 // The output path given by --out, or a UsageError.
 std::string required_output(const Arguments& arguments);

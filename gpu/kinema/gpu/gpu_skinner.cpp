@@ -228,6 +228,11 @@ void GpuSkinner::upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const
   timestamps_written_ = false;
 }
 
+void GpuSkinner::upload_model(const Model& model) {
+  upload(model.skin, model.V, model.N, model.skeleton.size());
+  if (!model.morphs.empty()) upload_morphs(model.morphs);
+}
+
 void GpuSkinner::upload_morphs(const std::vector<MorphSet>& sets) {
   if (vertex_count_ == 0) throw Error(kFile, "morph targets", "upload_morphs() before upload()");
   validate_gpu_morphs(sets, vertex_count_, context_.properties().limits);

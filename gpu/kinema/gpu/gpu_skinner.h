@@ -33,6 +33,7 @@
 #include "kinema/gpu/context.h"
 #include "kinema/runtime/bone.h"
 #include "kinema/runtime/compact_skin.h"
+#include "kinema/runtime/model.h"
 #include "kinema/runtime/morph_targets.h"
 #include "kinema/runtime/skin_job.h"
 
@@ -65,6 +66,8 @@ class GpuSkinner {
   // Uploads the rest mesh and influences; bone_count = #bones of the skeleton.
   void upload(const CompactSkin& skin, const Eigen::MatrixXd& V, const Eigen::MatrixXd& N,
               std::size_t bone_count);
+  // upload() of a model's rest mesh and skin, and upload_morphs() of its morph targets if any.
+  void upload_model(const Model& model);
   // Uploads the morph targets of the mesh given to upload() (which clears
   // them), with their default weights.
   void upload_morphs(const std::vector<MorphSet>& sets);

@@ -9,8 +9,7 @@ namespace kinema::gpu {
 ModelRenderer::ModelRenderer(const Context& context, const Model& model, std::uint32_t width, std::uint32_t height)
     : context_(context), model_(model), skinner_(context), target_(context, width, height),
       scene_(context, target_.render_pass(), 0) {
-  skinner_.upload(model.skin, model.V, model.N, model.skeleton.size());
-  if (!model.morphs.empty()) skinner_.upload_morphs(model.morphs);
+  skinner_.upload_model(model);
   scene_.set_mesh(skinner_, model.F, model.skin);
   scene_.set_materials(model.UV, model.face_material, model.materials, model.textures);
 }
