@@ -6,6 +6,7 @@
 
 #include "command.h"
 #include "kinema/runtime/error.h"
+#include "kinema/version.h"
 
 namespace kinema::cli {
 
@@ -28,7 +29,7 @@ void print_overview(std::ostream& out) {
     out << "  " << command.name << std::string(command.name.size() < 8 ? 8 - command.name.size() : 1, ' ')
         << command.summary << "\n";
   }
-  out << "\nkinema <command> --help describes one command.\n";
+  out << "\nkinema <command> --help describes one command; kinema --version prints the version.\n";
 }
 
 }  // namespace
@@ -38,6 +39,10 @@ int main(int argc, char** argv) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     print_overview(args.empty() ? std::cerr : std::cout);
     return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version") {
+    std::cout << "kinema " << KINEMA_VERSION << "\n";
+    return 0;
   }
   const auto& commands = kinema::cli::registered_commands();
   const auto command = std::find_if(commands.begin(), commands.end(),

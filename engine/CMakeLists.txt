@@ -7,14 +7,18 @@ file(GLOB KINEMA_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/kinema/offline/*.cpp)
 add_library(kinema_engine STATIC ${KINEMA_ENGINE_SOURCES})
 set_target_properties(kinema_engine PROPERTIES EXPORT_NAME engine)
+# kinema/version.h: the project's version, for `kinema --version` and kinema.__version__.
+configure_file(kinema/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/kinema/version.h @ONLY)
 target_include_directories(kinema_engine PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kinema_engine
   PUBLIC Eigen3::Eigen Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB)
 
 install(TARGETS kinema_engine EXPORT KinemaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY kinema/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kinema FILES_MATCHING PATTERN "*.h")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/kinema/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kinema)
 set(KINEMA_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/Kinema)
 install(EXPORT KinemaTargets NAMESPACE Kinema:: DESTINATION ${KINEMA_PACKAGE_DIR})
 configure_package_config_file(KinemaConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/KinemaConfig.cmake

@@ -35,6 +35,12 @@ TEST(Cli, OverviewListsEverySubcommand) {
   for (const char* name : {"info", "pose", "tips", "ik"}) EXPECT_NE(result.output.find(name), std::string::npos) << name;
 }
 
+TEST(Cli, VersionIsTheCMakeProjects) {
+  const auto result = run_kinema("--version");
+  EXPECT_EQ(result.status, 0);
+  EXPECT_EQ(result.output, std::string("kinema ") + KINEMA_PROJECT_VERSION + "\n");
+}
+
 TEST(Cli, NoArgumentsIsAUsageError) { EXPECT_EQ(run_kinema("").status, 2); }
 
 TEST(Cli, UnknownCommandIsAUsageError) {
