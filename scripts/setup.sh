@@ -6,10 +6,13 @@ KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libgtest-dev libbenchmark-dev xvfb xauth
-  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev)
+  libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
+  python3-dev python3-numpy pybind11-dev)
 # liborocos-kdl-dev: Orocos KDL, the peer IK solvers in bench/ik_kdl_bench.cpp (optional to CMake);
-# clang and libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh); python3: the editor soak (scripts/soak.py)
-KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs liborocos-kdl-dev clang libclang-rt-14-dev python3)
+# clang and libclang-rt-14-dev: the libFuzzer targets (scripts/fuzz.sh); python3: the editor soak (scripts/soak.py);
+# python3-pytest: the Python module's tests (python/tests)
+KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs liborocos-kdl-dev clang libclang-rt-14-dev python3
+  python3-pytest)
 # The Khronos glTF-Validator, from the npm registry, for the export tests.
 KINEMA_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
 

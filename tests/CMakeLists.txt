@@ -15,6 +15,7 @@ target_compile_definitions(kinema_test_support INTERFACE
   KINEMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   KINEMA_BINARY_DIR="${CMAKE_BINARY_DIR}"
   KINEMA_CLI_PATH="$<TARGET_FILE:kinema>"
+  KINEMA_PROJECT_VERSION="${PROJECT_VERSION}"
   KINEMA_NODE="${KINEMA_NODE}"
   KINEMA_GLTF_VALIDATOR="${KINEMA_GLTF_VALIDATOR}")
 target_link_libraries(kinema_test_support INTERFACE GTest::gtest GTest::gtest_main)
@@ -47,14 +48,51 @@ if(TARGET kinema_editor_lib)
 endif()
 kinema_add_tests(cli LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json PkgConfig::FFMPEG PROPERTIES LABELS cli)
 
+# The Python module: each pytest file of python/tests and python/examples is
+# one test, run with the interpreter the module was built for, on the build
+# tree's package. Under the sanitizers the interpreter is not instrumented, so
+# ASan's runtime is preloaded for the module, with libstdc++ beside it: ASan
+# finds the real __cxa_throw only in a library loaded before it starts, and
+# the interpreter does not link libstdc++ (without it, the first C++ throw
+# fails an ASan CHECK).
+if(TARGET kinema_python)
+  set(python_environment
+    PYTHONPATH=${CMAKE_BINARY_DIR}/python PYTHONDONTWRITEBYTECODE=1
+    KINEMA_CLI=$<TARGET_FILE:kinema> KINEMA_SOURCE_DIR=${CMAKE_SOURCE_DIR} KINEMA_SHARED_ASSETS=${KINEMA_SHARED_ASSETS})
+  if(KINEMA_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so OUTPUT_VARIABLE cxx_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(asan_runtime "${asan_runtime}:${cxx_runtime}")
+    list(APPEND python_environment LD_PRELOAD=${asan_runtime})
+  endif()
+  file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/python/tests/test_*.py
+       ${CMAKE_SOURCE_DIR}/python/examples/test_*.py)
+  foreach(file ${python_tests})
+    get_filename_component(name ${file} NAME_WE)
+    get_filename_component(folder ${file} DIRECTORY)
+    get_filename_component(folder ${folder} NAME)
+    add_test(NAME Python.${folder}.${name}
+      COMMAND ${KINEMA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --rootdir=${CMAKE_SOURCE_DIR}/python ${file})
+    set_tests_properties(Python.${folder}.${name} PROPERTIES ENVIRONMENT "${python_environment}" LABELS "python;gpu")
+  endforeach()
+endif()
+
 # Installing: the installed binary from another folder, and a consumer of the
 # installed CMake package (tests/install/install_test.cmake).
 set(KINEMA_CONSUMER_FLAGS "")
 if(KINEMA_SANITIZE)
   set(KINEMA_CONSUMER_FLAGS "-fsanitize=address,undefined")
 endif()
+set(KINEMA_INSTALLED_PYTHON "")
+if(TARGET kinema_python)
+  set(KINEMA_INSTALLED_PYTHON -DPYTHON=${KINEMA_PYTHON_EXECUTABLE} -DPYTHON_DIR=${KINEMA_PYTHON_INSTALL_DIR}
+      "-DPRELOAD=${asan_runtime}")
+endif()
 add_test(NAME Install.InstalledKinemaRunsFromAnyFolderAndItsPackageBuildsAConsumer
   COMMAND ${CMAKE_COMMAND} -DBUILD=${CMAKE_BINARY_DIR} -DSOURCE=${CMAKE_SOURCE_DIR}
-          "-DFLAGS=${KINEMA_CONSUMER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+          "-DFLAGS=${KINEMA_CONSUMER_FLAGS}" ${KINEMA_INSTALLED_PYTHON}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(Install.InstalledKinemaRunsFromAnyFolderAndItsPackageBuildsAConsumer PROPERTIES
   LABELS "install;editor" RESOURCE_LOCK x_display TIMEOUT 900)

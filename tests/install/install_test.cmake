@@ -3,7 +3,10 @@
 # display, edit with no file, which must find that scene), then configures,
 # builds and runs a consumer project against the installed Kinema package.
 # Inputs: BUILD (the build tree), SOURCE (the source tree), FLAGS (compile and
-# link flags the consumer needs to link the engine, e.g. sanitizers).
+# link flags the consumer needs to link the engine, e.g. sanitizers); with the
+# Python module, PYTHON (its interpreter), PYTHON_DIR (where under the prefix
+# it installs) and PRELOAD (ASan's runtime in a sanitizer build, or empty):
+# `import kinema` from the prefix then poses the installed default scene.
 set(work ${BUILD}/test-scratch/install)
 file(REMOVE_RECURSE ${work})
 file(MAKE_DIRECTORY ${work}/elsewhere)
@@ -41,6 +44,19 @@ if(DEFINED ENV{DISPLAY} AND NOT "$ENV{DISPLAY}" STREQUAL "")
   endif()
 else()
   message(STATUS "no DISPLAY: the installed editor was not started")
+endif()
+
+if(PYTHON)
+  set(preload "")
+  if(PRELOAD)
+    set(preload LD_PRELOAD=${PRELOAD})
+  endif()
+  run("import kinema from the prefix" ${CMAKE_COMMAND} -E env PYTHONPATH=${prefix}/${PYTHON_DIR} ${preload}
+      ${PYTHON} -c "import kinema\nprint(kinema.__file__, kinema.load('${scene}').pose(time=1.0).shape)")
+  if(NOT out MATCHES "^${prefix}/${PYTHON_DIR}/kinema/__init__.py \\([0-9]+, 3\\)")
+    message(FATAL_ERROR "the installed Python module printed \"${out}\"")
+  endif()
+  message(STATUS "installed module: ${out}")
 endif()
 
 run("configuring the consumer" ${CMAKE_COMMAND} -S ${SOURCE}/tests/install/consumer -B ${work}/consumer

@@ -1,0 +1,178 @@
+// kinema.Document: a .kinema document, edited through the same commands (and
+// undo history) as the editor's, saved and exported as the command line does.
+#include <cmath>
+
+#include "bindings.h"
+#include "kinema/document/commands.h"
+#include "kinema/document/document_file.h"
+#include "kinema/document/document_model.h"
+#include "kinema/offline/export_gltf.h"
+#include "kinema/offline/load_model.h"
+#include "kinema/runtime/error.h"
+
+namespace kinema::python {
+namespace {
+
+struct PyDocument {
+  Document doc;
+  History history;
+
+  const Model& rig() const { return *doc.rig; }
+  void execute(const Command& command) { history.execute(doc.state, command), history.end_gesture(); }
+};
+
+Eigen::Vector3d vector3(const py::handle& value, const char* what) {
+  const auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(value);
+  if (!array || array.size() != 3) throw py::value_error(std::string(what) + " must be 3 numbers");
+  return Eigen::Vector3d(array.data()[0], array.data()[1], array.data()[2]);
+}
+
+py::array row(const Eigen::Vector3d& v) { return owning_array(Eigen::MatrixXd(v.transpose())).attr("reshape")(3); }
+
+int clip_of(const PyDocument& d, const py::handle& clip) {
+  const auto& clips = d.doc.state.clips;
+  if (py::isinstance<py::str>(clip)) {
+    const std::string name = clip.cast<std::string>();
+    for (std::size_t k = 0; k < clips.size(); ++k)
+      if (clips[k].name == name) return static_cast<int>(k);
+    throw py::value_error("no clip named \"" + name + "\" in the document");
+  }
+  const long k = clip.cast<long>();
+  if (k < 0 || k >= static_cast<long>(clips.size()))
+    throw py::value_error("no clip " + std::to_string(k) + " (the document has " + std::to_string(clips.size()) + ")");
+  return static_cast<int>(k);
+}
+
+py::dict target_dict(const IkTarget& target) {
+  py::dict d;
+  d["bone"] = target.bone;
+  d["position"] = row(target.position);
+  d["pinned"] = target.pinned;
+  return d;
+}
+
+}  // namespace
+
+void bind_document(py::module_& m) {
+  py::class_<PyDocument, std::shared_ptr<PyDocument>>(m, "Document", R"(A Kinema document: a rig and what the user authors on it.
+
+Every edit goes through the editor's own commands: it is checked first (a bad
+argument raises kinema.Error and changes nothing) and is one undo step.)")
+      .def_static("open", [](const std::string& path) {
+        auto d = std::make_shared<PyDocument>();
+        py::gil_scoped_release unlocked;
+        d->doc = open_document(path);
+        return d;
+      }, py::arg("path"), "Opens a .kinema file and the rig it names.")
+      .def_static("new", [](const std::string& rig) {
+        auto d = std::make_shared<PyDocument>();
+        py::gil_scoped_release unlocked;
+        d->doc = make_document(std::make_shared<const Model>(load_model(rig)));
+        return d;
+      }, py::arg("rig"), "A fresh document on a rig file: rest pose, the rig's clips and limits.")
+      .def_property_readonly("path", [](const PyDocument& d) { return d.doc.path; }, "the .kinema file; empty until saved")
+      .def_property_readonly("rig_path", [](const PyDocument& d) { return d.rig().path; })
+      .def_property_readonly("bone_names", [](const PyDocument& d) {
+        std::vector<std::string> names;
+        for (const Bone& b : d.doc.state.skeleton) names.push_back(b.name);
+        return names;
+      })
+      .def_property_readonly("clips", [](const PyDocument& d) {
+        std::vector<std::string> names;
+        for (const DocumentClip& c : d.doc.state.clips) names.push_back(c.name);
+        return names;
+      }, "the clips' names")
+      .def_property("current_clip", [](const PyDocument& d) { return d.doc.state.current; },
+                    [](PyDocument& d, const py::object& clip) { d.execute(choose_clip(clip_of(d, clip))); },
+                    "index of the clip being edited; set it by name or index")
+      .def_property("clip_length", [](const PyDocument& d) { return d.doc.state.clip().length; },
+                    [](PyDocument& d, double seconds) { d.execute(set_clip_length(seconds)); },
+                    "seconds, of the current clip")
+      .def("add_clip", [](PyDocument& d, const std::string& name, double length) { d.execute(add_clip(name, length)); },
+           py::arg("name"), py::arg("length") = 1.0, "adds an empty clip and makes it current")
+      .def("rename_clip", [](PyDocument& d, const py::object& clip, const std::string& name) {
+        d.execute(rename_clip(clip_of(d, clip), name));
+      }, py::arg("clip"), py::arg("name"))
+      .def("delete_clip", [](PyDocument& d, const py::object& clip) { d.execute(delete_clip(clip_of(d, clip))); },
+           py::arg("clip"))
+      .def_property("time", [](const PyDocument& d) { return d.doc.time; },
+                    [](PyDocument& d, double t) {
+                      if (!(t >= 0.0 && t <= d.doc.state.clip().length))
+                        throw py::value_error("time must lie in [0, the clip's length]");
+                      d.doc.time = t;
+                    }, "the playhead, seconds")
+      .def_property_readonly("angles", [](const PyDocument& d) {
+        Eigen::MatrixXd out(d.doc.state.skeleton.size(), 3);
+        for (std::size_t i = 0; i < d.doc.state.skeleton.size(); ++i) out.row(i) = d.doc.state.skeleton[i].xzx.transpose();
+        return owning_array(std::move(out));
+      }, "(#bones, 3) the user's angles, degrees (a keyed bone not posed since shows its track instead)")
+      .def("set_angles", [](PyDocument& d, const py::object& bone, const py::object& xzx) {
+        d.execute(set_angles(bone_index(d.rig(), bone), vector3(xzx, "angles")));
+      }, py::arg("bone"), py::arg("angles"), "poses one bone (clamped into its limits)")
+      .def("limits", [](const PyDocument& d, const py::object& bone) {
+        const Bone& b = d.doc.state.skeleton[bone_index(d.rig(), bone)];
+        return py::make_tuple(row(b.xzx_min), row(b.xzx_max));
+      }, py::arg("bone"), "(min, max) degrees, ±inf where free")
+      .def("set_limits", [](PyDocument& d, const py::object& bone, const py::object& lo, const py::object& hi) {
+        d.execute(set_limits(bone_index(d.rig(), bone), vector3(lo, "min"), vector3(hi, "max")));
+      }, py::arg("bone"), py::arg("min"), py::arg("max"))
+      .def("keys", [](const PyDocument& d, const py::object& bone) {
+        py::list out;
+        if (const Track* track = find_track(d.doc.state, bone_index(d.rig(), bone)))
+          for (const Keyframe& key : track->keys) out.append(py::make_tuple(key.first, row(key.second)));
+        return out;
+      }, py::arg("bone"), "the bone's keys in the current clip: [(time, angles (3,))]")
+      .def("insert_key", [](PyDocument& d, const py::object& bone, double time, const py::object& xzx) {
+        const int b = bone_index(d.rig(), bone);
+        const Eigen::Vector3d angles = xzx.is_none() ? d.doc.state.skeleton[b].xzx : vector3(xzx, "angles");
+        d.execute(insert_keys({b}, {angles}, time));
+      }, py::arg("bone"), py::arg("time"), py::arg("angles") = py::none(),
+         "keys the bone at time (its current angles unless given), replacing a key there")
+      .def("delete_key", [](PyDocument& d, const py::object& bone, double time) {
+        d.execute(delete_keys({KeyRef{bone_index(d.rig(), bone), time}}));
+      }, py::arg("bone"), py::arg("time"))
+      .def_property_readonly("targets", [](const PyDocument& d) {
+        py::list out;
+        for (const IkTarget& target : d.doc.state.targets) out.append(target_dict(target));
+        return out;
+      }, "IK targets: [{bone, position, pinned}]")
+      .def("add_target", [](PyDocument& d, const py::object& bone, const py::object& position) {
+        d.execute(add_ik_target(bone_index(d.rig(), bone), vector3(position, "position")));
+      }, py::arg("bone"), py::arg("position"))
+      .def("move_target", [](PyDocument& d, int index, const py::object& position) {
+        d.execute(move_ik_target(index, vector3(position, "position")));
+      }, py::arg("index"), py::arg("position"))
+      .def("remove_target", [](PyDocument& d, int index) { d.execute(remove_ik_target(index)); }, py::arg("index"))
+      .def("undo", [](PyDocument& d) { return d.history.undo(d.doc.state); }, "undoes the last edit; False when none")
+      .def("redo", [](PyDocument& d) { return d.history.redo(d.doc.state); })
+      .def_property_readonly("dirty", [](const PyDocument& d) { return d.history.dirty(); }, "unsaved edits")
+      .def("save", [](PyDocument& d, const py::object& path) {
+        const std::string to = path.is_none() ? d.doc.path : py::str(path).cast<std::string>();
+        if (to.empty()) throw py::value_error("the document has no file yet: save(path)");
+        save_document(d.doc, to);
+        d.history.mark_saved();
+      }, py::arg("path") = py::none(), "writes the .kinema file whole or not at all")
+      .def("export", [](const PyDocument& d, const std::string& path, const py::object& clip, double fps) {
+        if (fps < 1.0 || fps > 1000.0) throw py::value_error("fps must lie in [1, 1000]");
+        const Model model = document_model(d.doc);
+        std::vector<int> clips;
+        if (clip.is_none()) {
+          for (std::size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
+        } else {
+          clips.push_back(clip_of(d, clip));
+        }
+        py::gil_scoped_release unlocked;
+        return export_gltf(model, clips, fps, path, gltf_export_source(model, d.rig().path)).left_out;
+      }, py::arg("path"), py::arg("clip") = py::none(), py::arg("fps") = 60.0,
+         "writes glTF 2.0 as kinema export does; returns what it left out (one line per kind)")
+      .def("rig", [](const PyDocument& d) {
+        auto rig = std::make_shared<Rig>();
+        rig->file = std::make_shared<const OpenedFile>(opened_document(d.doc));
+        return rig;
+      }, "the document as it is now, as a kinema.Rig posed by default as the editor shows it")
+      .def("__repr__", [](const PyDocument& d) {
+        return "<kinema.Document \"" + d.doc.path + "\" on \"" + d.rig().path + "\">";
+      });
+}
+
+}  // namespace kinema::python

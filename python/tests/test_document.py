@@ -1,0 +1,99 @@
+"""kinema.Document: edits through the editor's commands with exact undo, save
+and reopen, export as `kinema export` does."""
+import numpy as np
+import pytest
+
+import kinema
+from conftest import BLOB, FIGURE, read_obj, run_cli
+
+
+def plain(keys):
+    return [(t, angles.tolist()) for t, angles in keys]
+
+
+def test_edits_key_limits_and_targets_and_undo_gives_back_the_exact_state(tmp_path):
+    doc = kinema.Document.new(FIGURE)
+    assert doc.path == "" and doc.rig_path == FIGURE and not doc.dirty
+    before = doc.angles
+    keys_before = {bone: plain(doc.keys(bone)) for bone in (3, "spine")}
+    limits_before = [limit.tolist() for limit in doc.limits("spine")]
+    doc.set_limits("spine", [-10, -30, -10], [10, 30, 10])
+    doc.set_angles("spine", [0.0, 50.0, 0.0])
+    np.testing.assert_array_equal(doc.angles[doc.bone_names.index("spine")], [0.0, 30.0, 0.0])  # clamped
+    doc.insert_key("spine", 0.5)
+    doc.insert_key(3, 1.0, angles=[5.0, 5.0, 0.0])
+    assert 0.5 in [t for t, _ in doc.keys("spine")]
+    np.testing.assert_array_equal(dict(doc.keys(3))[1.0], [5.0, 5.0, 0.0])
+    doc.add_target(7, [0.5, 1.0, 0.2])
+    doc.move_target(0, [0.6, 1.0, 0.2])
+    np.testing.assert_array_equal(doc.targets[0]["position"], [0.6, 1.0, 0.2])
+    assert doc.dirty
+    lo, hi = doc.limits("spine")
+    np.testing.assert_array_equal(lo, [-10, -30, -10])
+    for _ in range(6):
+        assert doc.undo()
+    assert not doc.undo() and not doc.dirty
+    np.testing.assert_array_equal(doc.angles, before)
+    assert doc.targets == [] and {bone: plain(doc.keys(bone)) for bone in (3, "spine")} == keys_before
+    assert [limit.tolist() for limit in doc.limits("spine")] == limits_before
+    assert doc.redo()
+    np.testing.assert_array_equal(doc.limits("spine")[0], [-10, -30, -10])
+
+
+def test_a_bad_edit_raises_kinema_error_and_changes_nothing():
+    doc = kinema.Document.new(FIGURE)
+    with pytest.raises(kinema.Error) as caught:
+        doc.insert_key(3, 99.0)  # past the clip's end
+    assert caught.value.file == "edit" and caught.value.place
+    with pytest.raises(kinema.Error):
+        doc.set_limits(3, [10, 0, 0], [-10, 0, 0])
+    with pytest.raises(kinema.Error):
+        doc.remove_target(0)
+    with pytest.raises(ValueError, match="no bone"):
+        doc.set_angles("Tail", [0, 0, 0])
+    assert not doc.dirty and not doc.undo()
+
+
+def test_clips_are_added_chosen_renamed_and_deleted():
+    doc = kinema.Document.new(FIGURE)
+    first = doc.clips[0]
+    doc.add_clip("wave", 2.5)
+    assert doc.clips == [first, "wave"] and doc.current_clip == 1 and doc.clip_length == 2.5
+    doc.clip_length = 3.0
+    doc.rename_clip("wave", "hello")
+    doc.current_clip = first
+    assert doc.current_clip == 0
+    doc.delete_clip("hello")
+    assert doc.clips == [first]
+    with pytest.raises(kinema.Error):
+        doc.delete_clip(0)  # a document keeps one clip
+
+
+def test_saved_and_reopened_the_document_poses_the_same_and_the_cli_agrees(tmp_path):
+    doc = kinema.Document.new(FIGURE)
+    doc.add_clip("wave", 1.0)
+    doc.insert_key(5, 0.0, angles=[0, 40, 0])
+    doc.insert_key(5, 1.0, angles=[0, -40, 0])
+    path = str(tmp_path / "wave.kinema")
+    doc.save(path)
+    assert doc.path == path and not doc.dirty
+    again = kinema.Document.open(path)
+    assert again.keys(5) and [t for t, _ in again.keys(5)] == [0.0, 1.0]
+    out = tmp_path / "pose.obj"
+    run_cli("pose", path, "--time", "0.5", "--out", out)
+    np.testing.assert_array_equal(again.rig().pose(time=0.5), read_obj(out))
+    np.testing.assert_array_equal(kinema.load(path).pose(time=0.5), read_obj(out))
+
+
+def test_export_writes_gltf_that_reimports_with_the_documents_motion(tmp_path):
+    doc = kinema.Document.new(BLOB)
+    bone = doc.bone_names[-1]
+    doc.insert_key(bone, 0.0, angles=[0, 30, 0])
+    out = str(tmp_path / "blob.glb")
+    left_out = doc.export(out)
+    assert left_out == []
+    exported = kinema.load(out)
+    assert exported.format == "gltf" and len(exported.vertices) == len(doc.rig().vertices)
+    np.testing.assert_allclose(exported.pose(time=0.0), doc.rig().pose(time=0.0, clip=0), atol=1e-6)
+    with pytest.raises(ValueError, match="no file yet"):
+        kinema.Document.new(FIGURE).save()
