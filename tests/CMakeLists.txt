@@ -77,6 +77,12 @@ if(TARGET kinema_python)
       COMMAND ${KINEMA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --rootdir=${CMAKE_SOURCE_DIR}/python ${file})
     set_tests_properties(Python.${folder}.${name} PROPERTIES ENVIRONMENT "${python_environment}" LABELS "python;gpu")
   endforeach()
+  # The asset check again, on the third-party rigs.
+  add_test(NAME Python.examples.test_asset_check.shared
+    COMMAND ${KINEMA_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider --rootdir=${CMAKE_SOURCE_DIR}/python
+            ${CMAKE_SOURCE_DIR}/python/examples/test_asset_check.py)
+  set_tests_properties(Python.examples.test_asset_check.shared PROPERTIES
+    ENVIRONMENT "${python_environment};KINEMA_ASSET_FOLDER=${KINEMA_SHARED_ASSETS}" LABELS "python;gpu")
 endif()
 
 # Installing: the installed binary from another folder, and a consumer of the

@@ -4,7 +4,9 @@ must agree and stay finite.
 
     KINEMA_ASSET_FOLDER=path/to/rigs python3 -m pytest python/examples/test_asset_check.py
 
-Without KINEMA_ASSET_FOLDER it checks the repository's own assets/.
+Without KINEMA_ASSET_FOLDER it checks the repository's own assets/. ctest
+runs it on those and on the third-party rigs of ../shared/assets, which must
+be there under CI=true (elsewhere a missing folder skips the check).
 """
 import os
 import pathlib
@@ -27,6 +29,8 @@ def gpu():
 
 
 def test_the_folder_has_rigs():
+    if not FOLDER.is_dir() and os.environ.get("CI") != "true":
+        pytest.skip(f"no folder {FOLDER}")
     assert RIGS, f"no rig in {FOLDER}"
 
 
