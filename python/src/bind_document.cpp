@@ -30,17 +30,9 @@ Eigen::Vector3d vector3(const py::handle& value, const char* what) {
 py::array row(const Eigen::Vector3d& v) { return owning_array(Eigen::MatrixXd(v.transpose())).attr("reshape")(3); }
 
 int clip_of(const PyDocument& d, const py::handle& clip) {
-  const auto& clips = d.doc.state.clips;
-  if (py::isinstance<py::str>(clip)) {
-    const std::string name = clip.cast<std::string>();
-    for (std::size_t k = 0; k < clips.size(); ++k)
-      if (clips[k].name == name) return static_cast<int>(k);
-    throw py::value_error("no clip named \"" + name + "\" in the document");
-  }
-  const long k = clip.cast<long>();
-  if (k < 0 || k >= static_cast<long>(clips.size()))
-    throw py::value_error("no clip " + std::to_string(k) + " (the document has " + std::to_string(clips.size()) + ")");
-  return static_cast<int>(k);
+  std::vector<std::string> names;
+  for (const DocumentClip& c : d.doc.state.clips) names.push_back(c.name);
+  return name_or_index(clip, names, "clip", d.doc.path.empty() ? "the document" : d.doc.path);
 }
 
 py::dict target_dict(const IkTarget& target) {

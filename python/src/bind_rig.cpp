@@ -22,17 +22,9 @@ namespace {
 int clip_index(const Rig& rig, const py::object& clip) {
   const Model& model = rig.model();
   if (clip.is_none()) return rig.file->current_clip >= 0 ? rig.file->current_clip : model.clips.empty() ? -1 : 0;
-  if (py::isinstance<py::str>(clip)) {
-    const std::string name = clip.cast<std::string>();
-    for (std::size_t k = 0; k < model.clips.size(); ++k)
-      if (model.clips[k].name == name) return static_cast<int>(k);
-    throw py::value_error("no clip named \"" + name + "\" in " + model.path);
-  }
-  const long index = clip.cast<long>();
-  if (index < 0 || index >= static_cast<long>(model.clips.size()))
-    throw py::value_error("no clip " + std::to_string(index) + " in " + model.path + " (it has " +
-                          std::to_string(model.clips.size()) + ")");
-  return static_cast<int>(index);
+  std::vector<std::string> names;
+  for (const Clip& c : model.clips) names.push_back(c.name);
+  return name_or_index(clip, names, "clip", model.path);
 }
 
 // angles: (#bones, 3) degrees in place of a clip.
@@ -410,18 +402,25 @@ py::array per_bone(const Rig& rig, const std::function<Eigen::Vector3d(const Bon
 
 }  // namespace
 
-int bone_index(const Model& model, const py::handle& bone) {
-  if (py::isinstance<py::str>(bone)) {
-    const std::string name = bone.cast<std::string>();
-    for (std::size_t i = 0; i < model.skeleton.size(); ++i)
-      if (model.skeleton[i].name == name) return static_cast<int>(i);
-    throw py::value_error("no bone named \"" + name + "\" in " + model.path);
+int name_or_index(const py::handle& given, const std::vector<std::string>& names, const std::string& what,
+                  const std::string& where) {
+  if (py::isinstance<py::str>(given)) {
+    const std::string name = given.cast<std::string>();
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return static_cast<int>(i);
+    throw py::value_error("no " + what + " named \"" + name + "\" in " + where);
   }
-  const long index = bone.cast<long>();
-  if (index < 0 || index >= static_cast<long>(model.skeleton.size()))
-    throw py::value_error("no bone " + std::to_string(index) + " in " + model.path + " (it has " +
-                          std::to_string(model.skeleton.size()) + " bones)");
+  const long index = given.cast<long>();
+  if (index < 0 || index >= static_cast<long>(names.size()))
+    throw py::value_error("no " + what + " " + std::to_string(index) + " in " + where + " (it has " +
+                          std::to_string(names.size()) + ")");
   return static_cast<int>(index);
+}
+
+int bone_index(const Model& model, const py::handle& bone) {
+  std::vector<std::string> names;
+  for (const Bone& b : model.skeleton) names.push_back(b.name);
+  return name_or_index(bone, names, "bone", model.path);
 }
 
 std::vector<Eigen::Vector3d> rows3(const py::handle& value, const char* what) {

@@ -44,6 +44,11 @@ struct Rig {
   const Model& model() const { return file->model; }
 };
 
+// An item given by name (a str) or by index among `names`, or a ValueError:
+// "no WHAT named "x" in WHERE" / "no WHAT 7 in WHERE (it has N)".
+int name_or_index(const py::handle& given, const std::vector<std::string>& names, const std::string& what,
+                  const std::string& where);
+
 // A bone given by name or index, or a ValueError naming what exists.
 int bone_index(const Model& model, const py::handle& bone);
 
