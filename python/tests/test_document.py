@@ -97,3 +97,27 @@ def test_export_writes_gltf_that_reimports_with_the_documents_motion(tmp_path):
     np.testing.assert_allclose(exported.pose(time=0.0), doc.rig().pose(time=0.0, clip=0), atol=1e-6)
     with pytest.raises(ValueError, match="no file yet"):
         kinema.Document.new(FIGURE).save()
+
+
+def test_morph_weights_and_keys_are_edited_by_name_and_pose_the_mesh(tmp_path):
+    doc = kinema.Document.new(BLOB)
+    mesh = doc.rig().morph_targets[0]["mesh"]
+    target = doc.rig().morph_targets[0]["targets"][1]
+    rest = doc.rig().pose(time=0.0, clip=0)
+    doc.set_morph_weight(mesh, target, 0.8)
+    assert doc.morph_weights[0][1] == 0.8
+    doc.insert_morph_key(mesh, 1, 0.25, 0.5)
+    assert doc.morph_keys(0, target) == [(0.25, 0.5)]
+    path = str(tmp_path / "blob.kinema")
+    doc.save(path)
+    out = tmp_path / "pose.obj"
+    run_cli("pose", path, "--time", "0.25", "--out", out)
+    posed = kinema.load(path).pose(time=0.25)
+    np.testing.assert_array_equal(posed, read_obj(out))
+    assert not np.array_equal(posed, rest), "the keyed weight must move the mesh"
+    doc.delete_morph_key(mesh, target, 0.25)
+    assert doc.morph_keys(mesh, target) == []
+    with pytest.raises(ValueError, match="no morph target named \"frown\""):
+        doc.set_morph_weight(mesh, "frown", 1.0)
+    with pytest.raises(kinema.Error):
+        doc.set_morph_weight(0, 0, float("nan"))
