@@ -16,7 +16,6 @@ extern const std::set<std::string> kPoseOptions;  // --time --clip --angles
 // Options of the commands that draw or write the mesh (pose, render).
 extern const std::set<std::string> kMeshPoseOptions;  // kPoseOptions and --morph
 
-
 // The clip chosen by --clip K (an index or a name): by default a document's
 // current clip, else clip 0 (none when the file has no animation: the bind
 // pose). Returns -1 for no clip.
@@ -26,6 +25,8 @@ int chosen_clip(const OpenedFile& input, const Arguments& arguments);
 // per bone in file order, degrees. Throws kinema::Error naming the file.
 Skeleton read_angles(const std::string& path, const Skeleton& skeleton);
 
+// The pose the arguments ask for: --angles A.json, or the clip at --time
+// (default 0), or a document's saved pose. --angles excludes --time and --clip.
 // A document with neither --time, --clip nor --angles gives its saved pose.
 // Each --morph MESH:TARGET=W (MESH a morph set's name or index, TARGET a
 // target's name or index, W a finite weight) then sets one target's weight.

@@ -15,8 +15,8 @@
 #include <string>
 #include <vector>
 
-#include "kinema/document/commands.h"
 #include "editor/viewport/motion_path_cache.h"
+#include "kinema/document/commands.h"
 #include "kinema/document/document.h"
 #include "kinema/document/onion_skins.h"
 
