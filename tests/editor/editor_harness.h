@@ -21,6 +21,7 @@
 #include <thread>
 #include <vector>
 
+#include "cli_run.h"
 #include "test_assets.h"
 
 namespace kinema_test {
@@ -139,9 +140,20 @@ class Editor {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 
+  // A loaded X server now and then refuses a connection (as the editor's
+  // launch retries for): xdotool then sent nothing, so it is run again. Any
+  // other failure is the test's.
   void xdotool(const std::string& arguments) const {
     const std::string command = "xdotool " + arguments;
-    if (std::system(command.c_str()) != 0) ADD_FAILURE() << "xdotool failed: " << command;
+    kinema_test::CliResult result;
+    for (int attempt = 0; attempt < 3; ++attempt) {
+      result = kinema_test::run_command(command);
+      if (result.status == 0) return;
+      if (result.output.find("Can't open display") == std::string::npos) break;
+      std::fprintf(stderr, "editor_harness: the X server refused xdotool; retrying\n");
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    ADD_FAILURE() << "xdotool failed: " << command << "\n" << result.output;
   }
 
   // Mouse, in window pixels.
