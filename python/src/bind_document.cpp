@@ -35,17 +35,6 @@ int clip_of(const PyDocument& d, const py::handle& clip) {
   return name_or_index(clip, names, "clip", d.doc.path.empty() ? "the document" : d.doc.path);
 }
 
-// A morph target as (set, target), each given by name or index.
-std::pair<int, int> morph_of(const PyDocument& d, const py::handle& mesh, const py::handle& target) {
-  const std::vector<MorphSet>& sets = d.rig().morphs;
-  std::vector<std::string> names;
-  for (const MorphSet& set : sets) names.push_back(set.name);
-  const int s = name_or_index(mesh, names, "mesh with morph targets", d.rig().path);
-  names.clear();
-  for (const MorphTarget& t : sets[s].targets) names.push_back(t.name);
-  return {s, name_or_index(target, names, "morph target", sets[s].name)};
-}
-
 py::dict target_dict(const IkTarget& target) {
   py::dict d;
   d["bone"] = target.bone;
@@ -137,11 +126,11 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
       .def_property_readonly("morph_weights", [](const PyDocument& d) { return d.doc.state.morph_weights; },
                              "the user's morph weights: one list per mesh with targets, one weight per target")
       .def("set_morph_weight", [](PyDocument& d, const py::object& mesh, const py::object& target, double weight) {
-        const auto [s, t] = morph_of(d, mesh, target);
+        const auto [s, t] = morph_target_of(d.rig(), mesh, target);
         d.execute(set_morph_weight(s, t, weight));
       }, py::arg("mesh"), py::arg("target"), py::arg("weight"))
       .def("morph_keys", [](const PyDocument& d, const py::object& mesh, const py::object& target) {
-        const auto [s, t] = morph_of(d, mesh, target);
+        const auto [s, t] = morph_target_of(d.rig(), mesh, target);
         std::vector<std::pair<double, double>> keys;
         if (const MorphTrack* track = find_morph_track(d.doc.state, s, t))
           for (const WeightKey& key : track->keys) keys.emplace_back(key.first, key.second);
@@ -149,11 +138,11 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
       }, py::arg("mesh"), py::arg("target"), "the target's keys in the current clip: [(time, weight)]")
       .def("insert_morph_key", [](PyDocument& d, const py::object& mesh, const py::object& target, double time,
                                   double weight) {
-        const auto [s, t] = morph_of(d, mesh, target);
+        const auto [s, t] = morph_target_of(d.rig(), mesh, target);
         d.execute(insert_morph_key(s, t, weight, time));
       }, py::arg("mesh"), py::arg("target"), py::arg("time"), py::arg("weight"))
       .def("delete_morph_key", [](PyDocument& d, const py::object& mesh, const py::object& target, double time) {
-        const auto [s, t] = morph_of(d, mesh, target);
+        const auto [s, t] = morph_target_of(d.rig(), mesh, target);
         d.execute(delete_morph_keys({MorphKeyRef{s, t, time}}));
       }, py::arg("mesh"), py::arg("target"), py::arg("time"))
       .def_property_readonly("targets", [](const PyDocument& d) {

@@ -41,23 +41,13 @@ Skeleton posed_skeleton(const Model& model, const py::object& angles) {
 // morphs: {mesh: {target: weight}}, mesh and target by name or index, on top of the pose's weights.
 void apply_morphs(const Model& model, const py::object& morphs, MorphWeights& weights) {
   if (morphs.is_none()) return;
-  for (const auto& [mesh_key, targets] : morphs.cast<py::dict>()) {
-    const std::string mesh = py::str(mesh_key);
-    const int s = morph_set_index(model.morphs, mesh);
-    if (s < 0)
-      throw py::value_error("morphs: no mesh with morph targets is named or numbered \"" + mesh + "\" in " +
-                            model.path + " (it has " + std::to_string(model.morphs.size()) + ")");
-    for (const auto& [target_key, weight] : targets.cast<py::dict>()) {
-      const std::string target = py::str(target_key);
-      const int t = morph_target_index(model.morphs[s], target);
-      if (t < 0)
-        throw py::value_error("morphs: mesh " + model.morphs[s].name + " has no target named or numbered \"" +
-                              target + "\"");
+  for (const auto& [mesh, targets] : morphs.cast<py::dict>())
+    for (const auto& [target, weight] : targets.cast<py::dict>()) {
+      const auto [s, t] = morph_target_of(model, mesh, target);
       const double w = weight.cast<double>();
-      if (!std::isfinite(w)) throw py::value_error("morphs: the weight of " + target + " is not finite");
+      if (!std::isfinite(w)) throw py::value_error("morphs: the weight of " + std::string(py::str(target)) + " is not finite");
       weights[s][t] = w;
     }
-  }
 }
 
 // The pose a call asks for, by the command line's rules: angles exclude time
@@ -91,10 +81,8 @@ std::shared_ptr<Gpu> gpu_or_default(const std::shared_ptr<Gpu>& gpu) { return gp
 
 // (#V, 3) float32 array that owns the floats (no copy).
 py::array float_rows(std::vector<float>&& values) {
-  auto* owned = new std::vector<float>(std::move(values));
-  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<float>*>(p); });
-  const py::ssize_t rows = static_cast<py::ssize_t>(owned->size() / 3);
-  return py::array(py::dtype::of<float>(), {rows, py::ssize_t(3)}, owned->data(), free_it);
+  const py::ssize_t rows = static_cast<py::ssize_t>(values.size() / 3);
+  return owning_array(std::move(values), {rows, py::ssize_t(3)});
 }
 
 py::object pose(Rig& rig, const py::object& time, const py::object& clip, const py::object& angles,
@@ -313,10 +301,7 @@ py::object render(const Rig& rig, const py::object& path, const py::object& time
     if (out) gpu::write_png(*out, image);
   }
   if (out) return py::none();
-  auto* owned = new std::vector<std::uint8_t>(std::move(image.rgba));
-  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
-  return py::array(py::dtype::of<std::uint8_t>(),
-                   {py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)}, owned->data(), free_it);
+  return owning_array(std::move(image.rgba), {py::ssize_t(image.height), py::ssize_t(image.width), py::ssize_t(4)});
 }
 
 std::string playblast(const Rig& rig, const std::string& path, const py::object& clip, const py::object& frames,
@@ -415,6 +400,19 @@ int name_or_index(const py::handle& given, const std::vector<std::string>& names
     throw py::value_error("no " + what + " " + std::to_string(index) + " in " + where + " (it has " +
                           std::to_string(names.size()) + ")");
   return static_cast<int>(index);
+}
+
+std::pair<int, int> morph_target_of(const Model& model, const py::handle& mesh, const py::handle& target) {
+  const std::string mesh_text = py::str(mesh), target_text = py::str(target);
+  const int s = morph_set_index(model.morphs, mesh_text);
+  if (s < 0)
+    throw py::value_error("no mesh with morph targets named or numbered \"" + mesh_text + "\" in " + model.path +
+                          " (it has " + std::to_string(model.morphs.size()) + ")");
+  const int t = morph_target_index(model.morphs[s], target_text);
+  if (t < 0)
+    throw py::value_error("mesh " + model.morphs[s].name + " has no morph target named \"" + target_text +
+                          "\" nor numbered so (it has " + std::to_string(model.morphs[s].targets.size()) + ")");
+  return {s, t};
 }
 
 int bone_index(const Model& model, const py::handle& bone) {

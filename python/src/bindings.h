@@ -52,6 +52,10 @@ int name_or_index(const py::handle& given, const std::vector<std::string>& names
 // A bone given by name or index, or a ValueError naming what exists.
 int bone_index(const Model& model, const py::handle& bone);
 
+// A morph target as (set, target), each given by name or index the way
+// `kinema pose --morph` names them (morph_names.h), or a ValueError.
+std::pair<int, int> morph_target_of(const Model& model, const py::handle& mesh, const py::handle& target);
+
 // An (n, 3) float64 array as a vector of rows, or a ValueError that names `what`.
 std::vector<Eigen::Vector3d> rows3(const py::handle& array, const char* what);
 
@@ -63,6 +67,14 @@ py::array view_of(const Matrix& m, const py::handle& owner) {
                   {Eigen::Index(sizeof(Scalar)), Eigen::Index(sizeof(Scalar)) * m.rows()}, m.data(), owner);
   py::detail::array_proxy(array.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return array;
+}
+
+// A numpy array of the given shape that owns a vector moved into it (no copy).
+template <typename T>
+py::array owning_array(std::vector<T>&& values, const std::vector<py::ssize_t>& shape) {
+  auto* owned = new std::vector<T>(std::move(values));
+  py::capsule free_it(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array(py::dtype::of<T>(), shape, owned->data(), free_it);
 }
 
 // A numpy array that owns an Eigen matrix moved into it (no copy).

@@ -57,15 +57,16 @@ void posed_mesh(const Model& model, const ModelPose& pose, SkinningMethod method
     if (NU) per_vertex_normals(U, model.F, *NU);
     return;
   }
-  Eigen::MatrixXd V, N, unused;
-  if (model.morphs.empty()) {
-    V = model.V;
-    if (NU) N = model.N;
-  } else {
-    morph_mesh(model.morphs, pose.morphs, model.V, model.N, V, N);
+  // The rest mesh is skinned in place unless morph targets move it first.
+  const Eigen::MatrixXd no_normals(0, 3);
+  Eigen::MatrixXd morphed, morphed_normals, unused;
+  const Eigen::MatrixXd* V = &model.V;
+  const Eigen::MatrixXd* N = &model.N;
+  if (!model.morphs.empty()) {
+    morph_mesh(model.morphs, pose.morphs, model.V, model.N, morphed, morphed_normals);
+    V = &morphed, N = &morphed_normals;
   }
-  if (!NU) N.resize(0, 3);
-  skin_reference(method, model.skin, V, N, pose.T, U, NU ? *NU : unused);
+  skin_reference(method, model.skin, *V, NU ? *N : no_normals, pose.T, U, NU ? *NU : unused);
 }
 
 }  // namespace kinema
