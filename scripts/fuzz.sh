@@ -36,9 +36,26 @@ seed() {  # seed TARGET: the files that start its corpus
     ply) ls assets/default/*.ply "$SHARED"/course/*.ply ;;
     dmat) ls assets/default/*.dmat "$SHARED"/course/*.dmat ;;
     course_json) ls assets/default/*.json "$SHARED"/course/*.json ;;
-    gltf) find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \) ;;
+    gltf) find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \); compressed_gltf_seeds ;;
     *) ;;
   esac 2>/dev/null || true
+}
+
+# Draco and meshopt versions of the project's morph rig and the shared glTF
+# rigs, made by gltf-transform when scripts/test.sh installed it, so that the
+# fuzzer starts inside the decoders instead of having to find their streams.
+compressed_gltf_seeds() {
+  local cli="$KINEMA_ROOT/.tools/gltf-transform/node_modules/@gltf-transform/cli/bin/cli.js"
+  local dir="$BUILD/seeds/gltf-compressed" file codec out
+  [ -f "$cli" ] && command -v node >/dev/null || return 0
+  mkdir -p "$dir"
+  for file in assets/morph/blob.gltf $(find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \)); do
+    for codec in draco meshopt; do
+      out="$dir/$(basename "${file%.*}").$codec.glb"
+      [ -f "$out" ] || node "$cli" "$codec" "$file" "$out" >/dev/null 2>&1 || true
+    done
+  done
+  ls "$dir"/*.glb
 }
 
 # "fast" when the command, replaying one input, succeeds within 1 s of CPU

@@ -5,7 +5,7 @@ set -euo pipefail
 KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libgtest-dev libbenchmark-dev xvfb xauth
+  libdraco-dev libmeshoptimizer-dev libgtest-dev libbenchmark-dev xvfb xauth
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   python3-dev python3-numpy pybind11-dev)
 # liborocos-kdl-dev: Orocos KDL, the peer IK solvers in bench/ik_kdl_bench.cpp (optional to CMake);
@@ -13,8 +13,10 @@ KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-driv
 # python3-pytest: the Python module's tests (python/tests)
 KINEMA_TEST_PACKAGES=(vulkan-validationlayers xdotool imagemagick nodejs liborocos-kdl-dev clang libclang-rt-14-dev python3
   python3-pytest)
-# The Khronos glTF-Validator, from the npm registry, for the export tests.
+# The Khronos glTF-Validator, from the npm registry, for the export tests;
+# gltf-transform, for the Draco and meshopt files of the compressed-glTF tests.
 KINEMA_GLTF_VALIDATOR_VERSION=2.0.0-dev.3.10
+KINEMA_GLTF_TRANSFORM_VERSION=4.5.1
 
 kinema_install() {
   local missing=()
@@ -29,18 +31,24 @@ kinema_install() {
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >&2
 }
 
-# Installs the glTF-Validator into .tools/gltf-validator (npm comes with
-# nodesource's nodejs; Debian packages it apart).
-kinema_install_gltf_validator() {
-  local dir="$KINEMA_ROOT/.tools/gltf-validator"
-  if [ -f "$dir/node_modules/gltf-validator/package.json" ] &&
-    grep -q "\"version\": \"$KINEMA_GLTF_VALIDATOR_VERSION\"" "$dir/node_modules/gltf-validator/package.json"; then
+# kinema_install_npm_tool NAME PACKAGE VERSION: installs an npm package into
+# .tools/NAME, unless that version is there (npm comes with nodesource's
+# nodejs; Debian packages it apart).
+kinema_install_npm_tool() {
+  local dir="$KINEMA_ROOT/.tools/$1" package="$2" version="$3"
+  if [ -f "$dir/node_modules/$package/package.json" ] &&
+    grep -q "\"version\": \"$version\"" "$dir/node_modules/$package/package.json"; then
     return 0
   fi
   command -v npm >/dev/null || kinema_install npm
-  echo "kinema: installing gltf-validator $KINEMA_GLTF_VALIDATOR_VERSION into $dir" >&2
+  echo "kinema: installing $package $version into $dir" >&2
   mkdir -p "$dir"
-  npm install --silent --no-audit --no-fund --prefix "$dir" "gltf-validator@$KINEMA_GLTF_VALIDATOR_VERSION" >&2
+  npm install --silent --no-audit --no-fund --prefix "$dir" "$package@$version" >&2
+}
+
+kinema_install_gltf_tools() {
+  kinema_install_npm_tool gltf-validator gltf-validator "$KINEMA_GLTF_VALIDATOR_VERSION"
+  kinema_install_npm_tool gltf-transform @gltf-transform/cli "$KINEMA_GLTF_TRANSFORM_VERSION"
 }
 
 # kinema_build DIR [--target T]... [cmake options...]: configure (Release unless

@@ -7,7 +7,7 @@
 # validation layer on.
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 kinema_install "${KINEMA_PACKAGES[@]}" "${KINEMA_TEST_PACKAGES[@]}"
-kinema_install_gltf_validator
+kinema_install_gltf_tools
 kinema_virtual_display
 export KINEMA_VALIDATION=1
 cd "$KINEMA_ROOT"

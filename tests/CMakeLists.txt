@@ -7,6 +7,8 @@ include(GoogleTest)
 find_program(KINEMA_NODE node)
 set(KINEMA_GLTF_VALIDATOR "${CMAKE_SOURCE_DIR}/.tools/gltf-validator/node_modules" CACHE PATH
     "node_modules folder holding the gltf-validator npm package")
+set(KINEMA_GLTF_TRANSFORM "${CMAKE_SOURCE_DIR}/.tools/gltf-transform/node_modules" CACHE PATH
+    "node_modules folder holding the @gltf-transform/cli npm package (compressed glTF test files)")
 
 add_library(kinema_test_support INTERFACE)
 target_include_directories(kinema_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -17,7 +19,8 @@ target_compile_definitions(kinema_test_support INTERFACE
   KINEMA_CLI_PATH="$<TARGET_FILE:kinema>"
   KINEMA_PROJECT_VERSION="${PROJECT_VERSION}"
   KINEMA_NODE="${KINEMA_NODE}"
-  KINEMA_GLTF_VALIDATOR="${KINEMA_GLTF_VALIDATOR}")
+  KINEMA_GLTF_VALIDATOR="${KINEMA_GLTF_VALIDATOR}"
+  KINEMA_GLTF_TRANSFORM="${KINEMA_GLTF_TRANSFORM}")
 target_link_libraries(kinema_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
 function(kinema_add_tests folder)
@@ -36,7 +39,7 @@ function(kinema_add_tests folder)
   endforeach()
 endfunction()
 
-kinema_add_tests(engine LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json)
+kinema_add_tests(engine LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json meshoptimizer::meshoptimizer)
 # The video encoder on made-up frames (no GPU); video_probe.h reads files back through FFmpeg.
 kinema_add_tests(video LIBRARIES kinema_video PkgConfig::FFMPEG)
 if(TARGET kinema_gpu)

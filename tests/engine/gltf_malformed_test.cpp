@@ -191,11 +191,17 @@ TEST(GltfMalformed, RejectsAFileWithNoMesh) {
   EXPECT_NE(error_of(f, "no_mesh").find("no mesh"), std::string::npos);
 }
 
-TEST(GltfMalformed, RejectsARequiredGeometryExtension) {
+// Draco and meshopt decode (gltf_meshopt_test, compressed_gltf_test); an
+// extension that changes what the meshes are and that Kinema cannot honour is
+// refused by name.
+TEST(GltfMalformed, RejectsARequiredGeometryExtensionItCannotHonour) {
   GltfFile f = two_joint_rig();
-  f.doc["extensionsUsed"] = {"KHR_draco_mesh_compression"};
-  f.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
-  EXPECT_NE(error_of(f, "draco").find("KHR_draco_mesh_compression"), std::string::npos);
+  f.doc["extensionsUsed"] = {"EXT_mesh_gpu_instancing"};
+  f.doc["extensionsRequired"] = {"EXT_mesh_gpu_instancing"};
+  const std::string error = error_of(f, "instancing");
+  EXPECT_NE(error.find("extensionsRequired[0]: requires extension EXT_mesh_gpu_instancing, which Kinema does not support"),
+            std::string::npos)
+      << error;
 }
 
 TEST(GltfMalformed, RejectsATruncatedGlb) {

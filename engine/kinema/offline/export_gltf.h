@@ -26,7 +26,9 @@
 //     views and accessors nothing uses any more (a replaced animation's) are
 //     dropped and the rest packed once each, so shared data stays shared;
 //     when the file uses an extension Kinema does not know, which may
-//     reference data by its own means, every byte stays instead.
+//     reference data by its own means, every byte stays instead. Draco and
+//     meshopt compression are not kept: the meshes are written decoded
+//     (gltf_decompress.h), as plain glTF, and left_out says so.
 // Run() throws when the file changed since the model was loaded from it
 // (another bone list or morph target count, a clip's animation missing) and
 // when a node to animate has a sheared matrix.

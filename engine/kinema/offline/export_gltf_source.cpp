@@ -33,6 +33,7 @@ struct Source {
   TransformAnimation nodes;
   std::vector<int> node_bone;  // #nodes, the first bone on each node, or -1
   std::vector<int> order;      // nodes, parents first
+  std::vector<std::string> decoded;  // the mesh compression the file used
 };
 
 Source read_source(const std::string& path, const Model& m) {
@@ -40,7 +41,7 @@ Source read_source(const std::string& path, const Model& m) {
   src.path = path;
   src.gltf = parse_gltf_document(path);
   try {
-    src.doc = json::parse(read_gltf_json(path));
+    src.doc = json::parse(read_gltf_json(path, &src.decoded));
   } catch (const json::exception& e) {
     throw Error(path, "", std::string("not valid JSON: ") + e.what());
   }
@@ -425,6 +426,8 @@ void write_into_source(GltfExportJob& job) {
   buffer.first_view = out.contains("bufferViews") ? static_cast<int>(out["bufferViews"].size()) : 0;
   buffer.first_accessor = out.contains("accessors") ? static_cast<int>(out["accessors"].size()) : 0;
   job.left_out.clear();
+  for (const std::string& name : src.decoded)
+    job.left_out.push_back(name + " (the meshes are written decoded, as plain glTF)");
 
   for (const int c : job.clips) {
     const Clip& clip = m.clips[c];

@@ -12,7 +12,9 @@
 //   types       allowed element types (TINYGLTF_TYPE_*); MAT4 is the only matrix type
 //   components  allowed component types (TINYGLTF_COMPONENT_TYPE_*)
 //   numbers     Integers: components read as they are, normalized forbidden;
-//               Reals: FLOAT, or integers that must be normalized (mapped to [0,1] or [-1,1])
+//               Reals: FLOAT, or integers that must be normalized (mapped to [0,1] or [-1,1]);
+//               Quantized: FLOAT, or integers normalized or read as they are
+//               (KHR_mesh_quantization's positions and texture coordinates)
 // Outputs:
 //   returns     width (numbers per element), count (elements, ≥ 1) and
 //               values (count·width numbers, element by element, all finite)
@@ -33,7 +35,7 @@ struct AccessorValues {
   const double* operator[](std::size_t element) const { return values.data() + element * width; }
 };
 
-enum class AccessorNumbers { Integers, Reals };
+enum class AccessorNumbers { Integers, Reals, Quantized };
 
 AccessorValues read_accessor(const std::string& file, const tinygltf::Model& gltf, int index,
                              const std::string& use, std::initializer_list<int> types,

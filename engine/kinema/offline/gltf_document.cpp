@@ -7,6 +7,8 @@
 #include <fstream>
 
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/export_gltf_parts.h"
+#include "kinema/offline/gltf_decompress.h"
 #include "kinema/offline/json_limits.h"
 #include "kinema/runtime/error.h"
 
@@ -118,6 +120,7 @@ struct GltfBytes {
   std::string bytes;
   bool binary = false;
   std::string_view json;
+  std::vector<std::string> decoded;  // mesh compression extensions decoded
 };
 
 GltfBytes read_gltf_bytes(const std::string& path) {
@@ -128,12 +131,26 @@ GltfBytes read_gltf_bytes(const std::string& path) {
   out.json = out.binary ? std::string_view(out.bytes).substr(20, word(out.bytes, 12)) : std::string_view(out.bytes);
   // tinygltf copies "extras" and "extensions" recursively (json_limits.h).
   check_json_limits(path, out.json);
+  if (uses_mesh_compression(out.json)) {
+    const std::string_view bin = out.binary && out.bytes.size() > 28 + out.json.size()
+                                     ? std::string_view(out.bytes).substr(28 + out.json.size(), word(out.bytes, 20 + out.json.size()))
+                                     : std::string_view();
+    PlainGltf plain = decompress_gltf(path, out.json, bin);
+    out.bytes = gltf_export::glb(std::move(plain.json), std::move(plain.bin));
+    out.binary = true;
+    out.json = std::string_view(out.bytes).substr(20, word(out.bytes, 12));
+    out.decoded = std::move(plain.decoded);
+  }
   return out;
 }
 
 }  // namespace
 
-std::string read_gltf_json(const std::string& path) { return std::string(read_gltf_bytes(path).json); }
+std::string read_gltf_json(const std::string& path, std::vector<std::string>* decoded) {
+  GltfBytes file = read_gltf_bytes(path);
+  if (decoded) *decoded = std::move(file.decoded);
+  return std::string(file.json);
+}
 
 tinygltf::Model parse_gltf_document(const std::string& path) {
   const GltfBytes file = read_gltf_bytes(path);

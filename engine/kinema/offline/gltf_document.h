@@ -10,6 +10,8 @@
 //     before tinygltf sees it
 //   - images are not decoded here: each keeps its encoded bytes (as_is), for
 //     load_gltf to decode the ones a material uses (decode_image.h)
+//   - Draco and meshopt mesh compression are decoded first
+//     (gltf_decompress.h): the model is the file's plain version
 //
 // Inputs:
 //   path     the .gltf or .glb file
@@ -20,6 +22,7 @@
 // warning text in problem when it refuses the file.
 #include <string>
 #include <tiny_gltf.h>
+#include <vector>
 
 namespace kinema {
 
@@ -27,7 +30,9 @@ tinygltf::Model parse_gltf_document(const std::string& path);
 
 // The file's JSON text exactly as stored (a .glb's JSON chunk), under the same
 // size, layout and JSON limits as parse_gltf_document: what export edits when
-// it writes a glTF source back.
-std::string read_gltf_json(const std::string& path);
+// it writes a glTF source back. A file with mesh compression gives the JSON
+// of its plain version, which the model parse_gltf_document gives describes,
+// and `decoded` (when given) names the extensions that were decoded.
+std::string read_gltf_json(const std::string& path, std::vector<std::string>* decoded = nullptr);
 
 }  // namespace kinema

@@ -27,6 +27,18 @@ namespace {
 
 using Numbers = AccessorNumbers;
 
+// KHR_mesh_quantization: positions, normals, texture coordinates and morph
+// deltas may be stored as integers, positions and texture coordinates even
+// unnormalized (the node's transform or the texture transform scales them).
+bool uses_quantization(const tinygltf::Model& gltf) {
+  return std::find(gltf.extensionsUsed.begin(), gltf.extensionsUsed.end(), "KHR_mesh_quantization") !=
+         gltf.extensionsUsed.end();
+}
+
+constexpr std::initializer_list<int> kQuantizedComponents = {
+    TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+    TINYGLTF_COMPONENT_TYPE_SHORT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT};
+
 std::string at(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
 
 // A quaternion that glTF requires to be unit, normalised; real files store it
@@ -319,10 +331,14 @@ void read_appearance(const std::string& file, const tinygltf::Model& gltf, const
   mesh.face_material.insert(mesh.face_material.end(), faces, material);
   int accessor;
   if (attribute(primitive, "TEXCOORD_0", accessor)) {
-    const AccessorValues uv = read_accessor(
-        file, gltf, accessor, place + ".attributes.TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
-        {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE, TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
-        Numbers::Reals);
+    const AccessorValues uv =
+        uses_quantization(gltf)
+            ? read_accessor(file, gltf, accessor, place + ".attributes.TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
+                            kQuantizedComponents, Numbers::Quantized)
+            : read_accessor(file, gltf, accessor, place + ".attributes.TEXCOORD_0", {TINYGLTF_TYPE_VEC2},
+                            {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE,
+                             TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT},
+                            Numbers::Reals);
     if (uv.count != vertices)
       throw Error(file, place + ".attributes.TEXCOORD_0", std::to_string(uv.count) + " elements for " +
                                                              std::to_string(vertices) + " vertices");
@@ -343,8 +359,12 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
                                  " (points or lines) is not supported; Kinema skins triangle meshes only");
   int accessor;
   if (!attribute(primitive, "POSITION", accessor)) throw Error(file, place, "has no POSITION attribute");
-  const AccessorValues positions = read_accessor(file, gltf, accessor, place + ".attributes.POSITION",
-                                                 {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+  const bool quantized = uses_quantization(gltf);
+  const AccessorValues positions =
+      quantized ? read_accessor(file, gltf, accessor, place + ".attributes.POSITION", {TINYGLTF_TYPE_VEC3},
+                                kQuantizedComponents, Numbers::Quantized)
+                : read_accessor(file, gltf, accessor, place + ".attributes.POSITION", {TINYGLTF_TYPE_VEC3},
+                                {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
   const std::size_t n = positions.count;
   const int base = static_cast<int>(mesh.has_normal.size());
   const std::size_t first_face = mesh.faces.size() / 3;
@@ -372,8 +392,12 @@ void read_primitive(const std::string& file, const tinygltf::Model& gltf, const 
 
   mesh.positions.insert(mesh.positions.end(), positions.values.begin(), positions.values.end());
   if (attribute(primitive, "NORMAL", accessor)) {
-    const AccessorValues normals = read_accessor(file, gltf, accessor, place + ".attributes.NORMAL",
-                                                 {TINYGLTF_TYPE_VEC3}, {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
+    const AccessorValues normals =
+        quantized ? read_accessor(file, gltf, accessor, place + ".attributes.NORMAL", {TINYGLTF_TYPE_VEC3},
+                                  {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT},
+                                  Numbers::Reals)
+                  : read_accessor(file, gltf, accessor, place + ".attributes.NORMAL", {TINYGLTF_TYPE_VEC3},
+                                  {TINYGLTF_COMPONENT_TYPE_FLOAT}, Numbers::Reals);
     if (normals.count != n)
       throw Error(file, place + ".attributes.NORMAL", std::to_string(normals.count) + " normals for " +
                                                           std::to_string(n) + " vertices");
@@ -471,9 +495,11 @@ void read_primitive_targets(const std::string& file, const tinygltf::Model& gltf
       const bool is_position = name == "POSITION", is_normal = name == "NORMAL";
       if (!is_position && !is_normal && name != "TANGENT")
         throw Error(file, tplace + "." + name, "is not a morph target attribute glTF defines (POSITION, NORMAL, TANGENT)");
+      // KHR_mesh_quantization lets position deltas be integers read as they are.
       const AccessorValues deltas = read_accessor(
           file, gltf, accessor, tplace + "." + name, {TINYGLTF_TYPE_VEC3},
-          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT}, Numbers::Reals);
+          {TINYGLTF_COMPONENT_TYPE_FLOAT, TINYGLTF_COMPONENT_TYPE_BYTE, TINYGLTF_COMPONENT_TYPE_SHORT},
+          uses_quantization(gltf) && !is_normal ? Numbers::Quantized : Numbers::Reals);
       if (deltas.count != vertices)
         throw Error(file, tplace + "." + name, std::to_string(deltas.count) + " deltas for " + std::to_string(vertices) + " vertices");
       if (is_position) position = deltas.values;
@@ -931,12 +957,13 @@ void read_materials(const std::string& file, const tinygltf::Model& gltf, Model&
   }
 }
 
-// Required extensions that change only appearance are harmless to a rig;
-// any other (Draco or meshopt compression, quantization, ...) would change
-// what the accessors mean, so the file is refused rather than misread.
+// Required extensions that change only appearance are harmless to a rig, and
+// quantized accessors decode like any other; any other would change what the
+// accessors mean, so the file is refused rather than misread. (Draco and
+// meshopt compression never get here: gltf_document.h decodes them.)
 void check_required_extensions(const std::string& file, const tinygltf::Model& gltf) {
   static const std::set<std::string> appearance = {"KHR_texture_transform", "KHR_texture_basisu", "EXT_texture_webp",
-                                                   "EXT_texture_avif", "KHR_lights_punctual"};
+                                                   "EXT_texture_avif", "KHR_lights_punctual", "KHR_mesh_quantization"};
   for (std::size_t i = 0; i < gltf.extensionsRequired.size(); ++i) {
     const std::string& name = gltf.extensionsRequired[i];
     if (name.compare(0, 14, "KHR_materials_") != 0 && !appearance.count(name))
