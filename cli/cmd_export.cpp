@@ -1,4 +1,4 @@
-// kinema export FILE [--clip K] [--fps F] --out OUT.gltf|OUT.glb: glTF 2.0 for other tools.
+// kinema export FILE [--clip K] [--fps F] [--compress meshopt] --out OUT.gltf|OUT.glb: glTF 2.0 for other tools.
 #include <iostream>
 
 #include "command.h"
@@ -9,11 +9,19 @@ namespace kinema::cli {
 namespace {
 
 int run_export(const std::vector<std::string>& args) {
-  const Arguments arguments = parse_arguments(args, {"--clip", "--fps", "--out"}, {});
+  const Arguments arguments = parse_arguments(args, {"--clip", "--fps", "--compress", "--out"}, {});
   const std::string input = single_input(arguments);
   const std::string output = required_output(arguments);
   const double fps = arguments.number("--fps", 60.0);
   if (fps < 1.0 || fps > 1000.0) throw UsageError("--fps expects a rate in [1, 1000], got " + std::to_string(fps));
+  GltfCompression compression = GltfCompression::None;
+  if (arguments.has("--compress")) {
+    const std::string codec = *arguments.value("--compress");
+    if (codec == "draco")
+      throw UsageError("--compress draco is not written: Kinema writes meshopt, which is lossless (Draco quantizes the mesh)");
+    if (codec != "meshopt") throw UsageError("--compress expects meshopt, got " + codec);
+    compression = GltfCompression::Meshopt;
+  }
 
   const OpenedFile loaded = open_rig_or_document(input);
   const Model& model = loaded.model;
@@ -23,7 +31,7 @@ int run_export(const std::vector<std::string>& args) {
   } else {
     for (size_t k = 0; k < model.clips.size(); ++k) clips.push_back(static_cast<int>(k));
   }
-  const GltfExportJob job = export_gltf(model, clips, fps, output, gltf_export_source(model, loaded.rig));
+  const GltfExportJob job = export_gltf(model, clips, fps, output, gltf_export_source(model, loaded.rig), compression);
   const WeightClamp& clamp = job.clamp;
   if (!job.left_out.empty()) {
     std::cerr << "kinema: left out of " << output << (job.source.empty() ? ", which Kinema reads past (kinema info lists them)" : "")
@@ -44,7 +52,7 @@ int run_export(const std::vector<std::string>& args) {
 }  // namespace
 
 KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
-               "usage: kinema export FILE [--clip K] [--fps F] --out OUT.gltf|OUT.glb\n\n"
+               "usage: kinema export FILE [--clip K] [--fps F] [--compress meshopt] --out OUT.gltf|OUT.glb\n\n"
                "A glTF FILE (or a document on a glTF rig) comes back as it came: its\n"
                "meshes with every vertex attribute and morph target, materials, textures\n"
                "(the same image bytes), cameras, lights, nodes, scenes, extensions and\n"
@@ -69,6 +77,9 @@ KINEMA_COMMAND("export", "write the rig, its skin and its clips as glTF 2.0",
                "clip's weights channels with it. What is left out is named on stderr.\n"
                "  --clip K   export only clip K (index or name); default: every clip\n"
                "  --fps F    sampling rate in [1, 1000] (default 60)\n"
+               "  --compress meshopt  store the buffers with EXT_meshopt_compression, losslessly\n"
+               "             (a reader needs the extension); default: plain glTF. A Draco or\n"
+               "             meshopt FILE is written decoded unless this is given.\n"
                "Clips are sampled at every key and at least F times a second, with more\n"
                "samples where needed, and written as LINEAR rotation channels (translation\n"
                "and scale where they move), since viewers slerp quaternions rather than\n"

@@ -42,6 +42,28 @@ TEST(ExportCli, GlbExtensionWritesBinaryGltf) {
   EXPECT_EQ(kinema_test::file_text(out).substr(0, 4), "glTF");
 }
 
+TEST(ExportCli, CompressMeshoptWritesTheExtensionAndLoadsAsThePlainFile) {
+  const std::string dir = kinema_test::scratch_dir("ExportCli.Compress");
+  ASSERT_EQ(run_kinema("export " + figure() + " --out " + quoted(dir + "/plain.glb")).status, 0);
+  const auto result = run_kinema("export " + figure() + " --compress meshopt --out " + quoted(dir + "/packed.glb"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  EXPECT_NE(kinema_test::file_text(dir + "/packed.glb").find("\"extensionsRequired\":[\"EXT_meshopt_compression\"]"),
+            std::string::npos);
+  EXPECT_LT(std::filesystem::file_size(dir + "/packed.glb"), std::filesystem::file_size(dir + "/plain.glb") / 2);
+  const kinema::Model plain = kinema::load_gltf(dir + "/plain.glb"), packed = kinema::load_gltf(dir + "/packed.glb");
+  EXPECT_EQ(packed.V, plain.V);
+  EXPECT_EQ(packed.skin.weights, plain.skin.weights);
+}
+
+TEST(ExportCli, CompressWithAnotherCodecIsAUsageError) {
+  const std::string out = kinema_test::scratch_dir("ExportCli.CompressOther") + "/x.glb";
+  const auto draco = run_kinema("export " + figure() + " --compress draco --out " + quoted(out));
+  EXPECT_EQ(draco.status, 2);
+  EXPECT_NE(draco.output.find("--compress draco is not written: Kinema writes meshopt"), std::string::npos) << draco.output;
+  EXPECT_EQ(run_kinema("export " + figure() + " --compress zip --out " + quoted(out)).status, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
 TEST(ExportCli, MissingOutIsAUsageError) {
   const auto result = run_kinema("export " + figure());
   EXPECT_EQ(result.status, 2);

@@ -3,12 +3,14 @@
 // level when no filter is used: the compressed file must load as exactly the
 // model the plain file gives, pose for pose. Malformed streams, modes,
 // counts, strides and fallback views are refused with errors that name them.
+// The export's own --compress meshopt must load as exactly its plain export.
 // (Files from another encoder, gltf-transform, with filters and quantization,
 // are checked on the shared rigs in tests/gpu/compressed_gltf_test.cpp.)
 #include <gtest/gtest.h>
 #include <meshoptimizer.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <stdexcept>
@@ -17,6 +19,7 @@
 #include "kinema/document/opened_file.h"
 #include "kinema/offline/export_gltf.h"
 #include "kinema/offline/load_gltf.h"
+#include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 #include "test_assets.h"
 
@@ -242,4 +245,39 @@ TEST(GltfMeshopt, RefusesAStreamOutsideItsBuffer) {
   first_meshopt(f, "ATTRIBUTES")["byteOffset"] = f.bin.size();
   const std::string error = load_error(write("outside", f.glb()));
   EXPECT_NE(error.find("EXT_meshopt_compression: lies outside its buffer"), std::string::npos) << error;
+}
+
+// `kinema export --compress meshopt`: the file is smaller and loads as
+// exactly the plain export, from a glTF source and rebuilt from a course rig.
+TEST(GltfMeshopt, CompressedExportLoadsAsExactlyThePlainExport) {
+  const std::string dir = kinema_test::scratch_dir("gltf_meshopt_compressed_export");
+  for (const std::string& input : {kinema_test::source_path("assets/morph/blob.gltf"),
+                                   kinema_test::source_path("assets/default/figure.json")}) {
+    SCOPED_TRACE(input);
+    const kinema::Model model = kinema::load_model(input);
+    std::vector<int> clips;
+    for (std::size_t c = 0; c < model.clips.size(); ++c) clips.push_back(static_cast<int>(c));
+    const std::string source = kinema::gltf_export_source(model, "");
+    for (const char* extension : {".glb", ".gltf"}) {
+      const std::string plain = dir + "/plain" + extension, packed = dir + "/packed" + extension;
+      kinema::export_gltf(model, clips, 30.0, plain, source);
+      kinema::export_gltf(model, clips, 30.0, packed, source, kinema::GltfCompression::Meshopt);
+      EXPECT_LT(std::filesystem::file_size(packed), std::filesystem::file_size(plain) / 2);
+      EXPECT_NE(read_all(packed).find("EXT_meshopt_compression"), std::string::npos);
+      const kinema::Model a = kinema::load_gltf(plain), b = kinema::load_gltf(packed);
+      EXPECT_EQ(a.V, b.V);
+      EXPECT_EQ(a.F, b.F);
+      EXPECT_EQ(a.N, b.N);
+      EXPECT_EQ(a.skin.weights, b.skin.weights);
+      EXPECT_EQ(a.skin.bones(), b.skin.bones());
+      ASSERT_EQ(a.clips.size(), b.clips.size());
+      for (std::size_t c = 0; c < a.clips.size(); ++c)
+        for (const double t : {0.0, 0.4, 0.9}) {
+          Eigen::MatrixXd ua, ub;
+          kinema::posed_mesh(a, kinema::model_pose_at(a, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ua, nullptr);
+          kinema::posed_mesh(b, kinema::model_pose_at(b, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ub, nullptr);
+          EXPECT_EQ(ua, ub) << "clip " << c << " at " << t;
+        }
+    }
+  }
 }

@@ -12,7 +12,9 @@
 // the first pose, and compared with it at 20 times of every clip. The GPU
 // pose of the compressed file is compared with its CPU pose (1e-6 of the
 // size, SPEC §4). Every compressed file exports as plain glTF that the
-// Khronos validator passes; a corrupt Draco stream is refused by name.
+// Khronos validator passes; a corrupt Draco stream is refused by name. And
+// Kinema's own `export --compress meshopt`, decoded by gltf-transform, holds
+// exactly the plain export's mesh and skin.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -26,6 +28,7 @@
 #include "kinema/gpu/gpu_skinner.h"
 #include "kinema/offline/export_gltf.h"
 #include "kinema/offline/load_gltf.h"
+#include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 #include "test_assets.h"
 #include "validated_gpu_test.h"
@@ -205,5 +208,43 @@ TEST_F(CompressedGltf, RefusesACorruptDracoStream) {
     EXPECT_EQ(e.file(), path);
     EXPECT_NE(std::string(e.what()).find("KHR_draco_mesh_compression: the Draco stream is malformed"), std::string::npos)
         << e.what();
+  }
+}
+
+// `kinema export --compress meshopt` read by another decoder: gltf-transform
+// copies the file out decoded, and that loads with exactly the plain export's
+// mesh and weights.
+TEST_F(CompressedGltf, MeshoptExportDecodesExactlyInGltfTransform) {
+  REQUIRE_GLTF_TRANSFORM();
+  std::vector<std::string> inputs = {kinema_test::source_path("assets/morph/blob.gltf"),
+                                     kinema_test::source_path("assets/default/figure.json")};
+  for (const Rig& rig : rigs())
+    if (!rig.path.empty() && std::string(rig.name) != "blob") inputs.push_back(rig.path);
+  for (const std::string& input : inputs) {
+    SCOPED_TRACE(input);
+    const std::string dir = kinema_test::scratch_dir("compressed_gltf_meshopt_export_" + std::filesystem::path(input).stem().string());
+    const kinema::Model model = kinema::load_model(input);
+    std::vector<int> clips;
+    for (std::size_t c = 0; c < model.clips.size(); ++c) clips.push_back(static_cast<int>(c));
+    const std::string source = kinema::gltf_export_source(model, "");
+    kinema::export_gltf(model, clips, 30.0, dir + "/plain.glb", source);
+    kinema::export_gltf(model, clips, 30.0, dir + "/packed.glb", source, kinema::GltfCompression::Meshopt);
+    const kinema_test::CliResult copied = kinema_test::gltf_transform("copy", dir + "/packed.glb", dir + "/decoded.glb");
+    ASSERT_EQ(copied.status, 0) << copied.output;
+    ASSERT_EQ(kinema_test::file_text(dir + "/decoded.glb").find("EXT_meshopt_compression"), std::string::npos);
+    const kinema::Model a = kinema::load_gltf(dir + "/plain.glb"), b = kinema::load_gltf(dir + "/decoded.glb");
+    EXPECT_EQ(a.V, b.V);
+    EXPECT_EQ(a.F, b.F);
+    EXPECT_EQ(a.skin.weights, b.skin.weights);
+    EXPECT_EQ(a.skin.bones(), b.skin.bones());
+    ASSERT_EQ(a.clips.size(), b.clips.size());
+    for (std::size_t c = 0; c < a.clips.size(); ++c) {
+      Eigen::MatrixXd ua, ub;
+      pose(a, static_cast<int>(c), 0.5 * (a.clips[c].start() + a.clips[c].end()), ua);
+      pose(b, static_cast<int>(c), 0.5 * (b.clips[c].start() + b.clips[c].end()), ub);
+      // gltf-transform writes a node's matrix as the TRS it equals, in
+      // single precision, so poses agree to rounding, the mesh to the bit.
+      EXPECT_LE((ua - ub).rowwise().norm().maxCoeff(), 1e-6 * a.skin.size) << "clip " << c;
+    }
   }
 }

@@ -593,18 +593,14 @@ void GltfExportJob::Run() {
     document["samplers"] = samplers;
     document["images"] = images;
   }
-  json buffer_json = {{"byteLength", buffer.bin.size()}};
-  if (!binary) buffer_json["uri"] = "data:application/octet-stream;base64," + base64(buffer.bin);
-  document["buffers"] = json::array({buffer_json});
-
-  bytes = binary ? glb(document.dump(), buffer.bin) : document.dump(1) + "\n";
+  bytes = file_bytes(std::move(document), std::move(buffer.bin), binary, compression);
   samples = sample_count;
   clamp = weight_clamp;
   left_out = m.unkept;
 }
 
 GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path,
-                          const std::string& source) {
+                          const std::string& source, GltfCompression compression) {
   std::string extension = std::filesystem::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -614,6 +610,7 @@ GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, dou
   job.fps = fps;
   job.binary = extension == ".glb";
   job.source = source;
+  job.compression = compression;
   job.Run();
   write_file_atomically(path, job.bytes);
   job.bytes.clear();

@@ -151,6 +151,10 @@ struct WeightClamp {
   int probe_poses = 0;      // over these poses: each bone bent 90° (θ2) alone
 };
 
+// How the buffer views are stored: as they are, or compressed with
+// EXT_meshopt_compression (lossless: gltf_meshopt_encode.h).
+enum class GltfCompression { None, Meshopt };
+
 struct GltfExportJob {
   // Inputs
   const Model* model = nullptr;
@@ -158,6 +162,7 @@ struct GltfExportJob {
   double fps = 60.0;       // samples per second between keys
   bool binary = false;     // .glb instead of .gltf
   std::string source;      // the glTF file the model was loaded from, or "" to rebuild the file
+  GltfCompression compression = GltfCompression::None;
 
   // Outputs
   std::string bytes;     // the whole file
@@ -173,7 +178,7 @@ struct GltfExportJob {
 // writes the result with write_file_atomically; returns the job, its bytes
 // cleared.
 GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, double fps, const std::string& path,
-                          const std::string& source);
+                          const std::string& source, GltfCompression compression = GltfCompression::None);
 
 // The glTF file to export a model from: its own file for a glTF model, else
 // "" (rebuild it). `rig` is a document's rig file, "" for a rig.

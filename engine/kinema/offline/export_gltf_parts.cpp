@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "kinema/offline/export_gltf.h"
+#include "kinema/offline/gltf_meshopt_encode.h"
 #include "kinema/runtime/pose_at.h"
 
 namespace kinema::gltf_export {
@@ -82,6 +83,18 @@ std::string base64(const std::string& bytes) {
     for (std::size_t k = 0; k < 4; ++k) out.push_back(k <= n ? alphabet[(v >> (18 - 6 * k)) & 63] : '=');
   }
   return out;
+}
+
+std::string file_bytes(json document, std::string bin, bool binary, GltfCompression compression) {
+  if (compression == GltfCompression::Meshopt && !bin.empty()) {
+    compress_meshopt(document, bin);
+  } else if (!bin.empty()) {
+    document["buffers"] = json::array({{{"byteLength", bin.size()}}});
+  } else {
+    document.erase("buffers");
+  }
+  if (!binary && !bin.empty()) document["buffers"][0]["uri"] = "data:application/octet-stream;base64," + base64(bin);
+  return binary ? glb(document.dump(), std::move(bin)) : document.dump(1) + "\n";
 }
 
 std::string glb(std::string json_text, std::string bin) {

@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "kinema/offline/export_gltf.h"
 #include "kinema/runtime/model.h"
 
 namespace kinema::gltf_export {
@@ -67,6 +68,12 @@ std::string base64(const std::string& bytes);
 
 // The .glb container: a JSON chunk and a BIN chunk, each padded to 4 bytes.
 std::string glb(std::string json_text, std::string bin);
+
+// The exported file's bytes: the document with `bin` as its one buffer (the
+// BIN chunk of a .glb, a data URI in a .gltf; none when empty), its views
+// compressed with EXT_meshopt_compression first when asked
+// (gltf_meshopt_encode.h).
+std::string file_bytes(json document, std::string bin, bool binary, GltfCompression compression);
 
 // A node's local transform, decomposed as glTF stores it.
 struct LocalTRS {

@@ -500,15 +500,8 @@ void write_into_source(GltfExportJob& job) {
   for (const tinygltf::Buffer& source_buffer : src.gltf.buffers)
     data.push_back({reinterpret_cast<const char*>(source_buffer.data.data()), source_buffer.data.size()});
   data.push_back(buffer.bin);
-  const std::string bin = merge_buffers(src, data, compact, out);
-  if (bin.empty()) {
-    out.erase("buffers");
-  } else {
-    json merged = {{"byteLength", bin.size()}};
-    if (!job.binary) merged["uri"] = "data:application/octet-stream;base64," + base64(bin);
-    out["buffers"] = json::array({merged});
-  }
-  job.bytes = job.binary ? glb(out.dump(), bin) : out.dump(1) + "\n";
+  std::string bin = merge_buffers(src, data, compact, out);
+  job.bytes = file_bytes(std::move(out), std::move(bin), job.binary, job.compression);
   job.clamp = WeightClamp();
 }
 
