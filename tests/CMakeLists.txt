@@ -23,9 +23,17 @@ target_compile_definitions(kinema_test_support INTERFACE
   KINEMA_GLTF_TRANSFORM="${KINEMA_GLTF_TRANSFORM}")
 target_link_libraries(kinema_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
+# Every test file includes GoogleTest and most include Eigen and nlohmann
+# json, which were most of each file's compile time (CI builds the tests
+# twice, in Release and under the sanitizers): the first test of a folder
+# precompiles them and the folder's other tests reuse its header.
+set(KINEMA_TEST_PRECOMPILED <gtest/gtest.h> <Eigen/Dense> <Eigen/Geometry> <nlohmann/json.hpp>
+  <algorithm> <cmath> <filesystem> <fstream> <map> <memory> <sstream> <string> <vector>)
+
 function(kinema_add_tests folder)
   cmake_parse_arguments(ARG "" "" "LIBRARIES;PROPERTIES" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  set(precompiled "")
   foreach(source ${sources})
     get_filename_component(name ${source} NAME_WE)
     set(target ${folder}_${name})
@@ -33,7 +41,13 @@ function(kinema_add_tests folder)
     # The test code itself is built for compile speed: the libraries and
     # programs it tests keep the build type's optimisation (-O3 in Release).
     target_compile_options(${target} PRIVATE -O1)
-    target_link_libraries(${target} PRIVATE kinema_test_support ${ARG_LIBRARIES})
+    target_link_libraries(${target} PRIVATE kinema_test_support nlohmann_json::nlohmann_json ${ARG_LIBRARIES})
+    if(precompiled)
+      target_precompile_headers(${target} REUSE_FROM ${precompiled})
+    else()
+      target_precompile_headers(${target} PRIVATE ${KINEMA_TEST_PRECOMPILED})
+      set(precompiled ${target})
+    endif()
     gtest_discover_tests(${target} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
       DISCOVERY_TIMEOUT 60 PROPERTIES ${ARG_PROPERTIES})
   endforeach()
