@@ -166,8 +166,15 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         save_document(d.doc, to);
         d.history.mark_saved();
       }, py::arg("path") = py::none(), "writes the .kinema file whole or not at all")
-      .def("export", [](const PyDocument& d, const std::string& path, const py::object& clip, double fps) {
+      .def("export", [](const PyDocument& d, const std::string& path, const py::object& clip, double fps,
+                        const py::object& compress) {
         if (fps < 1.0 || fps > 1000.0) throw py::value_error("fps must lie in [1, 1000]");
+        GltfCompression compression = GltfCompression::None;
+        if (!compress.is_none()) {
+          if (compress.cast<std::string>() != "meshopt")
+            throw py::value_error("compress must be None or \"meshopt\" (Kinema writes meshopt, which is lossless)");
+          compression = GltfCompression::Meshopt;
+        }
         const Model model = document_model(d.doc);
         std::vector<int> clips;
         if (clip.is_none()) {
@@ -176,9 +183,10 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
           clips.push_back(clip_of(d, clip));
         }
         py::gil_scoped_release unlocked;
-        return export_gltf(model, clips, fps, path, gltf_export_source(model, d.rig().path)).left_out;
-      }, py::arg("path"), py::arg("clip") = py::none(), py::arg("fps") = 60.0,
-         "writes glTF 2.0 as kinema export does; returns what it left out (one line per kind)")
+        return export_gltf(model, clips, fps, path, gltf_export_source(model, d.rig().path), compression).left_out;
+      }, py::arg("path"), py::arg("clip") = py::none(), py::arg("fps") = 60.0, py::arg("compress") = py::none(),
+         "writes glTF 2.0 as kinema export does (compress=\"meshopt\": as --compress meshopt); returns what it "
+         "left out (one line per kind)")
       .def("rig", [](const PyDocument& d) {
         auto rig = std::make_shared<Rig>();
         rig->file = std::make_shared<const OpenedFile>(opened_document(d.doc));

@@ -99,6 +99,17 @@ def test_export_writes_gltf_that_reimports_with_the_documents_motion(tmp_path):
         kinema.Document.new(FIGURE).save()
 
 
+def test_export_compresses_with_meshopt_losslessly(tmp_path):
+    doc = kinema.Document.new(BLOB)
+    plain, packed = str(tmp_path / "plain.glb"), str(tmp_path / "packed.glb")
+    doc.export(plain)
+    doc.export(packed, compress="meshopt")
+    assert b"EXT_meshopt_compression" in open(packed, "rb").read()
+    np.testing.assert_array_equal(kinema.load(packed).pose(time=0.5), kinema.load(plain).pose(time=0.5))
+    with pytest.raises(ValueError, match="compress must be None or"):
+        doc.export(packed, compress="draco")
+
+
 def test_morph_weights_and_keys_are_edited_by_name_and_pose_the_mesh(tmp_path):
     doc = kinema.Document.new(BLOB)
     mesh = doc.rig().morph_targets[0]["mesh"]
