@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "gltf_test_file.h"
+#include "gltf_textured_quad.h"
 #include "kinema/offline/load_gltf.h"
 #include "kinema/runtime/error.h"
 #include "test_assets.h"
@@ -55,6 +56,22 @@ TEST(GltfMalformed, RejectsABufferViewRunningPastItsBuffer) {
   GltfFile f = two_joint_rig();
   f.doc["bufferViews"][0]["byteLength"] = f.bin.size() + 4;
   EXPECT_NE(error_of(f, "view_bounds").find("bufferViews[0]"), std::string::npos);
+}
+
+// tinygltf reads an image's view without checking it (a fuzzed Fox read one
+// byte past its buffer): the view is refused before tinygltf sees it.
+TEST(GltfMalformed, RejectsAnImageViewRunningPastItsBuffer) {
+  GltfFile f = textured_quad();
+  const int view = f.doc["images"][0]["bufferView"];
+  f.doc["bufferViews"][view]["byteLength"] = f.doc["bufferViews"][view]["byteLength"].get<std::size_t>() + 1;
+  for (const bool binary : {false, true}) {
+    const std::string path = write(binary ? "image_view_glb" : "image_view", binary ? f.glb() : f.text(),
+                                   binary ? "rig.glb" : "rig.gltf");
+    const std::string error = load_error(path);
+    EXPECT_NE(error.find("bufferViews[" + std::to_string(view) + "]: lies outside its buffer (read as images[0].bufferView)"),
+              std::string::npos)
+        << error;
+  }
 }
 
 TEST(GltfMalformed, RejectsAJointIndexBeyondTheSkin) {

@@ -281,3 +281,16 @@ TEST(GltfMeshopt, CompressedExportLoadsAsExactlyThePlainExport) {
     }
   }
 }
+
+TEST(GltfMeshopt, RefusesAViewFarLargerThanItsStreamCanDecodeTo) {
+  MeshoptFile f = meshopt_compressed(read_blob());
+  for (json& view : f.doc["bufferViews"])
+    if (view.contains("extensions") && view["extensions"]["EXT_meshopt_compression"]["mode"] == "ATTRIBUTES") {
+      view["byteLength"] = std::size_t(1) << 30;  // a GiB from a few hundred bytes
+      view["byteOffset"] = f.fallback_bytes;
+      f.fallback_bytes += std::size_t(1) << 30;
+      break;
+    }
+  const std::string error = load_error(write("ratio", f.glb()));
+  EXPECT_NE(error.find("more than meshopt decodes from it"), std::string::npos) << error;
+}

@@ -155,6 +155,7 @@ class Decompressor {
     json& buffers = list("buffers");
     data_.resize(buffers.size());
     fallback_.assign(buffers.size(), false);
+    fallback_length_.assign(buffers.size(), 0);
     for (std::size_t b = 0; b < buffers.size(); ++b) {
       const std::string place = at("buffers", b);
       const json& buffer = buffers[b];
@@ -162,6 +163,7 @@ class Decompressor {
       const std::uint64_t length = count(buffer, "byteLength", place, kMaxInputBytes);
       if (const json* meshopt = extension(buffer, kMeshopt); meshopt && meshopt->is_object() && meshopt->value("fallback", false)) {
         fallback_[b] = true;
+        fallback_length_[b] = length;
         continue;
       }
       const std::string uri = text(buffer, "uri", place, "");
@@ -195,6 +197,8 @@ class Decompressor {
     const std::uint64_t length = count(view, "byteLength", place, kMaxInputBytes);
     std::string bytes;
     if (meshopt) {
+      if (offset + length > (fallback_[buffer] ? fallback_length_[buffer] : data_[buffer].size()))
+        fail(place, "lies outside its buffer");
       bytes = decode_meshopt(place + ".extensions." + kMeshopt, *meshopt, length);
       erase_extension(view, kMeshopt);
       decoded_.insert(kMeshopt);
@@ -229,6 +233,12 @@ class Decompressor {
     if (elements * stride > view_length)
       fail(place, std::to_string(elements) + " elements of " + std::to_string(stride) + " bytes do not fit the " +
                       std::to_string(view_length) + " bytes of the view");
+    // meshoptimizer's codecs give at most 64 bytes for every byte of a stream
+    // (2 header bits per 16 bytes of a vertex byte channel; the index codecs
+    // far less): a view claiming more would be allocated for nothing.
+    if (view_length > 64 * length + 1024)
+      fail(place, "declares " + std::to_string(view_length) + " bytes for a stream of " + std::to_string(length) +
+                      ", more than meshopt decodes from it");
     const auto* source = reinterpret_cast<const unsigned char*>(data_[buffer].data() + offset);
     std::string out(view_length, '\0');
     int status = -1;
@@ -455,6 +465,7 @@ class Decompressor {
   json doc_;
   std::vector<std::string> data_;
   std::vector<bool> fallback_;
+  std::vector<std::uint64_t> fallback_length_;  // the byteLength a fallback buffer declares
   std::set<std::string> decoded_;
   Output out_;
 };

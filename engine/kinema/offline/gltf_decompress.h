@@ -15,8 +15,10 @@
 //
 // Untrusted input: buffers are found under gltf_document.h's path and size
 // rules; a view is decoded only into the byte length its own fallback view
-// declares, and the decoded total stays under kMaxInputBytes; every count,
-// stride, mode and filter is checked before a decoder sees it.
+// declares, at most 64 times its stream (what meshopt's codecs can give),
+// and the decoded total stays under kMaxInputBytes; every count, stride,
+// mode and filter is checked before a decoder sees it. Draco sizes its
+// decoding by its own stream's header (libFuzzer keeps it under 1 GiB).
 //
 // Inputs:
 //   file      the glTF file's path, for errors and for its external buffers

@@ -5,6 +5,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/export_gltf_parts.h"
@@ -115,6 +116,43 @@ std::string trimmed(std::string s) {
   return s;
 }
 
+// tinygltf hands an image's buffer view to the image callback without
+// checking that the view lies inside its buffer, so a file whose view runs
+// past it would be read out of bounds: such views are refused first. (The
+// loader's accessors check their own views, gltf_accessor.h.)
+void check_image_views(const std::string& path, std::string_view json_text) {
+  if (json_text.find("\"images\"") == std::string_view::npos) return;
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(json_text);
+  } catch (const nlohmann::json::exception&) {
+    return;  // tinygltf says what is wrong with it
+  }
+  auto unsigned_at = [](const nlohmann::json& object, const char* key, long long fallback) -> long long {
+    if (!object.is_object() || !object.contains(key)) return fallback;
+    return object[key].is_number_integer() ? object[key].get<long long>() : -1;
+  };
+  if (!doc.is_object() || !doc.contains("images") || !doc["images"].is_array()) return;
+  const nlohmann::json& images = doc["images"];
+  const nlohmann::json views = doc.value("bufferViews", nlohmann::json::array());
+  const nlohmann::json buffers = doc.value("buffers", nlohmann::json::array());
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const long long v = unsigned_at(images[i], "bufferView", -2);
+    if (v == -2) continue;
+    const std::string place = "images[" + std::to_string(i) + "].bufferView";
+    if (v < 0 || !views.is_array() || v >= static_cast<long long>(views.size()))
+      throw Error(path, place, "names no buffer view");
+    const nlohmann::json& view = views[v];
+    const long long b = unsigned_at(view, "buffer", -1), offset = unsigned_at(view, "byteOffset", 0),
+                    length = unsigned_at(view, "byteLength", -1);
+    const long long size = b >= 0 && buffers.is_array() && b < static_cast<long long>(buffers.size())
+                               ? unsigned_at(buffers[b], "byteLength", -1)
+                               : -1;
+    if (size < 0 || offset < 0 || length < 0 || offset > size || length > size - offset)
+      throw Error(path, "bufferViews[" + std::to_string(v) + "]", "lies outside its buffer (read as " + place + ")");
+  }
+}
+
 // The file's bytes and, within them, its JSON, both checked.
 struct GltfBytes {
   std::string bytes;
@@ -131,6 +169,7 @@ GltfBytes read_gltf_bytes(const std::string& path) {
   out.json = out.binary ? std::string_view(out.bytes).substr(20, word(out.bytes, 12)) : std::string_view(out.bytes);
   // tinygltf copies "extras" and "extensions" recursively (json_limits.h).
   check_json_limits(path, out.json);
+  check_image_views(path, out.json);
   if (uses_mesh_compression(out.json)) {
     const std::string_view bin = out.binary && out.bytes.size() > 28 + out.json.size()
                                      ? std::string_view(out.bytes).substr(28 + out.json.size(), word(out.bytes, 20 + out.json.size()))
