@@ -23,6 +23,10 @@ if(KINEMA_NATIVE)
   add_compile_options(-march=native)
 endif()
 if(KINEMA_SANITIZE)
+  # -O1, not -O3: under the sanitizers it halves the compile time of the
+  # heaviest files (export_gltf.cpp 59 s -> 30 s of CPU), which CI pays for
+  # every file, and the checks are the same.
+  string(REPLACE "-O3" "-O1" CMAKE_CXX_FLAGS_RELEASE "${CMAKE_CXX_FLAGS_RELEASE}")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
