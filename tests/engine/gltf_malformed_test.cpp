@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "gltf_load_error.h"
 #include "gltf_test_file.h"
 #include "gltf_textured_quad.h"
 #include "kinema/offline/load_gltf.h"
@@ -16,17 +17,6 @@ using namespace gltf_test;
 
 namespace {
 
-// The error load_gltf raises for the file (failing the test if it raises none).
-std::string load_error(const std::string& path) {
-  try {
-    kinema::load_gltf(path);
-  } catch (const kinema::Error& e) {
-    EXPECT_EQ(e.file(), path);
-    return e.what();
-  }
-  ADD_FAILURE() << path << " loaded without an error";
-  return "";
-}
 
 std::string write(const std::string& name, const std::string& text, const std::string& file = "rig.gltf") {
   const std::string path = kinema_test::scratch_dir("gltf_malformed_" + name) + "/" + file;

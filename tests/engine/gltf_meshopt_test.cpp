@@ -15,6 +15,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "gltf_load_error.h"
 #include "gltf_test_file.h"
 #include "kinema/document/opened_file.h"
 #include "kinema/offline/export_gltf.h"
@@ -118,15 +119,22 @@ std::string write(const std::string& name, const std::string& bytes, const std::
   return path;
 }
 
-std::string load_error(const std::string& path) {
-  try {
-    kinema::load_gltf(path);
-  } catch (const kinema::Error& e) {
-    EXPECT_EQ(e.file(), path);
-    return e.what();
-  }
-  ADD_FAILURE() << path << " loaded without an error";
-  return "";
+// The same mesh, skin, morph targets and clips, posed to the bit.
+void expect_same_model(const kinema::Model& a, const kinema::Model& b) {
+  EXPECT_EQ(a.V, b.V);
+  EXPECT_EQ(a.F, b.F);
+  EXPECT_EQ(a.N, b.N);
+  EXPECT_EQ(a.skin.weights, b.skin.weights);
+  EXPECT_EQ(a.skin.bones(), b.skin.bones());
+  ASSERT_EQ(a.morphs.size(), b.morphs.size());
+  ASSERT_EQ(a.clips.size(), b.clips.size());
+  for (std::size_t c = 0; c < a.clips.size(); ++c)
+    for (const double t : {0.0, 0.37, 0.81, 1.5}) {
+      Eigen::MatrixXd ua, ub;
+      kinema::posed_mesh(a, kinema::model_pose_at(a, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ua, nullptr);
+      kinema::posed_mesh(b, kinema::model_pose_at(b, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ub, nullptr);
+      EXPECT_EQ(ua, ub) << "clip " << c << " at " << t;
+    }
 }
 
 // The first compressed view's extension object.
@@ -145,21 +153,8 @@ TEST(GltfMeshopt, LoadsAsExactlyThePlainFile) {
   ASSERT_GT(compressed.fallback_bytes, plain.bin.size() / 2);  // most of the data went through the codec
   const kinema::Model a = kinema::load_gltf(write("plain", plain.glb()));
   const kinema::Model b = kinema::load_gltf(write("compressed", compressed.glb()));
-  EXPECT_EQ(a.V, b.V);
-  EXPECT_EQ(a.F, b.F);
-  EXPECT_EQ(a.N, b.N);
-  EXPECT_EQ(a.skin.weights, b.skin.weights);
-  EXPECT_EQ(a.skin.bones(), b.skin.bones());
-  ASSERT_EQ(a.morphs.size(), b.morphs.size());
-  ASSERT_EQ(a.clips.size(), b.clips.size());
   ASSERT_FALSE(a.clips.empty());
-  for (std::size_t c = 0; c < a.clips.size(); ++c)
-    for (const double t : {0.0, 0.37, 0.81, 1.5}) {
-      Eigen::MatrixXd ua, ub;
-      kinema::posed_mesh(a, kinema::model_pose_at(a, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ua, nullptr);
-      kinema::posed_mesh(b, kinema::model_pose_at(b, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ub, nullptr);
-      EXPECT_EQ(ua, ub) << "clip " << c << " at " << t;
-    }
+  expect_same_model(a, b);
 }
 
 TEST(GltfMeshopt, ExportWritesThePlainFile) {
@@ -264,20 +259,7 @@ TEST(GltfMeshopt, CompressedExportLoadsAsExactlyThePlainExport) {
       kinema::export_gltf(model, clips, 30.0, packed, source, kinema::GltfCompression::Meshopt);
       EXPECT_LT(std::filesystem::file_size(packed), std::filesystem::file_size(plain) / 2);
       EXPECT_NE(read_all(packed).find("EXT_meshopt_compression"), std::string::npos);
-      const kinema::Model a = kinema::load_gltf(plain), b = kinema::load_gltf(packed);
-      EXPECT_EQ(a.V, b.V);
-      EXPECT_EQ(a.F, b.F);
-      EXPECT_EQ(a.N, b.N);
-      EXPECT_EQ(a.skin.weights, b.skin.weights);
-      EXPECT_EQ(a.skin.bones(), b.skin.bones());
-      ASSERT_EQ(a.clips.size(), b.clips.size());
-      for (std::size_t c = 0; c < a.clips.size(); ++c)
-        for (const double t : {0.0, 0.4, 0.9}) {
-          Eigen::MatrixXd ua, ub;
-          kinema::posed_mesh(a, kinema::model_pose_at(a, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ua, nullptr);
-          kinema::posed_mesh(b, kinema::model_pose_at(b, static_cast<int>(c), t), kinema::SkinningMethod::Lbs, ub, nullptr);
-          EXPECT_EQ(ua, ub) << "clip " << c << " at " << t;
-        }
+      expect_same_model(kinema::load_gltf(plain), kinema::load_gltf(packed));
     }
   }
 }
