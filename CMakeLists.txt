@@ -42,6 +42,8 @@ find_package(TinyGLTF REQUIRED)
 # Compressed glTF: KHR_draco_mesh_compression and EXT_meshopt_compression decode with them.
 find_package(draco REQUIRED)
 find_package(meshoptimizer REQUIRED)
+# FBX, Collada, BVH, OBJ and PLY: Assimp reads them (load_assimp.h).
+find_package(assimp 5.2 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Vulkan REQUIRED COMPONENTS glslangValidator)
 find_package(glm REQUIRED)

@@ -21,6 +21,7 @@ nlohmann::json info_json(const OpenedFile& input) {
   nlohmann::json info;
   info["file"] = model.path;
   info["format"] = model.format;
+  info["read"] = model.read_notes;
   if (!input.rig.empty()) {
     info["document"] = {{"rig", input.rig}, {"current_clip", input.current_clip}};
     info["ik_targets"] = nlohmann::json::array();
@@ -85,6 +86,7 @@ std::string limit_text(double value) {
 void print_text(const OpenedFile& input, std::ostream& out) {
   const Model& model = input.model;
   out << "file: " << model.path << "\nformat: " << model.format << "\n";
+  for (const std::string& note : model.read_notes) out << "read: " << note << "\n";
   if (!input.rig.empty()) out << "document of rig: " << input.rig << "\n";
   out << "bones: " << model.skeleton.size() << "\n";
   out << "  index  parent  length        limits (xzx min..max, degrees)  name\n";
@@ -131,7 +133,9 @@ void print_text(const OpenedFile& input, std::ostream& out) {
   out << "ik effectors:";
   for (const int b : model.ik_effectors) out << " " << b;
   out << "\n";
-  out << "not used (read past; kinema export keeps them as the file has them): " << (model.unkept.empty() ? "nothing" : "")
+  out << (model.format == "gltf" ? "not used (read past; kinema export keeps them as the file has them): "
+                                  : "not used (read past; kinema export leaves them out): ")
+      << (model.unkept.empty() ? "nothing" : "")
       << "\n";
   for (const std::string& line : model.unkept) out << "  " << line << "\n";
   if (!input.rig.empty()) {
@@ -156,7 +160,8 @@ int run_info(const std::vector<std::string>& args) {
 KINEMA_COMMAND("info", "bones, mesh, clips and IK effectors of a rig",
                "usage: kinema info FILE [--json]\n\n"
                "FILE is a rig or a .kinema document (then also its rig, current clip and IK\n"
-               "targets, with the document's limits and clips). Prints the format, every bone\n"
+               "targets, with the document's limits and clips). Prints the format (and how it was\n"
+               "read: a glTF file's mesh compression, an imported file's units), every bone\n"
                "(index, name, parent, length, joint limits), vertex and face counts,\n"
                "influences per vertex (the compact skin's slots, the\n"
                "most one vertex keeps, the most non-zero weights one vertex has in the file),\n"

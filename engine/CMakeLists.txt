@@ -14,7 +14,7 @@ target_include_directories(kinema_engine PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kinema_engine
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB draco::draco meshoptimizer::meshoptimizer)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB draco::draco meshoptimizer::meshoptimizer assimp::assimp)
 
 install(TARGETS kinema_engine EXPORT KinemaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY kinema/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kinema FILES_MATCHING PATTERN "*.h")

@@ -5,7 +5,7 @@ set -euo pipefail
 KINEMA_ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 KINEMA_PACKAGES=(build-essential cmake pkg-config libvulkan-dev mesa-vulkan-drivers glslang-tools
   libglfw3-dev libimgui-dev libeigen3-dev libglm-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
-  libdraco-dev libmeshoptimizer-dev libgtest-dev libbenchmark-dev xvfb xauth
+  libdraco-dev libmeshoptimizer-dev libassimp-dev libgtest-dev libbenchmark-dev xvfb xauth
   libavcodec-dev libavformat-dev libswscale-dev libavutil-dev
   python3-dev python3-numpy pybind11-dev)
 # liborocos-kdl-dev: Orocos KDL, the peer IK solvers in bench/ik_kdl_bench.cpp (optional to CMake);

@@ -21,7 +21,7 @@ std::string suggested_path(const Session& s, PathAction action) {
 
 void path_prompt(Session& s, UiState& ui, bool& open_flag, PathAction action) {
   static const char* titles[] = {"Open", "Save as", "Export glTF", "Playblast"};
-  static const char* questions[] = {"Open a document or a rig (.kinema, .json, .gltf, .glb):",
+  static const char* questions[] = {"Open a document or a rig (.kinema, .json, .gltf, .glb, .fbx, .dae, .bvh, .obj, .ply):",
                                     "Save the document (.kinema) as:",
                                     "Export every clip as glTF (.glb binary, or .gltf):",
                                     "Play the clip into a video (.mp4, .gif) or a folder of PNGs:"};

@@ -53,6 +53,9 @@ TEST(ExportCli, CompressMeshoptWritesTheExtensionAndLoadsAsThePlainFile) {
   const kinema::Model plain = kinema::load_gltf(dir + "/plain.glb"), packed = kinema::load_gltf(dir + "/packed.glb");
   EXPECT_EQ(packed.V, plain.V);
   EXPECT_EQ(packed.skin.weights, plain.skin.weights);
+  const auto info = run_kinema("info " + quoted(dir + "/packed.glb"));
+  EXPECT_NE(info.output.find("read: EXT_meshopt_compression, decoded on load"), std::string::npos) << info.output;
+  EXPECT_EQ(run_kinema("info " + quoted(dir + "/plain.glb")).output.find("read:"), std::string::npos);
 }
 
 TEST(ExportCli, CompressWithAnotherCodecIsAUsageError) {

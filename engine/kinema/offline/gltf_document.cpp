@@ -161,9 +161,10 @@ struct GltfBytes {
   std::vector<std::string> decoded;  // mesh compression extensions decoded
 };
 
-GltfBytes read_gltf_bytes(const std::string& path) {
+// The checks on a file's bytes (read from `path`, or made for it in memory).
+GltfBytes checked_gltf_bytes(const std::string& path, std::string bytes) {
   GltfBytes out;
-  out.bytes = read_file(path, has_glb_magic(path) ? kMaxInputBytes : kMaxGltfTextBytes);
+  out.bytes = std::move(bytes);
   out.binary = out.bytes.size() >= 4 && out.bytes.compare(0, 4, "glTF") == 0;
   if (out.binary) check_glb_layout(path, out.bytes);
   out.json = out.binary ? std::string_view(out.bytes).substr(20, word(out.bytes, 12)) : std::string_view(out.bytes);
@@ -183,16 +184,12 @@ GltfBytes read_gltf_bytes(const std::string& path) {
   return out;
 }
 
-}  // namespace
-
-std::string read_gltf_json(const std::string& path, std::vector<std::string>* decoded) {
-  GltfBytes file = read_gltf_bytes(path);
-  if (decoded) *decoded = std::move(file.decoded);
-  return std::string(file.json);
+GltfBytes read_gltf_bytes(const std::string& path) {
+  return checked_gltf_bytes(path, read_file(path, has_glb_magic(path) ? kMaxInputBytes : kMaxGltfTextBytes));
 }
 
-tinygltf::Model parse_gltf_document(const std::string& path) {
-  const GltfBytes file = read_gltf_bytes(path);
+tinygltf::Model parse_checked(const std::string& path, const GltfBytes& file, std::vector<std::string>* decoded) {
+  if (decoded) *decoded = file.decoded;
   const std::string& bytes = file.bytes;
   const bool binary = file.binary;
 
@@ -220,6 +217,22 @@ tinygltf::Model parse_gltf_document(const std::string& path) {
     throw Error(path, "", problem);
   }
   return gltf;
+}
+
+}  // namespace
+
+std::string read_gltf_json(const std::string& path, std::vector<std::string>* decoded) {
+  GltfBytes file = read_gltf_bytes(path);
+  if (decoded) *decoded = std::move(file.decoded);
+  return std::string(file.json);
+}
+
+tinygltf::Model parse_gltf_document(const std::string& path, std::vector<std::string>* decoded) {
+  return parse_checked(path, read_gltf_bytes(path), decoded);
+}
+
+tinygltf::Model parse_gltf_glb(const std::string& path, std::string glb) {
+  return parse_checked(path, checked_gltf_bytes(path, std::move(glb)), nullptr);
 }
 
 }  // namespace kinema

@@ -18,6 +18,7 @@
 // Outputs:
 //   returns  the parsed document with its buffers loaded; nothing in it is
 //            validated beyond what tinygltf itself checks
+//   decoded  (when given) the mesh compression extensions decoded
 // Throws kinema::Error(path, place, problem), with tinygltf's own error and
 // warning text in problem when it refuses the file.
 #include <string>
@@ -26,7 +27,12 @@
 
 namespace kinema {
 
-tinygltf::Model parse_gltf_document(const std::string& path);
+tinygltf::Model parse_gltf_document(const std::string& path, std::vector<std::string>* decoded = nullptr);
+
+// The same for a GLB made in memory for the file at `path` (an importer's
+// output, load_assimp.h): errors name `path`, and URIs resolve beside it
+// under the same rules.
+tinygltf::Model parse_gltf_glb(const std::string& path, std::string glb);
 
 // The file's JSON text exactly as stored (a .glb's JSON chunk), under the same
 // size, layout and JSON limits as parse_gltf_document: what export edits when

@@ -1061,8 +1061,9 @@ GltfRigNodes gltf_rig_nodes(const std::string& path, const tinygltf::Model& gltf
   return out;
 }
 
-Model load_gltf(const std::string& path) {
-  const tinygltf::Model gltf = parse_gltf_document(path);
+namespace {
+
+Model load_gltf_model(const std::string& path, const tinygltf::Model& gltf) {
   check_required_extensions(path, gltf);
   const Hierarchy hierarchy = read_hierarchy(path, gltf);
   Bones bones = read_bones(path, gltf, hierarchy);
@@ -1103,6 +1104,21 @@ Model load_gltf(const std::string& path) {
   for (std::size_t b = 0; b < model.skeleton.size(); ++b)
     if (!has_child[b]) model.ik_effectors.push_back(static_cast<int>(b));
   return model;
+}
+
+}  // namespace
+
+Model load_gltf(const std::string& path) {
+  std::vector<std::string> decoded;
+  const tinygltf::Model gltf = parse_gltf_document(path, &decoded);
+  Model model = load_gltf_model(path, gltf);
+  for (const std::string& name : decoded)
+    model.read_notes.push_back(name + ", decoded on load (export writes plain glTF unless --compress meshopt)");
+  return model;
+}
+
+Model load_gltf_glb(const std::string& path, std::string glb) {
+  return load_gltf_model(path, parse_gltf_glb(path, std::move(glb)));
 }
 
 }  // namespace kinema

@@ -79,4 +79,8 @@ namespace kinema {
 
 Model load_gltf(const std::string& path);
 
+// The same for a GLB made in memory for the file at `path` (an importer's
+// output, load_assimp.h), under the same rules; errors name `path`.
+Model load_gltf_glb(const std::string& path, std::string glb);
+
 }  // namespace kinema

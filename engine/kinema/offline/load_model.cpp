@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "kinema/offline/load_assimp.h"
 #include "kinema/offline/load_course_rig.h"
 #include "kinema/offline/load_gltf.h"
 #include "kinema/runtime/error.h"
@@ -15,7 +16,9 @@ Model load_model(const std::string& path) {
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   if (extension == ".json") return load_course_rig(path);
   if (extension == ".gltf" || extension == ".glb") return load_gltf(path);
-  throw Error(path, "", "unknown file type \"" + extension + "\" (expected .json, .gltf or .glb, or a .kinema document)");
+  if (assimp_reads(extension)) return load_assimp(path);
+  throw Error(path, "", "unknown file type \"" + extension +
+                            "\" (expected .json, .gltf, .glb, .fbx, .dae, .bvh, .obj or .ply, or a .kinema document)");
 }
 
 }  // namespace kinema

@@ -47,6 +47,10 @@ struct Model {
   // What the file holds that Kinema reads past (an export from the file keeps
   // it as it came), one line per kind with its places (glTF: gltf_unkept.h).
   std::vector<std::string> unkept;
+  // How the file was read, one line each, for kinema info: the mesh
+  // compression a glTF file used (decoded on load), the importer and the
+  // units and axes of a file Assimp read (load_assimp.h).
+  std::vector<std::string> read_notes;
 };
 
 }  // namespace kinema
