@@ -16,7 +16,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cd "$KINEMA_ROOT"
 
-TARGETS_ALL=(ply dmat course_json gltf kinema_document script arguments)
+TARGETS_ALL=(ply dmat course_json gltf assimp kinema_document script arguments)
 replay=0
 seconds=60
 if [ "${1:-}" = "--replay" ]; then replay=1; shift
@@ -37,6 +37,7 @@ seed() {  # seed TARGET: the files that start its corpus
     dmat) ls assets/default/*.dmat "$SHARED"/course/*.dmat ;;
     course_json) ls assets/default/*.json "$SHARED"/course/*.json ;;
     gltf) find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \); compressed_gltf_seeds ;;
+    assimp) fbx_seeds ;;
     *) ;;
   esac 2>/dev/null || true
 }
@@ -56,6 +57,18 @@ compressed_gltf_seeds() {
     done
   done
   ls "$dir"/*.glb
+}
+
+# Blender's FBX files of the shared rigs, when scripts/check_fbx.sh made them,
+# behind the byte that makes fuzz/assimp.cpp read them as .fbx.
+fbx_seeds() {
+  local dir="$BUILD/seeds/assimp-fbx" file
+  mkdir -p "$dir"
+  for file in "$KINEMA_ROOT"/build/fbx-check/*.fbx; do
+    [ -f "$file" ] || continue
+    { printf '\0'; cat "$file"; } >"$dir/$(basename "$file")"
+  done
+  ls "$dir"/*.fbx
 }
 
 # "fast" when the command, replaying one input, succeeds within 1 s of CPU

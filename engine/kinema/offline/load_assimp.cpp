@@ -1,5 +1,7 @@
 #include "kinema/offline/load_assimp.h"
 
+#include <poll.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -11,6 +13,8 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -566,6 +570,19 @@ std::string message_of(const Imported& imported) {
   return "G" + json({{"read", imported.read_notes}, {"unkept", imported.unkept}}).dump() + "\n" + imported.glb;
 }
 
+// The child's limits: a malformed file must neither make Assimp run forever
+// nor take the machine's memory (not under AddressSanitizer, whose shadow
+// memory needs the address space).
+constexpr std::chrono::seconds kImportTimeLimit(120);
+
+void limit_memory() {
+#if !defined(__SANITIZE_ADDRESS__) && !(defined(__has_feature) && __has_feature(address_sanitizer))
+  const rlim_t bytes = rlim_t(16) << 30;
+  const rlimit limit = {bytes, bytes};
+  setrlimit(RLIMIT_AS, &limit);
+#endif
+}
+
 Imported import_in_child(const std::string& path) {
   int fds[2];
   if (pipe(fds) != 0) throw Error(path, "", std::string("cannot start the importer: ") + std::strerror(errno));
@@ -576,6 +593,7 @@ Imported import_in_child(const std::string& path) {
   }
   if (child == 0) {
     close(fds[0]);
+    limit_memory();
     std::string message;
     try {
       message = message_of(import_here(path));
@@ -591,7 +609,18 @@ Imported import_in_child(const std::string& path) {
   close(fds[1]);
   std::string message;
   char chunk[1 << 16];
+  const auto deadline = std::chrono::steady_clock::now() + kImportTimeLimit;
+  bool late = false;
   for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd ready = {fds[0], POLLIN, 0};
+    const int polled = left.count() > 0 ? poll(&ready, 1, static_cast<int>(left.count())) : 0;
+    if (polled < 0 && errno == EINTR) continue;
+    if (polled == 0) {
+      late = true;
+      kill(child, SIGKILL);
+      break;
+    }
     const ssize_t n = ::read(fds[0], chunk, sizeof chunk);
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) break;
@@ -605,6 +634,10 @@ Imported import_in_child(const std::string& path) {
   int status = 0;
   while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  if (late)
+    throw Error(path, "", "Assimp did not finish reading it within " +
+                              std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kImportTimeLimit).count()) +
+                              " s; the file is malformed or too large");
   if (WIFSIGNALED(status))
     throw Error(path, "", "Assimp crashed reading it (signal " + std::to_string(WTERMSIG(status)) +
                               "); the file is malformed or uses a feature Assimp mishandles");

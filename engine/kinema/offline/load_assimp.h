@@ -25,9 +25,11 @@
 // Untrusted input: Assimp has crashed on malformed files before, so it runs
 // in a child process (fork), which hands back the document or an error; a
 // child that dies gives kinema::Error(path, "", "Assimp crashed reading it
-// ..."), never a crash of the caller (the editor). Assimp opens other files
-// (an OBJ's .mtl, textures) only inside the file's folder (resolve_relative),
-// and the file itself is under read_file's size limit.
+// ..."), never a crash of the caller (the editor). The child has 120 s and
+// 16 GiB of address space (none under AddressSanitizer), then it is killed
+// and the caller gets an error. Assimp opens other files (an OBJ's .mtl,
+// textures) only inside the file's folder, and the file itself is under
+// read_file's size limit.
 //
 // Inputs:
 //   path     a .fbx, .dae, .bvh, .obj or .ply file
