@@ -30,6 +30,7 @@ void menu_bar(Session& s, UiState& ui) {
   note(ui, "menu.file");
   if (file_menu) {
     if (ImGui::MenuItem("Open...", "Ctrl+O")) ui.open_prompt = true;
+    note(ui, "menu.file.open");
     if (ImGui::MenuItem("Save", "Ctrl+S")) s.doc.path.empty() ? void(ui.save_prompt = true) : void(s.save(s.doc.path));
     if (ImGui::MenuItem("Save as...")) ui.save_prompt = true;
     if (ImGui::MenuItem("Export glTF...", "Ctrl+E")) ui.export_prompt = true;

@@ -1,0 +1,60 @@
+// Files other than glTF opened in the real editor under real X input
+// (File > Open..., then Ctrl+O): a malformed FBX gives a message naming the
+// file and the editor goes on with its scene; a BVH then opens with its
+// skeleton. Assimp reads in a child process of the editor (load_assimp.h).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "editor_harness.h"
+
+using kinema_test::Editor;
+
+namespace {
+
+void open_path(const Editor& editor, const std::string& path) {
+  editor.wait_frames(2);
+  editor.key("ctrl+a");
+  editor.type(path);
+  editor.key("Return");
+  editor.wait_frames(3);
+}
+
+bool says(const nlohmann::json& s, const std::string& text) {
+  for (const auto& m : s["messages"])
+    if (m.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
+}  // namespace
+
+TEST(EditorWindow, AMalformedFbxIsAMessageAndABvhThenOpensWithItsSkeleton) {
+  const std::string dir = kinema_test::scratch_dir("editor_import");
+  const std::string fbx = dir + "/broken.fbx", bvh = dir + "/walk.bvh";
+  std::ofstream(fbx, std::ios::binary) << "Kaydara FBX Binary  " << std::string(3000, '\x7f');
+  std::ofstream(bvh) << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+                        "  JOINT Spine\n  {\n    OFFSET 0 3 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+                        "    End Site\n    {\n      OFFSET 0 2 0\n    }\n  }\n}\n"
+                        "MOTION\nFrames: 2\nFrame Time: 0.04\n0 1 0 0 0 0 0 0 0\n0 1 0 10 20 30 5 0 0\n";
+  START_EDITOR(editor, kinema_test::source_path("assets/default/figure.json"), dir);
+  editor.wait_frames(3);
+  const std::size_t scene_bones = editor.state()["bones"].get<std::size_t>();
+
+  double x, y;
+  ASSERT_TRUE(editor.centre("menu.file", x, y));
+  editor.click(x, y);
+  editor.wait_frames(2);
+  ASSERT_TRUE(editor.centre("menu.file.open", x, y)) << editor.state()["ui"]["rects"].dump();
+  editor.click(x, y);
+  open_path(editor, fbx);
+  nlohmann::json s = editor.state();
+  EXPECT_TRUE(says(s, fbx)) << s["messages"].dump();
+  EXPECT_EQ(s["bones"], scene_bones) << "the default scene stays open";
+  editor.key("Return");  // dismisses the message
+  editor.wait_frames(2);
+
+  editor.key("ctrl+o");
+  open_path(editor, bvh);
+  s = editor.state();
+  EXPECT_EQ(s["bones"], 3) << s["messages"].dump();  // Hips, Spine and the end site
+}
