@@ -21,6 +21,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <unordered_map>
 #include <vector>
 
 #include "kinema/offline/encode_png.h"
@@ -215,7 +216,26 @@ class SceneToGltf {
     children.push_back(doc_["nodes"].size() - 1);
   }
 
+  // Each vertex's bone influences (bone index in the mesh, weight), zero weights left out.
+  std::vector<std::vector<std::pair<int, float>>> influences_of(const aiMesh& mesh, const std::string& place) const {
+    std::vector<std::vector<std::pair<int, float>>> influences(mesh.mNumVertices);
+    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+      const aiBone& bone = *mesh.mBones[b];
+      for (unsigned w = 0; w < bone.mNumWeights; ++w) {
+        const aiVertexWeight& weight = bone.mWeights[w];
+        if (weight.mVertexId >= mesh.mNumVertices)
+          throw Error(file_, place, std::string("bone ") + bone.mName.C_Str() + " weights vertex " +
+                                        std::to_string(weight.mVertexId) + ", past the mesh's " + std::to_string(mesh.mNumVertices));
+        if (weight.mWeight != 0.0f) influences[weight.mVertexId].push_back({static_cast<int>(b), weight.mWeight});
+      }
+    }
+    return influences;
+  }
+
   // A mesh of the scene on a new child of `node`: skinned when it has bones.
+  // Assimp gives FBX meshes one vertex per face corner; corners equal in
+  // every attribute and influence are joined here, exactly and in one pass
+  // (Assimp's own JoinIdenticalVertices took 9 s on a 125k-vertex FBX).
   void add_mesh_instance(int node, unsigned mesh_index) {
     const aiMesh& mesh = *scene_.mMeshes[mesh_index];
     const std::string place = "mesh " + std::to_string(mesh_index) + " (" + mesh.mName.C_Str() + ")";
@@ -225,16 +245,34 @@ class SceneToGltf {
     const aiMatrix4x4 to_rest = mesh.HasBones() ? global(node) : aiMatrix4x4();
     aiMatrix3x3 to_rest_normal = aiMatrix3x3(to_rest);
     to_rest_normal.Inverse().Transpose();
+    const std::vector<std::vector<std::pair<int, float>>> corner_influences = influences_of(mesh, place);
     std::vector<float> positions, normals, uv;
+    std::vector<std::vector<std::pair<int, float>>> influences;
+    std::vector<std::uint32_t> vertex_of(mesh.mNumVertices);
+    std::unordered_map<std::string, std::uint32_t> joined;
+    joined.reserve(mesh.mNumVertices);
+    std::string key;
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = to_rest * mesh.mVertices[v];
-      positions.insert(positions.end(), {p.x, p.y, p.z});
+      aiVector3D n(0, 0, 0);
       if (mesh.mNormals) {
-        aiVector3D n = to_rest_normal * mesh.mNormals[v];
+        n = to_rest_normal * mesh.mNormals[v];
         n.NormalizeSafe();
-        normals.insert(normals.end(), {n.x, n.y, n.z});
       }
-      if (mesh.mTextureCoords[0]) uv.insert(uv.end(), {mesh.mTextureCoords[0][v].x, mesh.mTextureCoords[0][v].y});
+      const aiVector3D t = mesh.mTextureCoords[0] ? mesh.mTextureCoords[0][v] : aiVector3D(0, 0, 0);
+      const float attributes[8] = {p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y};
+      key.assign(reinterpret_cast<const char*>(attributes), sizeof attributes);
+      for (const auto& [bone, weight] : corner_influences[v]) {
+        key.append(reinterpret_cast<const char*>(&bone), sizeof bone);
+        key.append(reinterpret_cast<const char*>(&weight), sizeof weight);
+      }
+      const auto [it, added] = joined.emplace(key, static_cast<std::uint32_t>(positions.size() / 3));
+      vertex_of[v] = it->second;
+      if (!added) continue;
+      positions.insert(positions.end(), {p.x, p.y, p.z});
+      if (mesh.mNormals) normals.insert(normals.end(), {n.x, n.y, n.z});
+      if (mesh.mTextureCoords[0]) uv.insert(uv.end(), {t.x, t.y});
+      influences.push_back(corner_influences[v]);
     }
     std::vector<std::uint32_t> indices;
     unsigned other_faces = 0;
@@ -244,7 +282,10 @@ class SceneToGltf {
         ++other_faces;
         continue;
       }
-      indices.insert(indices.end(), {face.mIndices[0], face.mIndices[1], face.mIndices[2]});
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= mesh.mNumVertices) throw Error(file_, place, "a face names a vertex past the mesh's");
+        indices.push_back(vertex_of[face.mIndices[k]]);
+      }
     }
     if (other_faces) unkept_.add("points and lines", place + ": " + std::to_string(other_faces));
     if (indices.empty()) {
@@ -259,7 +300,7 @@ class SceneToGltf {
     if (!normals.empty()) attributes["NORMAL"] = add_accessor(normals, 5126, "VEC3", 3, 34962);
     if (!uv.empty()) attributes["TEXCOORD_0"] = add_accessor(uv, 5126, "VEC2", 2, 34962);
     json out_node = {{"name", std::string(mesh.mName.C_Str()).empty() ? "mesh" + std::to_string(mesh_index) : mesh.mName.C_Str()}};
-    if (mesh.HasBones()) out_node["skin"] = add_skin(mesh, place, attributes, to_rest);
+    if (mesh.HasBones()) out_node["skin"] = add_skin(mesh, place, influences, attributes, to_rest);
     json primitive = {{"attributes", attributes}, {"indices", add_accessor(indices, 5125, "SCALAR", 1, 34963)}, {"mode", 4}};
     if (mesh.mMaterialIndex < material_of_.size() && material_of_[mesh.mMaterialIndex] >= 0)
       primitive["material"] = material_of_[mesh.mMaterialIndex];
@@ -270,12 +311,12 @@ class SceneToGltf {
   }
 
   // A skin with one joint per bone, and the JOINTS_n / WEIGHTS_n sets.
-  int add_skin(const aiMesh& mesh, const std::string& place, json& attributes, const aiMatrix4x4& to_rest) {
+  int add_skin(const aiMesh& mesh, const std::string& place, const std::vector<std::vector<std::pair<int, float>>>& influences,
+               json& attributes, const aiMatrix4x4& to_rest) {
     aiMatrix4x4 from_rest = to_rest;
     from_rest.Inverse();
     json joints = json::array();
     std::vector<float> ibm;
-    std::vector<std::vector<std::pair<int, float>>> influences(mesh.mNumVertices);
     for (unsigned b = 0; b < mesh.mNumBones; ++b) {
       const aiBone& bone = *mesh.mBones[b];
       const auto node = node_by_name_.find(bone.mName.C_Str());
@@ -284,13 +325,6 @@ class SceneToGltf {
       joints.push_back(node->second);
       const json m = matrix_json(bone.mOffsetMatrix * from_rest);
       for (const json& x : m) ibm.push_back(x.get<float>());
-      for (unsigned w = 0; w < bone.mNumWeights; ++w) {
-        const aiVertexWeight& weight = bone.mWeights[w];
-        if (weight.mVertexId >= mesh.mNumVertices)
-          throw Error(file_, place, std::string("bone ") + bone.mName.C_Str() + " weights vertex " +
-                                        std::to_string(weight.mVertexId) + ", past the mesh's " + std::to_string(mesh.mNumVertices));
-        if (weight.mWeight != 0.0f) influences[weight.mVertexId].push_back({static_cast<int>(b), weight.mWeight});
-      }
     }
     std::size_t sets = 1;
     for (const auto& list : influences) sets = std::max(sets, (list.size() + 3) / 4);
@@ -539,7 +573,7 @@ Imported import_here(const std::string& path) {
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE, 0);
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_FlipUVs | aiProcess_ValidateDataStructure);
+      path, aiProcess_Triangulate | aiProcess_FlipUVs | aiProcess_ValidateDataStructure);
   if (!scene) throw Error(path, "", std::string("Assimp cannot read it: ") + importer.GetErrorString());
   if (!scene->mRootNode) throw Error(path, "", "Assimp read no scene from it");
   double metres = 1.0;
