@@ -60,12 +60,13 @@ compressed_gltf_seeds() {
 }
 
 # Blender's FBX files of the shared rigs, when scripts/check_fbx.sh made them,
-# behind the byte that makes fuzz/assimp.cpp read them as .fbx.
+# behind the byte that makes fuzz/assimp.cpp read them as .fbx; only the small
+# ones (the Fox's 519 KB takes Assimp about 1 s, libFuzzer's time limit).
 fbx_seeds() {
   local dir="$BUILD/seeds/assimp-fbx" file
   mkdir -p "$dir"
   for file in "$KINEMA_ROOT"/build/fbx-check/*.fbx; do
-    [ -f "$file" ] || continue
+    [ -f "$file" ] && [ "$(stat -c %s "$file")" -le 65536 ] || continue
     { printf '\0'; cat "$file"; } >"$dir/$(basename "$file")"
   done
   ls "$dir"/*.fbx

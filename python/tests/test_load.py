@@ -103,7 +103,7 @@ def test_errors_raise_kinema_error_with_the_file_and_the_problem(tmp_path):
     assert (caught.value.file, caught.value.place) == (str(broken), "nodes[0]")
     assert caught.value.problem == "has more than one parent (glTF nodes form a tree)"
     assert str(caught.value) == f"{broken}: nodes[0]: has more than one parent (glTF nodes form a tree)"
-    unknown = tmp_path / "rig.fbx"
+    unknown = tmp_path / "rig.blend"
     unknown.write_text("")
     with pytest.raises(kinema.Error, match="unknown file type"):
         kinema.load(str(unknown))
