@@ -11,24 +11,6 @@
 
 using kinema_test::Editor;
 
-namespace {
-
-// Types a path into the open export prompt, replacing the suggested one.
-void enter_path(const Editor& editor, const std::string& path) {
-  editor.wait_frames(2);
-  editor.key("ctrl+a");
-  editor.type(path);
-  editor.key("Return");
-  editor.wait_frames(2);
-}
-
-bool names_file(const nlohmann::json& s, const std::string& path) {
-  for (const auto& m : s["messages"])
-    if (m.get<std::string>().find("Exported " + path) != std::string::npos) return true;
-  return false;
-}
-
-}  // namespace
 
 TEST(EditorWindow, ExportByMenuAndByCtrlEWritesEveryClipAndSaysWhere) {
   REQUIRE_SHARED_ASSET(rig, "course/robot-arm.json");
@@ -46,19 +28,19 @@ TEST(EditorWindow, ExportByMenuAndByCtrlEWritesEveryClipAndSaysWhere) {
   editor.wait_frames(2);
   ASSERT_TRUE(editor.centre("menu.file.export", x, y)) << editor.state()["ui"]["rects"].dump();
   editor.click(x, y);
-  enter_path(editor, by_menu);
+  editor.enter_path(by_menu);
   nlohmann::json s = editor.state();
   EXPECT_TRUE(std::filesystem::exists(by_menu));
-  EXPECT_TRUE(names_file(s, by_menu)) << s["messages"].dump();
+  EXPECT_TRUE(kinema_test::has_message(s, "Exported " + by_menu)) << s["messages"].dump();
   editor.key("Return");  // dismisses the message
   editor.wait_frames(2);
 
   const std::string by_key = dir + "/by-key.gltf";
   editor.key("ctrl+e");
-  enter_path(editor, by_key);
+  editor.enter_path(by_key);
   s = editor.state();
   EXPECT_TRUE(std::filesystem::exists(by_key));
-  EXPECT_TRUE(names_file(s, by_key)) << s["messages"].dump();
+  EXPECT_TRUE(kinema_test::has_message(s, "Exported " + by_key)) << s["messages"].dump();
   editor.key("Return");
   editor.wait_frames(2);
 

@@ -202,6 +202,16 @@ class Editor {
     wait_frames(3);
   }
 
+  // Types a path into the open path prompt (Open, Export, Playblast),
+  // replacing the suggested one, and presses Return.
+  void enter_path(const std::string& path) const {
+    wait_frames(2);
+    key("ctrl+a");
+    type(path);
+    key("Return");
+    wait_frames(3);
+  }
+
   // Centre of a named widget from the dump.
   bool centre(const std::string& name, double& x, double& y) const {
     const nlohmann::json s = state();
@@ -272,6 +282,13 @@ class Editor {
 };
 
 // Pixel position of time t on the timeline ruler, from the state dump's mapping.
+// Whether a message in the window (a state dump's "messages") contains text.
+inline bool has_message(const nlohmann::json& s, const std::string& text) {
+  for (const auto& m : s["messages"])
+    if (m.get<std::string>().find(text) != std::string::npos) return true;
+  return false;
+}
+
 inline double ruler_x(const nlohmann::json& s, double t) {
   const double x0 = s["ui"]["ruler_x0"], x1 = s["ui"]["ruler_x1"], length = s["ui"]["timeline_length"];
   return x0 + t / length * (x1 - x0);

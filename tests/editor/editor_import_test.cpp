@@ -10,23 +10,6 @@
 
 using kinema_test::Editor;
 
-namespace {
-
-void open_path(const Editor& editor, const std::string& path) {
-  editor.wait_frames(2);
-  editor.key("ctrl+a");
-  editor.type(path);
-  editor.key("Return");
-  editor.wait_frames(3);
-}
-
-bool says(const nlohmann::json& s, const std::string& text) {
-  for (const auto& m : s["messages"])
-    if (m.get<std::string>().find(text) != std::string::npos) return true;
-  return false;
-}
-
-}  // namespace
 
 TEST(EditorWindow, AMalformedFbxIsAMessageAndABvhThenOpensWithItsSkeleton) {
   const std::string dir = kinema_test::scratch_dir("editor_import");
@@ -46,15 +29,15 @@ TEST(EditorWindow, AMalformedFbxIsAMessageAndABvhThenOpensWithItsSkeleton) {
   editor.wait_frames(2);
   ASSERT_TRUE(editor.centre("menu.file.open", x, y)) << editor.state()["ui"]["rects"].dump();
   editor.click(x, y);
-  open_path(editor, fbx);
+  editor.enter_path(fbx);
   nlohmann::json s = editor.state();
-  EXPECT_TRUE(says(s, fbx)) << s["messages"].dump();
+  EXPECT_TRUE(kinema_test::has_message(s, fbx)) << s["messages"].dump();
   EXPECT_EQ(s["bones"], scene_bones) << "the default scene stays open";
   editor.key("Return");  // dismisses the message
   editor.wait_frames(2);
 
   editor.key("ctrl+o");
-  open_path(editor, bvh);
+  editor.enter_path(bvh);
   s = editor.state();
   EXPECT_EQ(s["bones"], 3) << s["messages"].dump();  // Hips, Spine and the end site
 }

@@ -21,12 +21,6 @@ const char* const kSwing =
 
 std::string scene() { return kinema_test::source_path("assets/default/figure.json"); }
 
-bool says(const nlohmann::json& s, const std::string& text) {
-  for (const auto& m : s["messages"])
-    if (m.get<std::string>().find(text) != std::string::npos) return true;
-  return false;
-}
-
 void expect_swing(const std::string& path) {
   const auto video = kinema_test::decode_video(path);
   EXPECT_EQ(video.frames.size(), 16u) << path;
@@ -46,8 +40,8 @@ TEST(EditorWindow, ScriptPlayblastWritesTheClipAsAVideoAndSaysWhere) {
   START_EDITOR(editor, scene(), dir, {"--script", script});
   for (int i = 0; i < 300 && editor.state()["messages"].size() < 2; ++i) editor.wait_frames(1);
   const nlohmann::json s = editor.state();
-  EXPECT_TRUE(says(s, "Playblast: " + video + " (16 frames")) << s["messages"].dump();
-  EXPECT_TRUE(says(s, bad + ": unknown output")) << s["messages"].dump();
+  EXPECT_TRUE(kinema_test::has_message(s, "Playblast: " + video + " (16 frames")) << s["messages"].dump();
+  EXPECT_TRUE(kinema_test::has_message(s, bad + ": unknown output")) << s["messages"].dump();
   EXPECT_FALSE(std::filesystem::exists(bad));
   expect_swing(video);
   const auto decoded = kinema_test::decode_video(video);
@@ -77,7 +71,7 @@ TEST(EditorWindow, FilePlayblastByMenuWritesAGif) {
   editor.key("Return");
   for (int i = 0; i < 300 && editor.state()["messages"].empty(); ++i) editor.wait_frames(1);
   const nlohmann::json s = editor.state();
-  EXPECT_TRUE(says(s, "Playblast: " + gif)) << s["messages"].dump();
+  EXPECT_TRUE(kinema_test::has_message(s, "Playblast: " + gif)) << s["messages"].dump();
   expect_swing(gif);
   EXPECT_NE(editor.log().find("] 16/16 frames"), std::string::npos) << "a progress bar on stderr:\n" << editor.log();
   editor.key("Return");  // dismisses the message
