@@ -688,7 +688,8 @@ Imported import_in_child(const std::string& path) {
   Imported out;
   out.read_notes = notes["read"].get<std::vector<std::string>>();
   out.unkept = notes["unkept"].get<std::vector<std::string>>();
-  out.glb = message.substr(newline + 1);
+  message.erase(0, newline + 1);  // the GLB, kept in place: it is most of the message
+  out.glb = std::move(message);
   return out;
 }
 
