@@ -12,6 +12,7 @@
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/version.h>
 #include <cerrno>
 #include <chrono>
 #include <csignal>
@@ -581,7 +582,8 @@ Imported import_here(const std::string& path) {
   SceneToGltf converter(path, *scene, metres);
   Imported out;
   out.glb = converter.run();
-  out.read_notes = {std::string("imported by Assimp ") + "5.2"};
+  out.read_notes = {"imported by Assimp " + std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) +
+                    "." + std::to_string(aiGetVersionPatch())};
   for (const std::string& note : units) out.read_notes.push_back(note);
   for (const std::string& note : converter.read_notes_) out.read_notes.push_back(note);
   out.unkept = converter.unkept();
