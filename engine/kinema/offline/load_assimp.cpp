@@ -150,6 +150,7 @@ class SceneToGltf {
   }
 
   std::vector<std::string> unkept() const { return unkept_.lines(); }
+  const std::vector<std::string>& read_notes() const { return read_notes_; }
 
  private:
   int add_view(const void* data, std::size_t bytes, int target) {
@@ -523,10 +524,6 @@ class SceneToGltf {
     }
   }
 
- public:
-  std::vector<std::string> read_notes_;
-
- private:
   const std::string& file_;
   const aiScene& scene_;
   json doc_;
@@ -536,6 +533,7 @@ class SceneToGltf {
   std::map<std::string, int> node_by_name_;
   std::vector<int> material_of_;
   Unkept unkept_;
+  std::vector<std::string> read_notes_;
 };
 
 // The file's units and axes, as its metadata states them; `metres` is set
@@ -585,7 +583,7 @@ Imported import_here(const std::string& path) {
   out.read_notes = {"imported by Assimp " + std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) +
                     "." + std::to_string(aiGetVersionPatch())};
   for (const std::string& note : units) out.read_notes.push_back(note);
-  for (const std::string& note : converter.read_notes_) out.read_notes.push_back(note);
+  for (const std::string& note : converter.read_notes()) out.read_notes.push_back(note);
   out.unkept = converter.unkept();
   return out;
 }
@@ -710,6 +708,8 @@ Model load_assimp(const std::string& path) {
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   model.format = extension.substr(1);
   model.read_notes = std::move(imported.read_notes);
+  if (model.format == "bvh")
+    model.read_notes.push_back("no mesh in the file: the mesh is Assimp's drawing of the skeleton, each bone weighted to it");
   // What the glTF reader read past is the conversion's own (its grouping
   // nodes): what the file held that Kinema does not read is the importer's.
   model.unkept = std::move(imported.unkept);
