@@ -35,18 +35,6 @@ std::string type_name(int type) {
   }
 }
 
-int component_size(int component) {
-  switch (component) {
-    case TINYGLTF_COMPONENT_TYPE_BYTE:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
-    case TINYGLTF_COMPONENT_TYPE_SHORT:
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
-    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
-    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
-    default: return 0;
-  }
-}
-
 std::string component_name(int component) {
   switch (component) {
     case TINYGLTF_COMPONENT_TYPE_BYTE: return "BYTE";
@@ -134,6 +122,18 @@ bool fits(std::size_t size, std::size_t offset, std::size_t count, std::size_t s
 
 }  // namespace
 
+int gltf_component_size(int component) {
+  switch (component) {
+    case TINYGLTF_COMPONENT_TYPE_BYTE:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: return 1;
+    case TINYGLTF_COMPONENT_TYPE_SHORT:
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: return 2;
+    case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+    case TINYGLTF_COMPONENT_TYPE_FLOAT: return 4;
+    default: return 0;
+  }
+}
+
 AccessorValues read_accessor(const std::string& file, const tinygltf::Model& gltf, int index,
                              const std::string& use, std::initializer_list<int> types,
                              std::initializer_list<int> components, AccessorNumbers numbers) {
@@ -158,7 +158,7 @@ AccessorValues read_accessor(const std::string& file, const tinygltf::Model& glt
   AccessorValues out;
   out.width = type_width(accessor.type);
   out.count = accessor.count;
-  const std::size_t size = static_cast<std::size_t>(component_size(component));
+  const std::size_t size = static_cast<std::size_t>(gltf_component_size(component));
   const std::size_t element_size = size * out.width;
 
   if (accessor.bufferView >= 0) {
@@ -195,7 +195,7 @@ AccessorValues read_accessor(const std::string& file, const tinygltf::Model& glt
         index_type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)
       fail("sparse indices have " + component_name(index_type) + " components, expected an unsigned integer type");
     const std::size_t n = static_cast<std::size_t>(sparse.count);
-    const std::size_t index_size = static_cast<std::size_t>(component_size(index_type));
+    const std::size_t index_size = static_cast<std::size_t>(gltf_component_size(index_type));
     const ViewBytes indices = view_bytes(file, gltf, sparse.indices.bufferView, place + ".sparse.indices");
     const ViewBytes values = view_bytes(file, gltf, sparse.values.bufferView, place + ".sparse.values");
     if (sparse.indices.byteOffset < 0 || !fits(indices.size, sparse.indices.byteOffset, n, index_size, index_size))

@@ -37,6 +37,10 @@ struct AccessorValues {
 
 enum class AccessorNumbers { Integers, Reals, Quantized };
 
+// Bytes of one component of a glTF component type (TINYGLTF_COMPONENT_TYPE_*,
+// the numbers glTF's JSON uses), 0 for a number that names none.
+int gltf_component_size(int component);
+
 AccessorValues read_accessor(const std::string& file, const tinygltf::Model& gltf, int index,
                              const std::string& use, std::initializer_list<int> types,
                              std::initializer_list<int> components, AccessorNumbers numbers);

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "kinema/offline/file_io.h"
+#include "kinema/offline/gltf_accessor.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema {
@@ -290,7 +291,7 @@ class Decompressor {
     if (declared != elements)
       fail(place + ".count", "is " + std::to_string(declared) + ", but the Draco data holds " + std::to_string(elements));
     const int component = static_cast<int>(count(accessor, "componentType", place, 5126));
-    const std::size_t size = component_size(component);
+    const std::size_t size = static_cast<std::size_t>(gltf_component_size(component));
     if (size == 0) fail(place + ".componentType", std::to_string(component) + " is not a glTF component type");
     if (values.size() * size + out_.bin.size() + 4 > kMaxInputBytes)
       fail(place, "decodes to more than " + std::to_string(kMaxInputBytes >> 20) + " MiB");
@@ -313,15 +314,6 @@ class Decompressor {
       json min = json::array(), max = json::array();
       for (int c = 0; c < width; ++c) min.push_back(stored(lo[c])), max.push_back(stored(hi[c]));
       accessor["min"] = min, accessor["max"] = max;
-    }
-  }
-
-  static std::size_t component_size(int component) {
-    switch (component) {
-      case 5120: case 5121: return 1;
-      case 5122: case 5123: return 2;
-      case 5125: case 5126: return 4;
-      default: return 0;
     }
   }
 

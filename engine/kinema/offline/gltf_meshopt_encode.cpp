@@ -9,20 +9,13 @@
 #include <set>
 #include <vector>
 
+#include "kinema/offline/gltf_accessor.h"
+
 namespace kinema {
 
 namespace {
 
 using nlohmann::json;
-
-std::size_t component_size(int component) {
-  switch (component) {
-    case 5120: case 5121: return 1;
-    case 5122: case 5123: return 2;
-    case 5125: case 5126: return 4;
-    default: return 0;
-  }
-}
 
 std::size_t type_width(const std::string& type) {
   static const std::map<std::string, std::size_t> widths = {{"SCALAR", 1}, {"VEC2", 2}, {"VEC3", 3}, {"VEC4", 4},
@@ -57,7 +50,7 @@ std::vector<ViewUse> view_uses(const json& doc) {
       ViewUse* use = accessor.contains("bufferView") ? use_of(accessor["bufferView"]) : nullptr;
       if (!use) continue;
       const std::size_t element =
-          component_size(accessor.value("componentType", 0)) * type_width(accessor.value("type", std::string()));
+          static_cast<std::size_t>(gltf_component_size(accessor.value("componentType", 0))) * type_width(accessor.value("type", std::string()));
       if (element == 0 || (use->element && use->element != element)) use->mixed = true;
       use->element = element;
     }

@@ -1,22 +1,12 @@
 #include "kinema/offline/gltf_unkept.h"
 
-#include <map>
 #include <set>
+
+#include "kinema/offline/unkept_parts.h"
 
 namespace kinema {
 
 namespace {
-
-// Places where one kind of part was found, in file order.
-struct Found {
-  std::map<std::string, std::vector<std::string>> places;  // kind -> places
-  std::vector<std::string> order;                          // kinds in the order first found
-
-  void add(const std::string& kind, const std::string& place) {
-    if (!places.count(kind)) order.push_back(kind);
-    places[kind].push_back(place);
-  }
-};
 
 std::string at(const std::string& list, std::size_t i) { return list + "[" + std::to_string(i) + "]"; }
 
@@ -42,7 +32,7 @@ bool kept_attribute(const std::string& name) {
 }  // namespace
 
 std::vector<std::string> gltf_unkept_features(const tinygltf::Model& gltf) {
-  Found found;
+  UnkeptParts found;
   for (std::size_t i = 0; i < gltf.cameras.size(); ++i) found.add("cameras", named(at("cameras", i), gltf.cameras[i].name));
   for (std::size_t i = 0; i < gltf.lights.size(); ++i)
     found.add("KHR_lights_punctual lights", named(at("lights", i), gltf.lights[i].name));
@@ -112,14 +102,7 @@ std::vector<std::string> gltf_unkept_features(const tinygltf::Model& gltf) {
   for (const std::string& name : gltf.extensionsUsed)
     if (!honoured.count(name) && name.compare(0, 14, "KHR_materials_") != 0) found.add("extension " + name, "extensionsUsed");
 
-  std::vector<std::string> lines;
-  for (const std::string& kind : found.order) {
-    const std::vector<std::string>& places = found.places[kind];
-    std::string line = (places.size() > 1 ? std::to_string(places.size()) + " × " : "") + kind + " (" + places.front();
-    if (places.size() > 1) line += places.size() == 2 ? ", " + places[1] : ", " + places[1] + " and " + std::to_string(places.size() - 2) + " more";
-    lines.push_back(line + ")");
-  }
-  return lines;
+  return found.lines();
 }
 
 }  // namespace kinema

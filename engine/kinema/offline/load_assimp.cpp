@@ -29,6 +29,7 @@
 #include "kinema/offline/export_gltf_parts.h"
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/load_gltf.h"
+#include "kinema/offline/unkept_parts.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema {
@@ -62,27 +63,6 @@ class FolderIOSystem : public Assimp::DefaultIOSystem {
 
   std::string file_;
   fs::path folder_;
-};
-
-// One line per kind of thing not read, with where.
-struct Unkept {
-  std::map<std::string, std::vector<std::string>> places;
-  std::vector<std::string> order;
-
-  void add(const std::string& kind, const std::string& place) {
-    if (!places.count(kind)) order.push_back(kind);
-    places[kind].push_back(place);
-  }
-  std::vector<std::string> lines() const {
-    std::vector<std::string> out;
-    for (const std::string& kind : order) {
-      const std::vector<std::string>& at = places.at(kind);
-      std::string line = (at.size() > 1 ? std::to_string(at.size()) + " × " : "") + kind + " (" + at.front();
-      if (at.size() > 1) line += at.size() == 2 ? ", " + at[1] : ", " + at[1] + " and " + std::to_string(at.size() - 2) + " more";
-      out.push_back(line + ")");
-    }
-    return out;
-  }
 };
 
 json matrix_json(const aiMatrix4x4& m) {
@@ -532,7 +512,7 @@ class SceneToGltf {
   aiMatrix4x4 units_;
   std::map<std::string, int> node_by_name_;
   std::vector<int> material_of_;
-  Unkept unkept_;
+  UnkeptParts unkept_;
   std::vector<std::string> read_notes_;
 };
 
