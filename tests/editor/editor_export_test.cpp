@@ -22,12 +22,7 @@ TEST(EditorWindow, ExportByMenuAndByCtrlEWritesEveryClipAndSaysWhere) {
   editor.wait_frames(3);
 
   const std::string by_menu = dir + "/by-menu.glb";
-  double x, y;
-  ASSERT_TRUE(editor.centre("menu.file", x, y));
-  editor.click(x, y);
-  editor.wait_frames(2);
-  ASSERT_TRUE(editor.centre("menu.file.export", x, y)) << editor.state()["ui"]["rects"].dump();
-  editor.click(x, y);
+  ASSERT_TRUE(editor.choose("menu.file", "menu.file.export")) << editor.state()["ui"]["rects"].dump();
   editor.enter_path(by_menu);
   nlohmann::json s = editor.state();
   EXPECT_TRUE(std::filesystem::exists(by_menu));

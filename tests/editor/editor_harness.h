@@ -202,6 +202,18 @@ class Editor {
     wait_frames(3);
   }
 
+  // Clicks a menu of the menu bar, then one of its items (names from the
+  // dump: "menu.file", "menu.file.open"); false when either is not shown.
+  bool choose(const std::string& menu, const std::string& item) const {
+    double x, y;
+    if (!centre(menu, x, y)) return false;
+    click(x, y);
+    wait_frames(2);
+    if (!centre(item, x, y)) return false;
+    click(x, y);
+    return true;
+  }
+
   // Types a path into the open path prompt (Open, Export, Playblast),
   // replacing the suggested one, and presses Return.
   void enter_path(const std::string& path) const {

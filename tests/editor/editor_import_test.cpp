@@ -23,12 +23,7 @@ TEST(EditorWindow, AMalformedFbxIsAMessageAndABvhThenOpensWithItsSkeleton) {
   editor.wait_frames(3);
   const std::size_t scene_bones = editor.state()["bones"].get<std::size_t>();
 
-  double x, y;
-  ASSERT_TRUE(editor.centre("menu.file", x, y));
-  editor.click(x, y);
-  editor.wait_frames(2);
-  ASSERT_TRUE(editor.centre("menu.file.open", x, y)) << editor.state()["ui"]["rects"].dump();
-  editor.click(x, y);
+  ASSERT_TRUE(editor.choose("menu.file", "menu.file.open")) << editor.state()["ui"]["rects"].dump();
   editor.enter_path(fbx);
   nlohmann::json s = editor.state();
   EXPECT_TRUE(kinema_test::has_message(s, fbx)) << s["messages"].dump();

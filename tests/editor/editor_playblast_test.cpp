@@ -58,13 +58,9 @@ TEST(EditorWindow, FilePlayblastByMenuWritesAGif) {
   START_EDITOR(editor, scene(), dir, {"--script", script});
   editor.wait_frames(3);
   const std::string gif = dir + "/by-menu.gif";
+  ASSERT_TRUE(editor.choose("menu.file", "menu.file.playblast")) << editor.state()["ui"]["rects"].dump();
+  editor.wait_frames(2);
   double x, y;
-  ASSERT_TRUE(editor.centre("menu.file", x, y));
-  editor.click(x, y);
-  editor.wait_frames(2);
-  ASSERT_TRUE(editor.centre("menu.file.playblast", x, y)) << editor.state()["ui"]["rects"].dump();
-  editor.click(x, y);
-  editor.wait_frames(2);
   ASSERT_TRUE(editor.centre("playblast.path", x, y)) << "the prompt opened";
   editor.key("ctrl+a");
   editor.type(gif);
