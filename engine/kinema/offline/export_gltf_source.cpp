@@ -39,9 +39,11 @@ struct Source {
 Source read_source(const std::string& path, const Model& m) {
   Source src;
   src.path = path;
-  src.gltf = parse_gltf_document(path);
+  // One read: the model and the JSON it came from (decoded once, if compressed).
+  std::string json_text;
+  src.gltf = parse_gltf_document(path, &src.decoded, &json_text);
   try {
-    src.doc = json::parse(read_gltf_json(path, &src.decoded));
+    src.doc = json::parse(json_text);
   } catch (const json::exception& e) {
     throw Error(path, "", std::string("not valid JSON: ") + e.what());
   }

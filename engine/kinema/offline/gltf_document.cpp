@@ -188,8 +188,10 @@ GltfBytes read_gltf_bytes(const std::string& path) {
   return checked_gltf_bytes(path, read_file(path, has_glb_magic(path) ? kMaxInputBytes : kMaxGltfTextBytes));
 }
 
-tinygltf::Model parse_checked(const std::string& path, const GltfBytes& file, std::vector<std::string>* decoded) {
+tinygltf::Model parse_checked(const std::string& path, const GltfBytes& file, std::vector<std::string>* decoded,
+                              std::string* json_text) {
   if (decoded) *decoded = file.decoded;
+  if (json_text) *json_text = std::string(file.json);
   const std::string& bytes = file.bytes;
   const bool binary = file.binary;
 
@@ -221,18 +223,12 @@ tinygltf::Model parse_checked(const std::string& path, const GltfBytes& file, st
 
 }  // namespace
 
-std::string read_gltf_json(const std::string& path, std::vector<std::string>* decoded) {
-  GltfBytes file = read_gltf_bytes(path);
-  if (decoded) *decoded = std::move(file.decoded);
-  return std::string(file.json);
-}
-
-tinygltf::Model parse_gltf_document(const std::string& path, std::vector<std::string>* decoded) {
-  return parse_checked(path, read_gltf_bytes(path), decoded);
+tinygltf::Model parse_gltf_document(const std::string& path, std::vector<std::string>* decoded, std::string* json_text) {
+  return parse_checked(path, read_gltf_bytes(path), decoded, json_text);
 }
 
 tinygltf::Model parse_gltf_glb(const std::string& path, std::string glb) {
-  return parse_checked(path, checked_gltf_bytes(path, std::move(glb)), nullptr);
+  return parse_checked(path, checked_gltf_bytes(path, std::move(glb)), nullptr, nullptr);
 }
 
 }  // namespace kinema

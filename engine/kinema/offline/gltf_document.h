@@ -18,7 +18,11 @@
 // Outputs:
 //   returns  the parsed document with its buffers loaded; nothing in it is
 //            validated beyond what tinygltf itself checks
-//   decoded  (when given) the mesh compression extensions decoded
+//   decoded    (when given) the mesh compression extensions decoded
+//   json_text  (when given) the JSON the model was parsed from, exactly as
+//              stored (a .glb's JSON chunk), or for a file with mesh
+//              compression that of its plain version: what export edits
+//              when it writes a glTF source back
 // Throws kinema::Error(path, place, problem), with tinygltf's own error and
 // warning text in problem when it refuses the file.
 #include <string>
@@ -27,18 +31,12 @@
 
 namespace kinema {
 
-tinygltf::Model parse_gltf_document(const std::string& path, std::vector<std::string>* decoded = nullptr);
+tinygltf::Model parse_gltf_document(const std::string& path, std::vector<std::string>* decoded = nullptr,
+                                    std::string* json_text = nullptr);
 
 // The same for a GLB made in memory for the file at `path` (an importer's
 // output, load_assimp.h): errors name `path`, and URIs resolve beside it
 // under the same rules.
 tinygltf::Model parse_gltf_glb(const std::string& path, std::string glb);
-
-// The file's JSON text exactly as stored (a .glb's JSON chunk), under the same
-// size, layout and JSON limits as parse_gltf_document: what export edits when
-// it writes a glTF source back. A file with mesh compression gives the JSON
-// of its plain version, which the model parse_gltf_document gives describes,
-// and `decoded` (when given) names the extensions that were decoded.
-std::string read_gltf_json(const std::string& path, std::vector<std::string>* decoded = nullptr);
 
 }  // namespace kinema
