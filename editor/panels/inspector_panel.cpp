@@ -103,7 +103,9 @@ void ik_panel(Session& s, UiState& ui) {
   note(ui, "ik.key");
   int remove = -1;
   for (std::size_t i = 0; i < s.doc.state.targets.size(); ++i) {
-    const IkTarget& t = s.doc.state.targets[i];
+    // A copy: each widget below may execute a command, which replaces the
+    // document's targets, so a reference would dangle for the widgets after it.
+    const IkTarget t = s.doc.state.targets[i];
     ImGui::PushID(static_cast<int>(i) + 200);
     bool pinned = t.pinned;
     if (ImGui::Checkbox("pin", &pinned)) s.execute(set_target_pinned(static_cast<int>(i), pinned));

@@ -27,7 +27,10 @@ void morph_panel(Session& s, UiState& ui) {
       const int si = static_cast<int>(set), ti = static_cast<int>(target);
       const std::string id = std::to_string(set) + "." + std::to_string(target);
       ImGui::PushID(id.c_str());
+      // Read before the widgets: each may execute a command, which replaces
+      // the document's tracks, so the pointer is not kept past them.
       const MorphTrack* track = find_morph_track(s.doc.state, si, ti);
+      const bool keyed = track != nullptr, here = keyed_at(track, s.doc.time);
       double weight = shown[set][target];
       const double lo = 0.0, hi = 1.0;
       ImGui::SetNextItemWidth(150);
@@ -35,7 +38,6 @@ void morph_panel(Session& s, UiState& ui) {
       note(ui, "morph.slider." + id);
       if (ImGui::IsItemDeactivatedAfterEdit()) s.history.end_gesture();
       ImGui::SameLine();
-      const bool here = keyed_at(track, s.doc.time);
       if (ImGui::SmallButton(here ? "unkey" : "key")) {
         if (here)
           s.unkey_morph(si, ti);
@@ -45,8 +47,8 @@ void morph_panel(Session& s, UiState& ui) {
       note(ui, "morph.key." + id);
       ImGui::SameLine();
       const bool posed = s.doc.state.morph_posed[set][target] != 0;
-      ImGui::Text("%s%s%s", sets[set].targets[target].name.c_str(), track ? "  [keys]" : "",
-                  posed && track ? "  [posed]" : "");
+      ImGui::Text("%s%s%s", sets[set].targets[target].name.c_str(), keyed ? "  [keys]" : "",
+                  posed && keyed ? "  [posed]" : "");
       ImGui::PopID();
     }
   }

@@ -9,10 +9,13 @@ namespace kinema::editor {
 
 // The clip being edited, and the clip edits: choose, add, duplicate, rename, delete, bake.
 void clip_controls(Session& s, UiState& ui) {
+  // Copies, not references into the clip: each button below may execute a
+  // command, which replaces the document's clips.
   const DocumentState& state = s.doc.state;
-  const DocumentClip& clip = state.clip();
+  const std::string clip_name = state.clip().name;
+  const double clip_length = state.clip().length;
   ImGui::SetNextItemWidth(120);
-  if (ImGui::BeginCombo("clip", clip.name.c_str())) {
+  if (ImGui::BeginCombo("clip", clip_name.c_str())) {
     for (std::size_t k = 0; k < state.clips.size(); ++k) {
       const std::string label = state.clips[k].name + "##clip" + std::to_string(k);
       if (ImGui::Selectable(label.c_str(), static_cast<int>(k) == state.current)) s.choose_clip(static_cast<int>(k));
@@ -28,17 +31,17 @@ void clip_controls(Session& s, UiState& ui) {
     }
   };
   ImGui::SameLine();
-  if (ImGui::Button("+##clip") && s.execute(add_clip(unused_name("clip"), clip.length))) s.after_clip_change();
+  if (ImGui::Button("+##clip") && s.execute(add_clip(unused_name("clip"), clip_length))) s.after_clip_change();
   note(ui, "clip.add");
   ImGui::SameLine();
-  if (ImGui::Button("dup##clip") && s.execute(duplicate_clip(state.current, unused_name(clip.name)))) s.after_clip_change();
+  if (ImGui::Button("dup##clip") && s.execute(duplicate_clip(state.current, unused_name(clip_name)))) s.after_clip_change();
   note(ui, "clip.duplicate");
   ImGui::SameLine();
   if (ImGui::Button("del##clip") && s.execute(delete_clip(state.current))) s.after_clip_change();
   note(ui, "clip.delete");
   ImGui::SameLine();
   if (ImGui::Button("rename##clip")) {
-    std::snprintf(ui.clip_name, sizeof ui.clip_name, "%s", clip.name.c_str());
+    std::snprintf(ui.clip_name, sizeof ui.clip_name, "%s", clip_name.c_str());
     ImGui::OpenPopup("Rename clip");
   }
   if (ImGui::BeginPopup("Rename clip")) {
@@ -49,7 +52,7 @@ void clip_controls(Session& s, UiState& ui) {
     }
     ImGui::EndPopup();
   }
-  if (clip.source >= 0) {
+  if (state.clip().source >= 0) {
     ImGui::SameLine();
     if (ImGui::Button("Bake")) s.bake_current_clip();
     note(ui, "clip.bake");
@@ -89,13 +92,17 @@ void transport(Session& s, UiState& ui) {
   // Interpolation of the selected bone's track.
   const Track* track = d.selected_bone >= 0 ? find_track(d.state, d.selected_bone) : nullptr;
   if (track) {
+    const Interpolation current = track->interpolation;  // a choice below replaces the track
     ImGui::SameLine();
     ImGui::SetNextItemWidth(100);
-    if (ImGui::BeginCombo("interp.", interpolation_name(track->interpolation))) {
-      for (Interpolation i : {Interpolation::CatmullRom, Interpolation::Linear, Interpolation::Step})
-        if (ImGui::Selectable(interpolation_name(i), i == track->interpolation)) s.execute(set_interpolation(d.selected_bone, i));
+    if (ImGui::BeginCombo("interp.", interpolation_name(current))) {
+      for (Interpolation i : {Interpolation::CatmullRom, Interpolation::Linear, Interpolation::Step}) {
+        if (ImGui::Selectable(interpolation_name(i), i == current)) s.execute(set_interpolation(d.selected_bone, i));
+        note(ui, std::string("timeline.interpolation.") + interpolation_name(i));
+      }
       ImGui::EndCombo();
     }
+    note(ui, "timeline.interpolation");
   }
 }
 

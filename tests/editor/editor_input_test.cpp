@@ -212,3 +212,65 @@ TEST(EditorWindow, DraggingAPoleSwingsTheLimbToThePolesSide) {
   EXPECT_EQ(s["undo_depth"], undo_before + 1) << "the pole drag is one undo step";
   expect_clean_exit(editor);
 }
+
+// Each of these widgets executes a command in the middle of drawing its panel,
+// which replaces the document's targets, clips and tracks; the widgets drawn
+// after it in the same frame once read the freed ones (a pin click crashed the
+// soak; ASan showed the clip buttons and the interpolation combo doing the
+// same). Each click must land its edit, and undo must give back the document.
+TEST(EditorWindow, TheIkClipAndInterpolationWidgetsEditTheDocumentAndUndo) {
+  const std::string dir = kinema_test::scratch_dir("editor_panel_edits");
+  const std::string script = dir + "/setup.txt";
+  std::ofstream(script) << "select 2\nwait-frames 1\n";
+  START_EDITOR(editor, kinema_test::source_path("assets/default/figure.json"), dir, {"--script", script});
+  editor.wait_frames(3);
+  const nlohmann::json opened = editor.state();
+  ASSERT_EQ(opened["selected_bone"], 2) << opened["messages"].dump();
+  auto click = [&](const std::string& widget) {
+    double x = 0, y = 0;
+    ASSERT_TRUE(editor.centre(widget, x, y)) << widget << " is not shown: " << editor.state()["ui"]["rects"].dump();
+    editor.click(x, y);
+    editor.wait_frames(2);
+  };
+  click("ik.add");
+  nlohmann::json s = editor.state();
+  ASSERT_EQ(s["targets"].size(), 1u) << s["messages"].dump();
+  click("ik.pin.0");
+  EXPECT_EQ(editor.state()["targets"][0]["pinned"], true);
+  click("ik.orient.0");
+  EXPECT_FALSE(editor.state()["targets"][0]["orientation"].is_null());
+  click("ik.pole.0");
+  EXPECT_FALSE(editor.state()["targets"][0]["pole"].is_null());
+
+  auto current_clip = [](const nlohmann::json& state) {
+    return state["document"]["clips"][state["document"]["clip"].get<int>()];
+  };
+  auto bone_2_interpolation = [&] {
+    const nlohmann::json clip = current_clip(editor.state());
+    for (const auto& track : clip["tracks"])
+      if (track["bone"] == 2) return track["interpolation"].get<std::string>();
+    return std::string("no track");
+  };
+  ASSERT_EQ(bone_2_interpolation(), "catmull-rom");
+  click("timeline.interpolation");
+  click("timeline.interpolation.linear");
+  EXPECT_EQ(bone_2_interpolation(), "linear");
+
+  const std::size_t clips = opened["document"]["clips"].size();
+  click("clip.add");
+  EXPECT_EQ(editor.state()["document"]["clips"].size(), clips + 1);
+  click("clip.duplicate");
+  EXPECT_EQ(editor.state()["document"]["clips"].size(), clips + 2);
+  click("clip.delete");
+  EXPECT_EQ(editor.state()["document"]["clips"].size(), clips + 1);
+
+  s = editor.state();
+  EXPECT_TRUE(s["messages"].empty()) << s["messages"].dump();
+  const int steps = s["undo_depth"].get<int>() - opened["undo_depth"].get<int>();
+  EXPECT_EQ(steps, 8) << "one undo step per click";
+  for (int i = 0; i < steps; ++i) editor.key("ctrl+z");
+  s = editor.state();
+  EXPECT_EQ(s["document"]["clips"], opened["document"]["clips"]);
+  EXPECT_EQ(s["document"]["ik_targets"], opened["document"]["ik_targets"]);
+  expect_clean_exit(editor);
+}

@@ -3,8 +3,9 @@
 // weights channel gives blink 0 at 0 s): a blink weight moves the drawn mesh
 // (screenshots before and after `set-morph`, undone), then a real mouse drag
 // on the Morphs panel's blink slider changes the weight shown and the
-// document in one undo step, the key button keys it at the playhead, and
-// Ctrl+Z undoes each step back to the opened document.
+// document in one undo step, the key button keys it at the playhead, a second
+// drag poses it over its key, and Ctrl+Z undoes each step back to the opened
+// document.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -62,7 +63,17 @@ TEST(EditorWindow, AMorphSliderDraggedWithTheMouseSetsTheWeightAndKeysAndUndoes)
   EXPECT_EQ(s["document"]["morphs"][0]["posed"][1], false);
   EXPECT_EQ(s["morph_weights"][0][1], blink);
 
-  // Undo twice: back to the opened document exactly.
+  // A drag on the keyed target's slider poses it over its keys. The panel read
+  // the track before the drag's command replaced it (ASan caught the read of
+  // the freed track that this once was).
+  editor.drag(x0 + 0.75 * (x1 - x0), y, x0 + 0.25 * (x1 - x0), y);
+  s = editor.state();
+  EXPECT_LT(s["morph_weights"][0][1].get<double>(), blink) << s["morph_weights"].dump();
+  EXPECT_EQ(s["document"]["morphs"][0]["posed"][1], true);
+  EXPECT_EQ(s["document"]["clips"][0]["morph_tracks"][0]["keys"][0]["w"], blink) << "the key stays";
+
+  // Undo three times: back to the opened document exactly.
+  editor.key("ctrl+z");
   editor.key("ctrl+z");
   editor.key("ctrl+z");
   s = editor.state();
