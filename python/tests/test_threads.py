@@ -2,6 +2,7 @@
 threads posing one rig at once get the results they would alone."""
 import sys
 import threading
+import time
 
 import numpy as np
 
@@ -9,11 +10,15 @@ import kinema
 from conftest import BLOB, FIGURE
 
 
-def another_thread_runs_during(call, tries=200):
-    """True when a spinning Python thread gets the GIL while `call` runs.
+def another_thread_runs_during(call, seconds=20.0):
+    """True when a spinning Python thread gets the GIL while `call` runs,
+    calling it again and again for up to `seconds`.
 
     The switch interval is made huge, so the GIL changes hands only when a
-    thread gives it up: the spinner can run only if `call` releases it."""
+    thread gives it up: the spinner can run only if `call` releases it. The
+    limit is in time, not tries: on a loaded machine the spinner's thread may
+    not be scheduled during hundreds of short calls (CI runs this beside other
+    tests)."""
     counter, go = [0], threading.Event()
 
     def spin():
@@ -27,7 +32,8 @@ def another_thread_runs_during(call, tries=200):
     sys.setswitchinterval(1000.0)
     try:
         go.set()
-        for _ in range(tries):
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
             call()
             if counter[0]:
                 return True
@@ -48,7 +54,7 @@ def test_pose_ik_and_gpu_skinning_release_the_gil(gpu):
 def test_a_call_that_holds_the_gil_is_caught():
     # The check itself can fail: a pure-Python call keeps the GIL.
     small = np.random.default_rng(1).random(1000)
-    assert not another_thread_runs_during(lambda: sorted(small.tolist()), tries=20)
+    assert not another_thread_runs_during(lambda: sorted(small.tolist()), seconds=0.5)
 
 
 def test_threads_posing_one_rig_at_once_get_what_each_would_alone(gpu):
