@@ -95,7 +95,9 @@ void draw_curve_grid(ImDrawList* draw, const CurveViewState& cv, double length) 
 void curve_drag_delta(const CurveViewState& cv, ImVec2 mouse, double first, double last, double clip_length,
                       double& dt, double& dv) {
   dt = (mouse.x - cv.press_x) * (cv.t1 - cv.t0) / (cv.plot.x1 - cv.plot.x0);
-  if (!ImGui::GetIO().KeyCtrl) dt = snap(cv.grab_time + dt) - cv.grab_time;  // the grabbed key lands on a frame
+  // Moved sideways, the grabbed key lands on a frame; a click or an upright
+  // drag leaves the time alone, also of a key between frames (a file's).
+  if (mouse.x != cv.press_x && !ImGui::GetIO().KeyCtrl) dt = snap(cv.grab_time + dt) - cv.grab_time;
   dt = std::clamp(dt, -first, clip_length - last);
   dv = (cv.press_y - mouse.y) * (cv.v1 - cv.v0) / (cv.plot.y1 - cv.plot.y0);
 }

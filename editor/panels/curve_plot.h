@@ -32,8 +32,9 @@ void navigate_curve_plot(CurveViewState& cv, bool plot_hovered, const std::funct
 // Background (darker outside [0, length]) and grid lines with their labels.
 void draw_curve_grid(ImDrawList* draw, const CurveViewState& cv, double length);
 
-// How far a key drag has moved its keys: dt in seconds (the grabbed key
-// snapped to a frame unless Ctrl is held, and kept so that the keys, which
+// How far a key drag has moved its keys: dt in seconds (0 until the mouse
+// moves sideways, then the grabbed key snapped to a frame unless Ctrl is
+// held, and kept so that the keys, which
 // span [first, last] at the press, stay in [0, clip_length]) and dv in the
 // values' units.
 void curve_drag_delta(const CurveViewState& cv, ImVec2 mouse, double first, double last, double clip_length,
