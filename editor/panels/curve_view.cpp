@@ -1,6 +1,8 @@
 // The curve view: the selected bone's angles over the clip (or a morph set's
 // weights, morph_curves.cpp, chosen above the plot), edited where they are
-// drawn. Click a key's point to select it (Shift: toggle it), drag on
+// drawn. In a clip read from a file the angles are the file's motion and the
+// keys' angles together (ShownAngles): a baked clip shows its motion, and a
+// point dragged there gives its key the angles that show the new value. Click a key's point to select it (Shift: toggle it), drag on
 // empty space to box-select (Shift: add); drag selected points up and down to
 // change their values and sideways to retime their keys, snapped to frames
 // (Ctrl: free). The wheel zooms time, Ctrl+wheel the angles, middle-drag
@@ -11,6 +13,7 @@
 #include <cmath>
 
 #include "editor/session/curve_selection.h"
+#include "kinema/document/shown_angles.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema::editor {
@@ -22,30 +25,94 @@ const ImU32 kColours[3] = {IM_COL32(240, 90, 90, 255), IM_COL32(90, 220, 90, 255
 // A bit per shown channel.
 int shown_channels(const CurveViewState& cv) { return cv.channel < 0 ? 7 : 1 << cv.channel; }
 
+// The selected bone's curves as the plot shows them: the shown angles at
+// kCurveSamples steps across the clip and across its visible part, and at
+// each key, sampled in one continuous pass so that the keys lie on the curves.
+struct BoneCurve {
+  bool has_source = false;             // the clip plays a file's motion beneath its keys
+  std::vector<double> times;           // ascending
+  std::vector<Eigen::Vector3d> values;  // the angles shown at each time
+  std::map<double, Eigen::Vector3d> keys;
+  std::vector<Eigen::Vector3d> framed;  // the whole clip's samples and the keys: what framing fits
+};
+
+BoneCurve bone_curve(const Document& d, const Track& track, double from, double to) {
+  const double length = std::max(d.state.clip().length, 1e-6);
+  BoneCurve curve;
+  for (int i = 0; i <= kCurveSamples; ++i) {
+    curve.times.push_back(length * i / kCurveSamples);
+    curve.times.push_back(from + (to - from) * i / kCurveSamples);
+  }
+  for (const Keyframe& k : track.keys) curve.times.push_back(k.first);
+  std::sort(curve.times.begin(), curve.times.end());
+  curve.times.erase(std::unique(curve.times.begin(), curve.times.end()), curve.times.end());
+  const ShownAngles shown(d, d.state.current, track.bone);
+  curve.has_source = shown.has_source();
+  curve.values = shown.curve(curve.times);
+  auto value_at = [&](double t) { return curve.values[std::lower_bound(curve.times.begin(), curve.times.end(), t) - curve.times.begin()]; };
+  for (const Keyframe& k : track.keys) {
+    curve.keys[k.first] = value_at(k.first);
+    curve.framed.push_back(curve.keys[k.first]);
+  }
+  for (int i = 0; i <= kCurveSamples; ++i) curve.framed.push_back(value_at(length * i / kCurveSamples));
+  return curve;
+}
+
 // The axes fit the clip and the shown angles (curves and keys) with a margin.
-void frame_curves(CurveViewState& cv, const Track& track, double length) {
+void frame_curves(CurveViewState& cv, const BoneCurve& curve, double length) {
   const int channels = shown_channels(cv);
   double lo = 1e300, hi = -1e300;
-  auto take = [&](const Eigen::Vector3d& v) {
+  for (const Eigen::Vector3d& v : curve.framed)
     for (int c = 0; c < 3; ++c)
       if (channels >> c & 1) {
         lo = std::min(lo, v[c]);
         hi = std::max(hi, v[c]);
       }
-  };
-  for (int i = 0; i <= kCurveSamples; ++i) take(sample_track(track, length * i / kCurveSamples));
-  for (const Keyframe& k : track.keys) take(k.second);
   fit_curve_axes(cv, lo, hi, length);
 }
 
-double value_of(const Track& track, const CurveKeyRef& p) {
-  for (const Keyframe& k : track.keys)
-    if (k.first == p.key.time) return k.second[p.channel];
-  return 0;
+double value_of(const BoneCurve& curve, const CurveKeyRef& p) {
+  const auto key = curve.keys.find(p.key.time);
+  return key == curve.keys.end() ? 0.0 : key->second[p.channel];
 }
 
-// Channel toggles and the typed value of the selected points.
-void header(Session& s, UiState& ui, const Track& track) {
+// The key values that show `shown` (a value per selected angle) at each key,
+// moved by dt: with a file's motion beneath, every angle of each key, as the
+// motion may turn all three.
+std::vector<KeyValue> key_values(const Document& d, int bone, const std::vector<KeyValue>& shown,
+                                 const std::vector<Keyframe>& key_angles, const std::map<double, Eigen::Vector3d>& drawn,
+                                 double dt) {
+  const ShownAngles angles(d, d.state.current, bone);
+  std::vector<KeyValue> values;
+  for (const Keyframe& key : key_angles) {
+    const auto at = drawn.find(key.first);
+    Eigen::Vector3d wanted = at == drawn.end() ? key.second : at->second;
+    for (const KeyValue& v : shown)
+      if (v.point.key.time == key.first) wanted[v.point.channel] = v.value;
+    const Eigen::Vector3d a = angles.key_angles(key.first + dt, wanted, key.second);
+    for (int c = 0; c < 3; ++c) {
+      // Without a file's motion an angle shows itself: the others stay as they are.
+      const bool edited = std::any_of(shown.begin(), shown.end(), [&](const KeyValue& v) {
+        return v.point.key.time == key.first && v.point.channel == c;
+      });
+      if (edited || angles.has_source()) values.push_back({{{bone, key.first + dt}, c}, a[c]});
+    }
+  }
+  return values;
+}
+
+// Each selected key's own angles, once per key.
+std::vector<Keyframe> key_angles_of(const Track& track, const std::vector<CurveKeyRef>& points) {
+  std::vector<Keyframe> keys;
+  for (const Keyframe& k : track.keys)
+    if (std::any_of(points.begin(), points.end(), [&](const CurveKeyRef& p) { return p.key.time == k.first; }))
+      keys.push_back(k);
+  return keys;
+}
+
+// Channel toggles and the typed value of the selected points; true when a
+// typed value was set (which replaces the document's state).
+bool header(Session& s, UiState& ui, const Track& track, const BoneCurve& curve) {
   Document& d = s.doc;
   CurveViewState& cv = ui.curves;
   const char* const names[4] = {"all", kAngleNames[0], kAngleNames[1], kAngleNames[2]};
@@ -62,28 +129,33 @@ void header(Session& s, UiState& ui, const Track& track) {
   ImGui::SameLine();
   if (selected.empty()) {
     ImGui::TextDisabled("no key selected");
-    return;
+    return false;
   }
-  double value = value_of(track, selected.front());
+  double value = value_of(curve, selected.front());
   ImGui::SetNextItemWidth(70);
-  if (ImGui::InputDouble("value##curves", &value, 0, 0, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue)) {
-    std::vector<KeyValue> values;
-    for (const CurveKeyRef& p : selected) values.push_back({p, value});
-    s.execute(set_key_values(values, selected.size() == 1 ? "Set key value" : "Set " + std::to_string(selected.size()) + " key values"));
+  const bool typed = ImGui::InputDouble("value##curves", &value, 0, 0, "%.2f", ImGuiInputTextFlags_EnterReturnsTrue);
+  if (typed) {
+    std::vector<KeyValue> shown;
+    for (const CurveKeyRef& p : selected) shown.push_back({p, value});
+    s.execute(set_key_values(key_values(d, track.bone, shown, key_angles_of(track, selected), curve.keys, 0),
+                             selected.size() == 1 ? "Set key value" : "Set " + std::to_string(selected.size()) + " key values"));
   }
   note(ui, "curves.value");
   if (selected.size() > 1) {
     ImGui::SameLine();
     ImGui::TextDisabled("(%zu)", selected.size());
   }
+  return typed;
 }
 
 // Each frame of a key drag replaces the last one (one undo step): the keys
 // move by dt and the dragged angles take their first values plus dv.
 void apply_drag(Session& s, CurveViewState& cv, double dt, double dv) {
-  std::vector<KeyValue> values;
-  for (const KeyValue& o : cv.drag_origin) values.push_back({{{o.point.key.bone, o.point.key.time + dt}, o.point.channel}, o.value + dv});
-  const std::string label = "Drag " + std::to_string(values.size()) + " curve points";
+  std::vector<KeyValue> shown;
+  for (const KeyValue& o : cv.drag_origin) shown.push_back({o.point, o.value + dv});
+  const int bone = cv.drag_keys.front().bone;
+  const std::vector<KeyValue> values = key_values(s.doc, bone, shown, cv.drag_key_angles, cv.drag_shown, dt);
+  const std::string label = "Drag " + std::to_string(shown.size()) + " curve points";
   try {
     s.history.execute(s.doc.state, combine(label, "curve-drag", {move_keys(cv.drag_keys, dt), set_key_values(values)}));
   } catch (const Error&) {
@@ -102,7 +174,8 @@ void apply_drag(Session& s, CurveViewState& cv, double dt, double dv) {
     if (dragged(p.key)) p.key.time += dt;
 }
 
-void begin_drag(Session& s, CurveViewState& cv, const Track& track, const CurveKeyRef& grabbed, ImVec2 mouse) {
+void begin_drag(Session& s, CurveViewState& cv, const Track& track, const BoneCurve& curve, const CurveKeyRef& grabbed,
+                ImVec2 mouse) {
   const Document& d = s.doc;
   cv.dragging = true;
   cv.press_x = mouse.x;
@@ -112,10 +185,13 @@ void begin_drag(Session& s, CurveViewState& cv, const Track& track, const CurveK
   cv.origin_points = d.selected_curve_keys;
   cv.drag_origin.clear();
   cv.drag_keys.clear();
-  for (const CurveKeyRef& p : selected_curve_points(d, track.bone, shown_channels(cv))) {
-    cv.drag_origin.push_back({p, value_of(track, p)});
+  const std::vector<CurveKeyRef> points = selected_curve_points(d, track.bone, shown_channels(cv));
+  for (const CurveKeyRef& p : points) {
+    cv.drag_origin.push_back({p, value_of(curve, p)});
     if (std::find(cv.drag_keys.begin(), cv.drag_keys.end(), p.key) == cv.drag_keys.end()) cv.drag_keys.push_back(p.key);
   }
+  cv.drag_key_angles = key_angles_of(track, points);
+  cv.drag_shown = curve.keys;
   cv.applied_dt = cv.applied_dv = 0;
   s.history.end_gesture();
 }
@@ -143,6 +219,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
       note(ui, "curves.source." + std::to_string(set));
     }
   }
+  cv.drawn_keys.clear();
   if (cv.morph_set >= 0) {
     if (cv.dragging) s.history.end_gesture();
     cv.dragging = false;
@@ -159,22 +236,30 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
     if (cv.dragging) s.history.end_gesture();
     cv.dragging = cv.boxing = false;
     cv.plot = {};
-    ImGui::TextDisabled("Curves: select a bone with keys.");
+    if (d.state.clip().source >= 0)
+      ImGui::TextDisabled("Curves: Bake the clip to edit the file's motion as keys, then select a bone.");
+    else
+      ImGui::TextDisabled("Curves: select a bone with keys.");
     ImGui::EndChild();
     note(ui, "timeline.curves");
     return;
   }
   prune_curve_selection(d);
-  header(s, ui, *track);
-  track = find_track(d.state, bone);  // a typed value replaced the state
-  const int channels = shown_channels(cv);
   const double length = std::max(d.state.clip().length, 1e-6);
+  // Sampled again after each edit, and before drawing (zoom and pan move the visible part).
+  auto sample_curve = [&] { return bone_curve(d, *track, std::clamp(cv.t0, 0.0, length), std::clamp(cv.t1, 0.0, length)); };
+  BoneCurve curve = sample_curve();
+  if (header(s, ui, *track, curve)) {
+    track = find_track(d.state, bone);  // a typed value replaced the state
+    curve = sample_curve();
+  }
+  const int channels = shown_channels(cv);
   const ImGuiIO& io = ImGui::GetIO();
   const ImVec2 a = ImGui::GetCursorScreenPos();
   const ImVec2 avail(std::max(1.0f, ImGui::GetContentRegionAvail().x), std::max(1.0f, ImGui::GetContentRegionAvail().y));
   cv.plot = {a.x, a.y, a.x + avail.x, a.y + avail.y};
   if (bone != cv.framed_bone || d.state.current != cv.framed_clip) {
-    frame_curves(cv, *track, length);
+    frame_curves(cv, curve, length);
     cv.framed_bone = bone;
     cv.framed_clip = d.state.current;
   }
@@ -185,7 +270,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   const CurvePlot plot{cv};
   auto x_of = [&](double t) { return plot.x_of(t); };
   auto y_of = [&](double v) { return plot.y_of(v); };
-  navigate_curve_plot(cv, hovered, [&] { frame_curves(cv, *track, length); });
+  navigate_curve_plot(cv, hovered, [&] { frame_curves(cv, curve, length); });
 
   // Left press: on a point, select it and start dragging; elsewhere, a box.
   if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
@@ -195,7 +280,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
     for (const Keyframe& k : track->keys)
       for (int c = 0; c < 3; ++c) {
         if (!(channels >> c & 1)) continue;
-        const float dx = x_of(k.first) - mouse.x, dy = y_of(k.second[c]) - mouse.y;
+        const float dx = x_of(k.first) - mouse.x, dy = y_of(curve.keys[k.first][c]) - mouse.y;
         if (dx * dx + dy * dy <= best_d2) {
           best_d2 = dx * dx + dy * dy;
           best = &k;
@@ -208,7 +293,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
         toggle_curve_point(d, point);
       else if (!curve_point_selected(d, point))
         select_curve_points(d, {point}, false);
-      if (curve_point_selected(d, point)) begin_drag(s, cv, *track, point, mouse);
+      if (curve_point_selected(d, point)) begin_drag(s, cv, *track, curve, point, mouse);
     } else {
       cv.boxing = true;
       cv.press_x = mouse.x;
@@ -224,12 +309,14 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
       }
       curve_drag_delta(cv, mouse, first, last, d.state.clip().length, dt, dv);
       if (dt != cv.applied_dt || dv != cv.applied_dv) apply_drag(s, cv, dt, dv);
-      track = find_track(d.state, bone);
     } else {
       cv.dragging = false;
       s.history.end_gesture();
     }
   }
+  track = find_track(d.state, bone);  // a drag replaced the state
+  curve = sample_curve();
+  cv.drawn_keys = curve.keys;
   ImVec2 box0, box1;
   curve_box(cv, mouse, box0, box1);
   if (cv.boxing && !ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
@@ -237,7 +324,7 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
     std::vector<CurveKeyRef> inside;
     for (const Keyframe& k : track->keys)
       for (int c = 0; c < 3; ++c) {
-        const float x = x_of(k.first), y = y_of(k.second[c]);
+        const float x = x_of(k.first), y = y_of(curve.keys[k.first][c]);
         if ((channels >> c & 1) && x >= box0.x && x <= box1.x && y >= box0.y && y <= box1.y)
           inside.push_back({{bone, k.first}, c});
       }
@@ -249,9 +336,11 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   const ImVec2 p0(cv.plot.x0, cv.plot.y0), p1(cv.plot.x1, cv.plot.y1);
   draw->PushClipRect(p0, p1, true);
   draw_curve_grid(draw, cv, length);
-  // Limits: the angles beyond them shaded in the channel's colour; a locked angle is a line.
+  // Limits: the angles beyond them shaded in the channel's colour; a locked
+  // angle is a line. They bound the keys' angles, which are the curves only
+  // without a file's motion beneath.
   const Bone& limits = d.state.skeleton[bone];
-  for (int c = 0; c < 3; ++c) {
+  for (int c = 0; c < 3 && !curve.has_source; ++c) {
     if (!(channels >> c & 1)) continue;
     const ImU32 band = (kColours[c] & 0x00FFFFFF) | (40u << 24), edge = (kColours[c] & 0x00FFFFFF) | (140u << 24);
     const double lo = limits.xzx_min[c], hi = limits.xzx_max[c];
@@ -270,19 +359,18 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   }
   // The curves over the visible part of the clip, then the keys.
   const double from = std::clamp(cv.t0, 0.0, length), to = std::clamp(cv.t1, 0.0, length);
-  std::vector<Eigen::Vector3d> values(kCurveSamples + 1);
-  for (int i = 0; i <= kCurveSamples; ++i) values[i] = sample_track(*track, from + (to - from) * i / kCurveSamples);
   for (int c = 0; c < 3; ++c) {
     if (!(channels >> c & 1)) continue;
-    for (int i = 0; i < kCurveSamples; ++i)
-      draw->AddLine(ImVec2(x_of(from + (to - from) * i / kCurveSamples), y_of(values[i][c])),
-                    ImVec2(x_of(from + (to - from) * (i + 1) / kCurveSamples), y_of(values[i + 1][c])), kColours[c], 1.5f);
+    for (std::size_t i = 0; i + 1 < curve.times.size(); ++i)
+      if (curve.times[i + 1] >= from && curve.times[i] <= to)
+        draw->AddLine(ImVec2(x_of(curve.times[i]), y_of(curve.values[i][c])),
+                      ImVec2(x_of(curve.times[i + 1]), y_of(curve.values[i + 1][c])), kColours[c], 1.5f);
   }
-  for (const Keyframe& k : track->keys)
+  for (const auto& [time, shown] : curve.keys)
     for (int c = 0; c < 3; ++c) {
       if (!(channels >> c & 1)) continue;
-      const ImVec2 at(x_of(k.first), y_of(k.second[c]));
-      if (curve_point_selected(d, {{bone, k.first}, c})) {
+      const ImVec2 at(x_of(time), y_of(shown[c]));
+      if (curve_point_selected(d, {{bone, time}, c})) {
         draw->AddCircleFilled(at, 4.5f, IM_COL32(255, 200, 60, 255));
         draw->AddCircle(at, 5.5f, IM_COL32(255, 255, 255, 255));
       } else {

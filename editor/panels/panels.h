@@ -33,11 +33,14 @@ struct CurveViewState {
   bool boxing = false, dragging = false;
   float press_x = 0, press_y = 0;
   double grab_time = 0;                   // the key under the mouse when the drag began
-  std::vector<KeyValue> drag_origin;      // the dragged angles and their values then
+  std::vector<KeyValue> drag_origin;      // the dragged angles and the values they showed then
+  std::vector<Keyframe> drag_key_angles;  // each dragged key's own angles then (ShownAngles::key_angles' near)
+  std::map<double, Eigen::Vector3d> drag_shown;  // and the angles it showed then
   std::vector<KeyRef> drag_keys;          // their keys, each once
   std::vector<KeyRef> origin_keys;        // the key selection then
   std::vector<CurveKeyRef> origin_points; // and the curve selection
   double applied_dt = 0, applied_dv = 0;  // the drag the history holds
+  std::map<double, Eigen::Vector3d> drawn_keys;  // the bone's keys as drawn: the angles shown at each key time
   // A morph set's weights instead of the bone's angles (morph_curves.cpp).
   int morph_set = -1;                        // the set shown, or -1 for the angles
   int framed_morph = -1;                     // the set t0..v1 were framed for

@@ -162,9 +162,11 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   json morph_points = json::array();
   for (const MorphKeyRef& k : cv.morph_selected)
     morph_points.push_back({{"set", k.set}, {"target", k.target}, {"time", k.time}});
+  json drawn_keys = json::array();
+  for (const auto& [time, shown] : cv.drawn_keys) drawn_keys.push_back({{"time", time}, {"shown", {shown[0], shown[1], shown[2]}}});
   root["ui"]["curves"] = {{"plot", {cv.plot.x0, cv.plot.y0, cv.plot.x1, cv.plot.y1}}, {"t0", cv.t0}, {"t1", cv.t1},
                           {"v0", cv.v0}, {"v1", cv.v1}, {"channel", cv.channel}, {"selected", points},
-                          {"morph_set", cv.morph_set}, {"morph_selected", morph_points}};
+                          {"keys", drawn_keys}, {"morph_set", cv.morph_set}, {"morph_selected", morph_points}};
   return root.dump(1) + "\n";
 }
 

@@ -1,11 +1,14 @@
 // The curve view under real X input (editor_harness.h): points are aimed at
 // through the axes the state dump reports (ui.curves), and every edit is read
-// back from the document in the dump.
+// back from the document in the dump. On imported mocap (a BVH file) the
+// curves show the file's motion, and a dragged point edits it there.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "editor_harness.h"
+#include "engine/bvh_walk.h"
+#include "kinema/offline/load_model.h"
 
 using kinema_test::Editor;
 using kinema_test::curve_x;
@@ -274,4 +277,78 @@ TEST(EditorCurves, ADopeSheetDragCarriesTheCurveSelectionWithItsKey) {
   ASSERT_NE(keys[1].first, 0.5) << "the key did not move";
   EXPECT_EQ(selected(s), (std::vector<std::pair<double, int>>{{keys[1].first, 1}}));
   EXPECT_EQ(editor.quit(), 0) << editor.log();
+}
+
+TEST(EditorCurves, ImportedMocapShowsItsMotionAndADraggedKeyMovesThePoseThereAlone) {
+  const std::string dir = kinema_test::scratch_dir("editor_curves_mocap");
+  const std::string rig = dir + "/walk.bvh";
+  std::ofstream(rig) << bvh_walk::bvh_text();
+  const kinema::Model model = kinema::load_model(rig);
+  int leg = -1;
+  for (std::size_t b = 0; b < model.skeleton.size(); ++b)
+    if (model.skeleton[b].name == "LeftLeg") leg = static_cast<int>(b);
+  ASSERT_GE(leg, 0);
+  // The third frame's key (the file's frame time, as glTF's single precision keeps it).
+  auto near_third_frame = [](double t) { return std::abs(t - 2 * bvh_walk::kFrameTime) < 1e-6; };
+  const double at = 2 * bvh_walk::kFrameTime;
+  const std::string script = dir + "/setup.txt";
+  std::ofstream(script) << "bake\nselect " << leg << "\nscrub " << at << "\nwait-frames 2\n";
+  START_EDITOR(editor, rig, dir, {"--script", script});
+  editor.wait_frames(3);
+  show_bend_only(editor);
+  json s = editor.state();
+  ASSERT_TRUE(s["messages"].empty()) << s["messages"].dump();
+  const json clips_before = s["document"]["clips"];
+  const long depth_before = s["undo_depth"];
+
+  // The keys Bake made hold the bone's own angles (0, 0, 0); the curves show the walk.
+  const json& drawn = axes(s)["keys"];
+  ASSERT_EQ(drawn.size(), static_cast<std::size_t>(bvh_walk::kFrames)) << drawn.dump();
+  double lo = 1e9, hi = -1e9, bend = 0, key_time = -1;
+  for (const json& k : drawn) {
+    lo = std::min(lo, k["shown"][1].get<double>());
+    hi = std::max(hi, k["shown"][1].get<double>());
+    if (near_third_frame(k["time"])) {
+      bend = k["shown"][1];
+      key_time = k["time"];
+    }
+  }
+  ASSERT_GE(key_time, 0) << drawn.dump();
+  EXPECT_GT(hi - lo, 5.0) << "the bend curve is the mocap's, not flat: " << drawn.dump();
+
+  // Drag that key's bend 40 px up.
+  const double x = curve_x(s, key_time), y = curve_y(s, bend);
+  const json tips_before = s["tips"];
+  editor.click(x, y);
+  editor.drag(x, y, x, y - 40);
+  s = editor.state();
+  const double dv = 40 * curve_values_per_pixel(s);
+  int moved_keys = 0;
+  for (const json& k : axes(s)["keys"]) {
+    if (k["time"] != key_time) continue;
+    EXPECT_NEAR(k["shown"][1].get<double>(), bend + dv, 1e-6) << "the key shows where it was dragged";
+    ++moved_keys;
+  }
+  EXPECT_EQ(moved_keys, 1);
+  // In the document only that key changed, and the pose at the playhead (the key's time) moved.
+  const json& tracks = s["document"]["clips"][0]["tracks"];
+  const json& tracks_before = clips_before[0]["tracks"];
+  ASSERT_EQ(tracks.size(), tracks_before.size());
+  for (std::size_t i = 0; i < tracks.size(); ++i)
+    for (std::size_t k = 0; k < tracks[i]["keys"].size(); ++k) {
+      const bool dragged = tracks[i]["bone"] == leg && tracks[i]["keys"][k]["t"] == key_time;
+      if (!dragged) {
+        EXPECT_EQ(tracks[i]["keys"][k], tracks_before[i]["keys"][k]) << "bone " << tracks[i]["bone"];
+      }
+    }
+  double tip_moved = 0;
+  for (std::size_t b = 0; b < s["tips"].size(); ++b)
+    for (int c = 0; c < 3; ++c)
+      tip_moved = std::max(tip_moved, std::abs(s["tips"][b][c].get<double>() - tips_before[b][c].get<double>()));
+  EXPECT_GT(tip_moved, 0.05) << "the leg's pose at the key changed";
+  EXPECT_EQ(s["undo_depth"].get<long>(), depth_before + 1);
+  editor.key("ctrl+z");
+  EXPECT_EQ(editor.state()["document"]["clips"], clips_before);
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+  EXPECT_EQ(editor.state()["validation_messages"], 0) << editor.log();
 }
