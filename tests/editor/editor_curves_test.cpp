@@ -1,13 +1,16 @@
 // The curve view under real X input (editor_harness.h): points are aimed at
 // through the axes the state dump reports (ui.curves), and every edit is read
-// back from the document in the dump. On imported mocap (a BVH file) the
-// curves show the file's motion, and a dragged point edits it there.
+// back from the document in the dump. On a file's motion (a BVH written
+// here, and the Fox's glTF) the curves show that motion, and a dragged point
+// edits it there.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iomanip>
 
 #include "editor_harness.h"
 #include "engine/bvh_walk.h"
+#include "kinema/document/bake_clip.h"
 #include "kinema/offline/load_model.h"
 
 using kinema_test::Editor;
@@ -279,20 +282,24 @@ TEST(EditorCurves, ADopeSheetDragCarriesTheCurveSelectionWithItsKey) {
   EXPECT_EQ(editor.quit(), 0) << editor.log();
 }
 
-TEST(EditorCurves, ImportedMocapShowsItsMotionAndADraggedKeyMovesThePoseThereAlone) {
-  const std::string dir = kinema_test::scratch_dir("editor_curves_mocap");
-  const std::string rig = dir + "/walk.bvh";
-  std::ofstream(rig) << bvh_walk::bvh_text();
-  const kinema::Model model = kinema::load_model(rig);
-  int leg = -1;
-  for (std::size_t b = 0; b < model.skeleton.size(); ++b)
-    if (model.skeleton[b].name == "LeftLeg") leg = static_cast<int>(b);
-  ASSERT_GE(leg, 0);
-  // The third frame's key (the file's frame time, as glTF's single precision keeps it).
-  auto near_third_frame = [](double t) { return std::abs(t - 2 * bvh_walk::kFrameTime) < 1e-6; };
-  const double at = 2 * bvh_walk::kFrameTime;
+// Opens `rig`, bakes its first clip, shows `bone_name`'s bend and drags the
+// bend of that bone's key `key` 40 px up with real input: the curves show the
+// file's motion (not the baked keys' zeros), the key shows where it was
+// dragged, no other key changes, the pose at the key moves, and undo gives the
+// clip back.
+void drag_a_key_of_a_files_motion(const std::string& rig, const std::string& dir, const std::string& bone_name, int key) {
+  kinema::Document doc = kinema::make_document(std::make_shared<const kinema::Model>(kinema::load_model(rig)));
+  int bone = -1;
+  for (std::size_t b = 0; b < doc.state.skeleton.size(); ++b)
+    if (doc.state.skeleton[b].name == bone_name) bone = static_cast<int>(b);
+  ASSERT_GE(bone, 0) << bone_name;
+  doc.state.clip().tracks = kinema::bake_clip(doc, 0);
+  const kinema::Track* track = kinema::find_track(doc.state, bone);
+  ASSERT_TRUE(track && static_cast<int>(track->keys.size()) > key + 1) << bone_name;
+  const double key_time = track->keys[key].first;
   const std::string script = dir + "/setup.txt";
-  std::ofstream(script) << "bake\nselect " << leg << "\nscrub " << at << "\nwait-frames 2\n";
+  std::ofstream(script) << std::setprecision(17) << "bake\nselect " << bone << "\nscrub " << key_time
+                        << "\nwait-frames 2\n";
   START_EDITOR(editor, rig, dir, {"--script", script});
   editor.wait_frames(3);
   show_bend_only(editor);
@@ -301,22 +308,16 @@ TEST(EditorCurves, ImportedMocapShowsItsMotionAndADraggedKeyMovesThePoseThereAlo
   const json clips_before = s["document"]["clips"];
   const long depth_before = s["undo_depth"];
 
-  // The keys Bake made hold the bone's own angles (0, 0, 0); the curves show the walk.
   const json& drawn = axes(s)["keys"];
-  ASSERT_EQ(drawn.size(), static_cast<std::size_t>(bvh_walk::kFrames)) << drawn.dump();
-  double lo = 1e9, hi = -1e9, bend = 0, key_time = -1;
+  ASSERT_EQ(drawn.size(), track->keys.size()) << drawn.dump();
+  double lo = 1e9, hi = -1e9, bend = 0;
   for (const json& k : drawn) {
     lo = std::min(lo, k["shown"][1].get<double>());
     hi = std::max(hi, k["shown"][1].get<double>());
-    if (near_third_frame(k["time"])) {
-      bend = k["shown"][1];
-      key_time = k["time"];
-    }
+    if (k["time"] == key_time) bend = k["shown"][1];
   }
-  ASSERT_GE(key_time, 0) << drawn.dump();
-  EXPECT_GT(hi - lo, 5.0) << "the bend curve is the mocap's, not flat: " << drawn.dump();
+  EXPECT_GT(hi - lo, 2.0) << "the bend curve is the file's motion, not the baked keys' zeros: " << drawn.dump();
 
-  // Drag that key's bend 40 px up.
   const double x = curve_x(s, key_time), y = curve_y(s, bend);
   const json tips_before = s["tips"];
   editor.click(x, y);
@@ -330,25 +331,38 @@ TEST(EditorCurves, ImportedMocapShowsItsMotionAndADraggedKeyMovesThePoseThereAlo
     ++moved_keys;
   }
   EXPECT_EQ(moved_keys, 1);
-  // In the document only that key changed, and the pose at the playhead (the key's time) moved.
   const json& tracks = s["document"]["clips"][0]["tracks"];
   const json& tracks_before = clips_before[0]["tracks"];
   ASSERT_EQ(tracks.size(), tracks_before.size());
   for (std::size_t i = 0; i < tracks.size(); ++i)
     for (std::size_t k = 0; k < tracks[i]["keys"].size(); ++k) {
-      const bool dragged = tracks[i]["bone"] == leg && tracks[i]["keys"][k]["t"] == key_time;
+      const bool dragged = tracks[i]["bone"] == bone && tracks[i]["keys"][k]["t"] == key_time;
       if (!dragged) {
         EXPECT_EQ(tracks[i]["keys"][k], tracks_before[i]["keys"][k]) << "bone " << tracks[i]["bone"];
       }
     }
-  double tip_moved = 0;
+  double size = 0, tip_moved = 0;
   for (std::size_t b = 0; b < s["tips"].size(); ++b)
-    for (int c = 0; c < 3; ++c)
+    for (int c = 0; c < 3; ++c) {
+      size = std::max(size, std::abs(tips_before[b][c].get<double>()));
       tip_moved = std::max(tip_moved, std::abs(s["tips"][b][c].get<double>() - tips_before[b][c].get<double>()));
-  EXPECT_GT(tip_moved, 0.05) << "the leg's pose at the key changed";
-  EXPECT_EQ(s["undo_depth"].get<long>(), depth_before + 1);
+    }
+  EXPECT_GT(tip_moved, 1e-3 * size) << "the pose at the key changed";
+  EXPECT_EQ(s["undo_depth"].get<long>(), depth_before + 1) << "one drag, one undo step";
   editor.key("ctrl+z");
   EXPECT_EQ(editor.state()["document"]["clips"], clips_before);
   EXPECT_EQ(editor.quit(), 0) << editor.log();
   EXPECT_EQ(editor.state()["validation_messages"], 0) << editor.log();
+}
+
+TEST(EditorCurves, ABvhFilesMotionShowsInTheCurvesAndADraggedKeyMovesThePoseThere) {
+  const std::string dir = kinema_test::scratch_dir("editor_curves_bvh");
+  const std::string rig = dir + "/walk.bvh";
+  std::ofstream(rig) << bvh_walk::bvh_text();
+  drag_a_key_of_a_files_motion(rig, dir, "LeftLeg", 2);
+}
+
+TEST(EditorCurves, AGltfFilesMotionShowsInTheCurvesAndADraggedKeyMovesThePoseThere) {
+  REQUIRE_SHARED_ASSET(rig, "gltf/Fox/Fox.glb");
+  drag_a_key_of_a_files_motion(rig, kinema_test::scratch_dir("editor_curves_gltf"), "b_LeftLeg01_015", 3);
 }
