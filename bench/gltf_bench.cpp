@@ -58,4 +58,15 @@ void load_fox(benchmark::State& state) {
 }
 BENCHMARK(load_fox)->Name("gltf/load/fox")->Unit(benchmark::kMillisecond);
 
+// The baseline of the lazy load: what a command that draws pays, the load and
+// then its texture's pixels (Texture::rgba decodes on first use).
+void load_fox_and_decode(benchmark::State& state) {
+  if (!have_fox(state)) return;
+  for (auto _ : state) {
+    const kinema::Model model = kinema::load_gltf(kFox);
+    for (const kinema::Texture& texture : model.textures) benchmark::DoNotOptimize(texture.rgba().data());
+  }
+}
+BENCHMARK(load_fox_and_decode)->Name("gltf/load/fox_and_decode")->Unit(benchmark::kMillisecond);
+
 }  // namespace

@@ -484,7 +484,7 @@ class EditorApp {
 
 int run_editor(const EditorOptions& options) {
   keep_large_blocks_mapped();
-  Session session(open_document(options.file));
+  Session session(open_drawable_document(options.file));
   ScriptRunner script;  // checked whole before any window opens
   if (!options.script.empty())
     script = ScriptRunner(parse_script(read_file(options.script, 16 << 20), options.script), options.script);

@@ -65,3 +65,21 @@ TEST(MaterialCli, RenderDrawsTheTextureAndClayTheGrey) {
   EXPECT_LT(std::abs(c[2] - c[0]), 20) << "clay is grey: " << c[0] << " " << c[1] << " " << c[2];
   EXPECT_NE(run_kinema("render --help").output.find("--clay"), std::string::npos);
 }
+
+TEST(MaterialCli, ACorruptImageIsReportedByRenderWhichDrawsItNotByInfo) {
+  setenv("KINEMA_VALIDATION", "1", 1);
+  gltf_test::GltfFile f = gltf_test::textured_quad();
+  const std::string png = gltf_test::png_rgba(4, 4, gltf_test::quad_texels());
+  f.doc["images"][0] = {{"bufferView", f.add_view(png.substr(0, png.size() - 30))}, {"mimeType", "image/png"}};
+  const std::string dir = kinema_test::scratch_dir("material_cli_corrupt");
+  const std::string rig = dir + "/quad.gltf", out = dir + "/drawn.png";
+  f.write_gltf(rig);
+  const auto info = run_kinema("info " + quoted(rig));
+  EXPECT_EQ(info.status, 0) << "info never decodes the pixels: " << info.output;
+  EXPECT_NE(info.output.find("textures: 1 4x4"), std::string::npos) << info.output;
+  const auto drawn = run_kinema("render " + quoted(rig) + " --size 32x32 --out " + quoted(out));
+  EXPECT_NE(drawn.status, 0);
+  EXPECT_NE(drawn.output.find("kinema: error: " + rig + ": images[0]: cannot be decoded"), std::string::npos)
+      << drawn.output;
+  EXPECT_FALSE(std::filesystem::exists(out)) << "nothing half-written";
+}

@@ -2,11 +2,14 @@
 // (File > Open..., then Ctrl+O): a malformed FBX gives a message naming the
 // file and the editor goes on with its scene; a BVH then opens with its
 // skeleton. Assimp reads in a child process of the editor (load_assimp.h).
+// A glTF whose image is corrupt (textures decode when first drawn) is an
+// error of the open too, not of the upload.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "editor_harness.h"
+#include "engine/gltf_textured_quad.h"
 
 using kinema_test::Editor;
 
@@ -35,4 +38,23 @@ TEST(EditorWindow, AMalformedFbxIsAMessageAndABvhThenOpensWithItsSkeleton) {
   editor.enter_path(bvh);
   s = editor.state();
   EXPECT_EQ(s["bones"], 3) << s["messages"].dump();  // Hips, Spine and the end site
+}
+
+TEST(EditorWindow, AGltfWithACorruptImageIsAMessageAndTheSceneStays) {
+  const std::string dir = kinema_test::scratch_dir("editor_corrupt_image");
+  gltf_test::GltfFile f = gltf_test::textured_quad();
+  const std::string png = gltf_test::png_rgba(4, 4, gltf_test::quad_texels());
+  f.doc["images"][0] = {{"bufferView", f.add_view(png.substr(0, png.size() - 30))}, {"mimeType", "image/png"}};
+  const std::string quad = dir + "/quad.gltf";
+  f.write_gltf(quad);
+  START_EDITOR(editor, kinema_test::source_path("assets/default/figure.json"), dir);
+  editor.wait_frames(3);
+  const std::size_t scene_bones = editor.state()["bones"].get<std::size_t>();
+  editor.key("ctrl+o");
+  editor.enter_path(quad);
+  const nlohmann::json s = editor.state();
+  EXPECT_TRUE(kinema_test::has_message(s, quad + ": images[0]: cannot be decoded")) << s["messages"].dump();
+  EXPECT_EQ(s["bones"], scene_bones) << "the default scene stays open";
+  editor.key("Return");
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
 }

@@ -49,7 +49,7 @@ void expect_same_looks(const kinema::Model& a, const kinema::Model& b) {
     const kinema::Texture &s = a.textures[k], &t = b.textures[k];
     EXPECT_EQ(s.width, t.width);
     EXPECT_EQ(s.height, t.height);
-    EXPECT_TRUE(s.rgba == t.rgba) << "texture " << k << "'s pixels changed";
+    EXPECT_TRUE(s.rgba() == t.rgba()) << "texture " << k << "'s pixels changed";
     EXPECT_EQ(s.wrap_s, t.wrap_s);
     EXPECT_EQ(s.wrap_t, t.wrap_t);
     EXPECT_EQ(s.mag_filter, t.mag_filter);
@@ -191,6 +191,8 @@ TEST(ExportMaterialsValidate, RejectsAMissingTextureOrATextureWithoutUvs) {
 
 TEST(ExportMaterialsValidate, RejectsATextureWhosePixelsDoNotMatchItsSize) {
   kinema::Model m = load_quad(textured_quad(), "v_pixels");
-  m.textures[0].rgba.pop_back();
+  std::vector<std::uint8_t> short_of_a_byte = m.textures[0].rgba();
+  short_of_a_byte.pop_back();
+  m.textures[0].set_rgba(short_of_a_byte);
   expect_rejected(m, "pixels do not match");
 }

@@ -1,11 +1,13 @@
 // glTF materials: base colour factors, textures (TEXCOORD_0, sampler modes)
 // and their images, which follow the buffers' rules (nothing outside the
-// model's folder) and are size-checked before they are decoded.
+// model's folder) and are size-checked at load, from their headers, and
+// decoded only when their pixels are first asked for.
 #include <gtest/gtest.h>
 
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "engine/gltf_textured_quad.h"
 #include "kinema/offline/load_gltf.h"
@@ -35,7 +37,7 @@ kinema::Error error_of(const GltfFile& f, const std::string& name) {
 void expect_quad_texture(const kinema::Texture& texture) {
   EXPECT_EQ(texture.width, 4);
   EXPECT_EQ(texture.height, 4);
-  EXPECT_EQ(texture.rgba, quad_texels());
+  EXPECT_EQ(texture.rgba(), quad_texels());
 }
 
 }  // namespace
@@ -162,13 +164,49 @@ TEST(GltfMaterials, RefusesBytesThatAreNeitherPngNorJpeg) {
   EXPECT_NE(error_of(f, "gif").problem().find("neither a PNG nor a JPEG"), std::string::npos);
 }
 
-TEST(GltfMaterials, RefusesATruncatedPng) {
+TEST(GltfMaterials, TexturesDecodeWhenTheirPixelsAreFirstAskedForOnceForEveryCopy) {
+  const kinema::Model model = kinema::load_gltf(written(textured_quad(), "lazy"));
+  ASSERT_EQ(model.textures.size(), 1u);
+  const kinema::Texture copy = model.textures[0];
+  EXPECT_FALSE(model.textures[0].decoded()) << "loading reads the image's header, not its pixels";
+  EXPECT_EQ(copy.width, 4);
+  EXPECT_EQ(copy.height, 4);
+  EXPECT_EQ(copy.rgba(), quad_texels());
+  EXPECT_TRUE(model.textures[0].decoded()) << "a copy shares the decoding";
+  EXPECT_EQ(&model.textures[0].rgba(), &copy.rgba());
+}
+
+TEST(GltfMaterials, ThreadsAskingForThePixelsAtOnceGetOneDecoding) {
+  const kinema::Model model = kinema::load_gltf(written(textured_quad(), "threads"));
+  std::vector<const std::vector<std::uint8_t>*> seen(8, nullptr);
+  std::vector<std::thread> threads;
+  for (std::size_t i = 0; i < seen.size(); ++i) threads.emplace_back([&, i] { seen[i] = &model.textures[0].rgba(); });
+  for (std::thread& t : threads) t.join();
+  for (const auto* pixels : seen) {
+    EXPECT_EQ(pixels, seen[0]);
+    EXPECT_EQ(*pixels, quad_texels());
+  }
+}
+
+TEST(GltfMaterials, ATruncatedPngLoadsAndIsRefusedWhenItsPixelsAreAskedFor) {
   GltfFile f = textured_quad();
   const std::string png = png_rgba(4, 4, quad_texels());
   f.doc["images"][0] = {{"bufferView", f.add_view(png.substr(0, png.size() - 30))}, {"mimeType", "image/png"}};
-  const kinema::Error e = error_of(f, "truncated");
-  EXPECT_EQ(e.place(), "images[0]");
-  EXPECT_NE(e.problem().find("cannot be decoded"), std::string::npos) << e.what();
+  const std::string path = written(f, "truncated");
+  const kinema::Model model = kinema::load_gltf(path);  // its header is whole
+  ASSERT_EQ(model.textures.size(), 1u);
+  EXPECT_EQ(model.textures[0].width, 4);
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    try {
+      model.textures[0].rgba();
+      ADD_FAILURE() << "decoded a truncated PNG";
+    } catch (const kinema::Error& e) {
+      EXPECT_EQ(e.file(), path);
+      EXPECT_EQ(e.place(), "images[0]");
+      EXPECT_NE(e.problem().find("cannot be decoded"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_FALSE(model.textures[0].decoded());
 }
 
 TEST(GltfMaterials, RefusesATexturedPrimitiveWithoutTexcoords) {

@@ -140,7 +140,7 @@ TEST(MipChain, EachLevelHalvesAndAveragesInLinearLight) {
   Texture texture;
   texture.width = 2;
   texture.height = 1;
-  texture.rgba = {255, 0, 0, 255, 0, 0, 0, 255};
+  texture.set_rgba({255, 0, 0, 255, 0, 0, 0, 255});
   const std::vector<MipLevel> chain = mip_chain(texture);
   ASSERT_EQ(chain.size(), 2u);
   EXPECT_EQ(chain[1].width, 1u);

@@ -9,8 +9,8 @@
 
 namespace kinema {
 
-void decode_image(const std::string& file, const std::string& place, const std::vector<unsigned char>& bytes,
-                  std::size_t max_pixels, int& width, int& height, std::vector<std::uint8_t>& rgba) {
+void read_image_header(const std::string& file, const std::string& place, const std::vector<unsigned char>& bytes,
+                       std::size_t max_pixels, int& width, int& height) {
   if (bytes.empty()) throw Error(file, place, "has no image data (a missing file or an empty buffer view?)");
   if (bytes.size() > kMaxImageBytes)
     throw Error(file, place, std::to_string(bytes.size()) + " bytes of image, more than Kinema's " +
@@ -28,6 +28,15 @@ void decode_image(const std::string& file, const std::string& place, const std::
   if (std::size_t(w) * std::size_t(h) > max_pixels)
     throw Error(file, place, "is " + std::to_string(w) + "×" + std::to_string(h) +
                                  " pixels, more than the " + std::to_string(max_pixels) + " left of the model's budget");
+  width = w;
+  height = h;
+}
+
+void decode_image(const std::string& file, const std::string& place, const std::vector<unsigned char>& bytes,
+                  std::size_t max_pixels, int& width, int& height, std::vector<std::uint8_t>& rgba) {
+  read_image_header(file, place, bytes, max_pixels, width, height);
+  const int size = static_cast<int>(bytes.size());
+  int w = 0, h = 0, channels = 0;
   const std::unique_ptr<stbi_uc, void (*)(void*)> pixels(stbi_load_from_memory(bytes.data(), size, &w, &h, &channels, 4),
                                                          &stbi_image_free);
   if (!pixels) throw Error(file, place, std::string("cannot be decoded: ") + stbi_failure_reason());

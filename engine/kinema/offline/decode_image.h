@@ -29,4 +29,9 @@ constexpr std::size_t kMaxImageBytes = std::size_t(256) << 20;
 void decode_image(const std::string& file, const std::string& place, const std::vector<unsigned char>& bytes,
                   std::size_t max_pixels, int& width, int& height, std::vector<std::uint8_t>& rgba);
 
+// The same checks on the header alone, which gives the size without decoding
+// (no pixel is allocated); decode_image may still refuse what follows it.
+void read_image_header(const std::string& file, const std::string& place, const std::vector<unsigned char>& bytes,
+                       std::size_t max_pixels, int& width, int& height);
+
 }  // namespace kinema

@@ -318,7 +318,9 @@ void GltfExportJob::Validate() const {
   }
   for (int k = 0; k < textures; ++k) {
     const Texture& t = m.textures[k];
-    if (t.width < 1 || t.height < 1 || t.rgba.size() != std::size_t(t.width) * std::size_t(t.height) * 4)
+    // Pixels not decoded yet are checked when they are (Texture::rgba), and a
+    // glTF source's images are written as they came, never decoded.
+    if (t.width < 1 || t.height < 1 || (t.decoded() && t.rgba().size() != std::size_t(t.width) * std::size_t(t.height) * 4))
       throw Error(file, "textures[" + std::to_string(k) + "]", "its pixels do not match its size");
   }
   if (!std::isfinite(fps) || fps < 1.0 || fps > 1000.0)
@@ -569,7 +571,7 @@ void GltfExportJob::Run() {
   for (const Material& material : m.materials) materials.push_back(material_json(material));
   for (std::size_t t = 0; t < m.textures.size(); ++t) {
     const Texture& texture = m.textures[t];
-    const std::string png = encode_png(texture.width, texture.height, texture.rgba);
+    const std::string png = encode_png(texture.width, texture.height, texture.rgba());
     images.push_back({{"bufferView", add_view(buffer, png.data(), png.size(), 0)}, {"mimeType", "image/png"}});
     samplers.push_back(sampler_json(texture));
     textures.push_back({{"sampler", t}, {"source", t}});

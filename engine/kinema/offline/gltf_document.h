@@ -9,7 +9,8 @@
 //   - a .glb's header and chunk lengths are checked against the file size
 //     before tinygltf sees it
 //   - images are not decoded here: each keeps its encoded bytes (as_is), for
-//     load_gltf to decode the ones a material uses (decode_image.h)
+//     the textures load_gltf makes of the ones a material uses, which decode
+//     on first use (decode_image.h, Texture::rgba)
 //   - Draco and meshopt mesh compression are decoded first
 //     (gltf_decompress.h): the model is the file's plain version
 //

@@ -945,8 +945,16 @@ void read_materials(const std::string& file, const tinygltf::Model& gltf, Model&
       if (!texture_of.count(t)) {
         Texture texture;
         read_sampler(file, gltf, gltf.textures[t].sampler, texture);
-        decode_image(file, at("images", source), gltf.images[source].image, pixels_left, texture.width, texture.height,
-                     texture.rgba);
+        const std::string place = at("images", source);
+        read_image_header(file, place, gltf.images[source].image, pixels_left, texture.width, texture.height);
+        auto bytes = std::make_shared<const std::vector<unsigned char>>(gltf.images[source].image);
+        const std::size_t pixels = std::size_t(texture.width) * texture.height;
+        texture.set_decoder([file, place, bytes, pixels] {
+          int width = 0, height = 0;
+          std::vector<std::uint8_t> rgba;
+          decode_image(file, place, *bytes, pixels, width, height, rgba);
+          return rgba;
+        });
         pixels_left -= std::size_t(texture.width) * texture.height;
         texture_of[t] = static_cast<int>(model.textures.size());
         model.textures.push_back(std::move(texture));

@@ -48,8 +48,10 @@
 //             materials); UV the TEXCOORD_0 values (0 where a primitive has
 //             none; empty when none has). textures: one per glTF texture a
 //             base colour names, its image (PNG or JPEG: a buffer view, a data
-//             URI, or a file in the model's folder) decoded by decode_image.h
-//             within its size limits, with the sampler's wrap and filter modes;
+//             URI, or a file in the model's folder) with its header read and
+//             its size limits checked here, and its pixels decoded by
+//             decode_image.h on first use (Texture::rgba), with the sampler's
+//             wrap and filter modes;
 //             a texture whose image only an extension gives (basisu, webp)
 //             leaves its material with the factor alone.
 //

@@ -400,7 +400,7 @@ void SceneRenderer::set_materials(const Eigen::MatrixXd& UV, const std::vector<i
   for (const Texture& texture : textures) uploaded.push_back(std::make_unique<GpuTexture>(context_, texture));
   Texture plain;
   plain.width = plain.height = 1;
-  plain.rgba = {255, 255, 255, 255};
+  plain.set_rgba({255, 255, 255, 255});
   plain.mipmaps = false;
   plain.mag_filter = plain.min_filter = TextureFilter::Nearest;
   uploaded.push_back(std::make_unique<GpuTexture>(context_, plain));

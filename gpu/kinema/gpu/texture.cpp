@@ -33,7 +33,7 @@ VkFilter filter(TextureFilter f) { return f == TextureFilter::Nearest ? VK_FILTE
 
 std::vector<MipLevel> mip_chain(const Texture& texture) {
   std::vector<MipLevel> levels(1);
-  levels[0] = {std::uint32_t(texture.width), std::uint32_t(texture.height), texture.rgba};
+  levels[0] = {std::uint32_t(texture.width), std::uint32_t(texture.height), texture.rgba()};
   if (!texture.mipmaps) return levels;
   std::array<double, 256> linear;
   for (int v = 0; v < 256; ++v) linear[v] = srgb_to_linear(v / 255.0);
@@ -64,7 +64,7 @@ std::vector<MipLevel> mip_chain(const Texture& texture) {
 
 GpuTexture::GpuTexture(const Context& context, const Texture& texture) {
   if (texture.width < 1 || texture.height < 1 ||
-      texture.rgba.size() != std::size_t(texture.width) * std::size_t(texture.height) * 4)
+      texture.rgba().size() != std::size_t(texture.width) * std::size_t(texture.height) * 4)
     throw Error("vulkan", "texture", "has no pixels, or not width × height × 4 bytes of them");
   const bool linear_filter = texture.mag_filter == TextureFilter::Linear || texture.min_filter == TextureFilter::Linear ||
                              (texture.mipmaps && texture.mipmap_filter == TextureFilter::Linear);
