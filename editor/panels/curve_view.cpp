@@ -2,7 +2,8 @@
 // weights, morph_curves.cpp, chosen above the plot), edited where they are
 // drawn. In a clip read from a file the angles are the file's motion and the
 // keys' angles together (ShownAngles): a baked clip shows its motion, and a
-// point dragged there gives its key the angles that show the new value. Click a key's point to select it (Shift: toggle it), drag on
+// point dragged there gives its key the angles that show the new value.
+// Click a key's point to select it (Shift: toggle it), drag on
 // empty space to box-select (Shift: add); drag selected points up and down to
 // change their values and sideways to retime their keys, snapped to frames
 // (Ctrl: free). The wheel zooms time, Ctrl+wheel the angles, middle-drag

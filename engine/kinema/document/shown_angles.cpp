@@ -10,12 +10,17 @@ ShownAngles::ShownAngles(const Document& doc, int clip, int bone)
       clip_(engine_clip(doc, clip)),
       bone_(bone),
       has_source_(doc.state.clips.at(clip).source >= 0),
-      rest_rotation_(doc.state.skeleton.at(bone).rest_T.rotation()) {}
+      rest_rotation_(doc.state.skeleton.at(bone).rest_T.rotation()),
+      posed_(doc.state.skeleton) {}
 
 void ShownAngles::sample(double t, Eigen::Matrix3d& source, Eigen::Vector3d& keys) const {
-  Skeleton skeleton = doc_.state.skeleton;
-  apply_clip(clip_, t, skeleton);
-  const Bone& bone = skeleton[bone_];
+  // What apply_clip may change, back to the document's before each sample.
+  for (std::size_t i = 0; i < posed_.size(); ++i) {
+    posed_[i].xzx = doc_.state.skeleton[i].xzx;
+    posed_[i].motion = doc_.state.skeleton[i].motion;
+  }
+  apply_clip(clip_, t, posed_);
+  const Bone& bone = posed_[bone_];
   source = rest_rotation_.transpose() * bone.motion.rotation() * rest_rotation_;
   keys = bone.xzx;
 }

@@ -56,6 +56,9 @@ class ShownAngles {
   int bone_;
   bool has_source_;
   Eigen::Matrix3d rest_rotation_;
+  // apply_clip's output, reused from sample to sample (a curve takes hundreds
+  // of samples a frame): so an object serves one thread at a time.
+  mutable Skeleton posed_;
 };
 
 }  // namespace kinema
