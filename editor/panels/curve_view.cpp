@@ -247,8 +247,14 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
   }
   prune_curve_selection(d);
   const double length = std::max(d.state.clip().length, 1e-6);
-  // Sampled again after each edit, and before drawing (zoom and pan move the visible part).
-  auto sample_curve = [&] { return bone_curve(d, *track, std::clamp(cv.t0, 0.0, length), std::clamp(cv.t1, 0.0, length)); };
+  // Sampled again after an edit, and before drawing when zoom, pan or framing
+  // moved the visible part since.
+  double sampled_t0 = 0, sampled_t1 = 0;
+  auto sample_curve = [&] {
+    sampled_t0 = cv.t0;
+    sampled_t1 = cv.t1;
+    return bone_curve(d, *track, std::clamp(cv.t0, 0.0, length), std::clamp(cv.t1, 0.0, length));
+  };
   BoneCurve curve = sample_curve();
   if (header(s, ui, *track, curve)) {
     track = find_track(d.state, bone);  // a typed value replaced the state
@@ -309,14 +315,17 @@ void curve_view(Session& s, UiState& ui, ImVec2 size) {
         last = std::max(last, k.time);
       }
       curve_drag_delta(cv, mouse, first, last, d.state.clip().length, dt, dv);
-      if (dt != cv.applied_dt || dv != cv.applied_dv) apply_drag(s, cv, dt, dv);
+      if (dt != cv.applied_dt || dv != cv.applied_dv) {
+        apply_drag(s, cv, dt, dv);
+        track = find_track(d.state, bone);  // the drag replaced the state
+        curve = sample_curve();
+      }
     } else {
       cv.dragging = false;
       s.history.end_gesture();
     }
   }
-  track = find_track(d.state, bone);  // a drag replaced the state
-  curve = sample_curve();
+  if (cv.t0 != sampled_t0 || cv.t1 != sampled_t1) curve = sample_curve();
   cv.drawn_keys = curve.keys;
   ImVec2 box0, box1;
   curve_box(cv, mouse, box0, box1);

@@ -955,7 +955,7 @@ void read_materials(const std::string& file, const tinygltf::Model& gltf, Model&
           decode_image(file, place, *bytes, pixels, width, height, rgba);
           return rgba;
         });
-        pixels_left -= std::size_t(texture.width) * texture.height;
+        pixels_left -= pixels;
         texture_of[t] = static_cast<int>(model.textures.size());
         model.textures.push_back(std::move(texture));
       }
