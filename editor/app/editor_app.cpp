@@ -213,6 +213,7 @@ class EditorApp {
   int validation_messages() const { return context_.validation_messages(); }
   std::shared_ptr<const std::atomic<int>> validation_counter() const { return context_.validation_counter(); }
   long frames() const { return frames_; }
+  bool script_done() const { return script_.done(); }
   const ViewRect& rect() const { return rect_; }
   float width() const { return static_cast<float>(swapchain_.extent().width); }
   float height() const { return static_cast<float>(swapchain_.extent().height); }
@@ -243,7 +244,7 @@ class EditorApp {
       frame(dt);
       ++frames_;
       if (options_.dump_every > 0 && frames_ % options_.dump_every == 0 && !options_.dump_state.empty())
-        write_dump(options_.dump_state, session_, ui_, {frames_, context_.validation_messages(), width(), height(), rect_});
+        write_dump(options_.dump_state, session_, ui_, {frames_, context_.validation_messages(), width(), height(), rect_, script_.done()});
       if (options_.quit_after_frames >= 0 && frames_ >= options_.quit_after_frames) quit_ = true;
       if (ui_.quit_confirmed) quit_ = true;
     }
@@ -514,7 +515,7 @@ int run_editor(const EditorOptions& options) {
     counter = app.validation_counter();
     app.run();
     if (recovery) recovery->close();  // a clean quit: nothing to recover
-    extras = {app.frames(), 0, app.width(), app.height(), app.rect()};
+    extras = {app.frames(), 0, app.width(), app.height(), app.rect(), app.script_done()};
   }
   // Counted after every Vulkan object is gone, so teardown messages count too.
   extras.validation_messages = *counter;

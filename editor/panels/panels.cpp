@@ -1,5 +1,7 @@
 #include "editor/panels/panels.h"
 
+#include <limits>
+
 #include "editor/panels/panel_parts.h"
 
 namespace kinema::editor {
@@ -24,6 +26,11 @@ ViewRect view_rect(float width, float height) {
 
 void draw_panels(Session& s, UiState& ui, float width, float height) {
   ui.rects.clear();
+  const ImGuiIO& io = ImGui::GetIO();
+  const bool pointer = ImGui::IsMousePosValid(&io.MousePos);
+  ui.mouse_x = pointer ? io.MousePos.x : std::numeric_limits<float>::quiet_NaN();
+  ui.mouse_y = pointer ? io.MousePos.y : std::numeric_limits<float>::quiet_NaN();
+  for (int b = 0; b < 3; ++b) ui.mouse_buttons[b] = io.MouseDown[b];
   for (const std::string& path : ui.dropped) s.open(path);
   ui.dropped.clear();
   shortcuts(s, ui);

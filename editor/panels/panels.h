@@ -83,6 +83,10 @@ struct UiState {
   RecoveryAnswer recovery_answer = RecoveryAnswer::None;
   // Files dropped on the window, opened at the next frame.
   std::vector<std::string> dropped;
+  // What this frame saw of the mouse, for the state dump (tests wait for it):
+  // its position in window pixels (NaN off the window) and buttons left, right, middle.
+  float mouse_x = 0, mouse_y = 0;
+  bool mouse_buttons[3] = {false, false, false};
   // Layout, for the state dump: named widget rectangles in window pixels.
   std::map<std::string, Rect> rects;
   // Timeline mapping: time t is at x = ruler_x0 + (t / length)·(ruler_x1 − ruler_x0).

@@ -60,7 +60,7 @@ class ScriptRunner {
   // Runs the steps due this frame. Errors from the session become messages;
   // an error in the script itself (a bad bone) stops it with a message.
   void frame(Session& session, const ScriptHost& host);
-  bool done() const { return next_ >= steps_.size() && wait_ == 0 && drag_frames_left_ == 0; }
+  bool done() const { return next_ >= steps_.size() && wait_ == 0 && drag_frames_left_ == 0 && !scripted_drag_; }
 
  private:
   void run(const ScriptStep& step, Session& session, const ScriptHost& host);

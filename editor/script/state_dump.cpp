@@ -1,6 +1,7 @@
 #include "editor/script/state_dump.h"
 
 #include <algorithm>
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include "editor/viewport/camera.h"
@@ -136,6 +137,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   for (const OnionGhost& g : s.ghosts) ghosts.push_back({{"time", g.time}, {"after", g.after}, {"distance", g.distance}});
   root["ghosts"] = ghosts;
   root["frames"] = extras.frames;
+  root["script_done"] = extras.script_done;
   root["device"] = ui.device_name;
   root["vertices"] = ui.vertices;
   root["bones"] = s.shown.size();
@@ -144,6 +146,8 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   root["recovery"] = {{"file", ui.recovery_file},
                       {"offered", ui.recovery_offer.empty() ? json(nullptr) : json(ui.recovery_offer)}};
   root["window"] = {{"width", extras.width}, {"height", extras.height}};
+  root["input"] = {{"mouse", std::isnan(ui.mouse_x) ? json(nullptr) : json({ui.mouse_x, ui.mouse_y})},
+                   {"buttons", {ui.mouse_buttons[0], ui.mouse_buttons[1], ui.mouse_buttons[2]}}};
   root["view_rect"] = {rect.x0, rect.y0, rect.x1, rect.y1};
   json rects = json::object();
   for (const auto& [name, r] : ui.rects) rects[name] = {r.x0, r.y0, r.x1, r.y1};

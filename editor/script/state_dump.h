@@ -27,6 +27,7 @@ struct DumpExtras {
   int validation_messages = 0;
   float width = 0, height = 0;
   ViewRect rect;  // the 3D view's region, for pixel positions
+  bool script_done = true;  // no --script, or its last step has run
 };
 
 std::string state_dump(const Session& session, const UiState& ui, const DumpExtras& extras);

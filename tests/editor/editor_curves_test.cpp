@@ -170,7 +170,7 @@ TEST(EditorCurves, BoxSelectionReplacesAndShiftClickAddsOrRemovesPoints) {
   EXPECT_EQ(s["selected_keys"].size(), 2u);
 
   // A Shift box adds; a plain click on empty space clears.
-  show_bend_only(editor);
+  ASSERT_NO_FATAL_FAILURE(show_bend_only(editor));
   s = editor.state();
   editor.xdotool("keydown shift");
   editor.drag(curve_x(s, -0.02), curve_y(s, 35), curve_x(s, 0.1), curve_y(s, 25));
@@ -237,10 +237,10 @@ TEST(EditorCurves, WheelZoomsEachAxisMiddleDragPansAndHomeFramesTheCurvesNotTheV
 
   // Middle-drag 50 px left and 20 px up: the curves follow the hand, so later
   // times and lower angles come into view.
-  editor.xdotool("mousedown 2");
+  editor.press(2);
   editor.wait_frames(2);
   for (int i = 1; i <= 5; ++i) editor.move(x - 10 * i, y - 4 * i);
-  editor.xdotool("mouseup 2");
+  editor.release(2);
   editor.wait_frames(2);
   c = axes(editor.state());
   EXPECT_NEAR(c["t0"].get<double>() - zoomed["t0"].get<double>(), 50 * curve_seconds_per_pixel(editor.state()), 1e-9);
@@ -302,7 +302,7 @@ void drag_a_key_of_a_files_motion(const std::string& rig, const std::string& dir
                         << "\nwait-frames 2\n";
   START_EDITOR(editor, rig, dir, {"--script", script});
   editor.wait_frames(3);
-  show_bend_only(editor);
+  ASSERT_NO_FATAL_FAILURE(show_bend_only(editor));
   json s = editor.state();
   ASSERT_TRUE(s["messages"].empty()) << s["messages"].dump();
   const json clips_before = s["document"]["clips"];

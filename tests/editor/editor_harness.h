@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -101,6 +102,13 @@ class Editor {
       std::fprintf(stderr, "editor_harness: the X server refused the editor once; retrying\n");
       launch(args);
     }
+    // A script's steps run at the start of frames; the test's own input comes after them.
+    if (started() && std::find(extra.begin(), extra.end(), "--script") != extra.end())
+      for (int i = 0; i < 3000 && !exited(); ++i) {
+        const nlohmann::json s = state();
+        if (s.is_object() && s.value("script_done", false)) break;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      }
   }
 
   ~Editor() {
@@ -157,26 +165,41 @@ class Editor {
   }
 
   // Mouse, in window pixels.
+  // Mouse input waits until a frame of the editor has seen it (its dump's
+  // "input"), not for a count of frames: on a loaded machine X can deliver an
+  // event a frame late, and a press seen with the pointer short of its target,
+  // or a release in the press's frame, is a different gesture. Input that
+  // never arrives fails the test by name.
   void move(double x, double y) const {
-    xdotool("mousemove --window " + window_ + " " + std::to_string(static_cast<int>(std::lround(x))) + " " +
-            std::to_string(static_cast<int>(std::lround(y))));
+    const long px = std::lround(x), py = std::lround(y);
+    xdotool("mousemove --window " + window_ + " " + std::to_string(px) + " " + std::to_string(py));
+    const nlohmann::json s = state();
+    const double width = s["window"].value("width", 0.0), height = s["window"].value("height", 0.0);
+    if (px >= 0 && py >= 0 && px < width && py < height)  // outside the window the editor sees no pointer
+      expect_input([&](const nlohmann::json& in) {
+        return in["mouse"].is_array() && std::lround(in["mouse"][0].get<double>()) == px &&
+               std::lround(in["mouse"][1].get<double>()) == py;
+      }, "the pointer at (" + std::to_string(px) + ", " + std::to_string(py) + ")");
     wait_frames(1);
   }
+  // X's buttons: 1 left, 2 middle, 3 right.
+  void press(int button) const { set_button(button, true); }
+  void release(int button) const { set_button(button, false); }
   void click(double x, double y) const {
     move(x, y);
-    xdotool("mousedown 1");
+    press(1);
     wait_frames(2);
-    xdotool("mouseup 1");
+    release(1);
     wait_frames(2);
   }
   // Press at `from`, move in steps to `to`, release: a drag as a hand does it.
   void drag(double x0, double y0, double x1, double y1, int steps = 6) const {
     move(x0, y0);
-    xdotool("mousedown 1");
+    press(1);
     wait_frames(2);
     for (int i = 1; i <= steps; ++i) move(x0 + (x1 - x0) * i / steps, y0 + (y1 - y0) * i / steps);
     wait_frames(2);
-    xdotool("mouseup 1");
+    release(1);
     wait_frames(2);
   }
   // Holds the keys for two frames: Dear ImGui 1.86 reads key state once a
@@ -286,6 +309,23 @@ class Editor {
       if (exited()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+  }
+
+  void set_button(int button, bool down) const {
+    xdotool(std::string(down ? "mousedown " : "mouseup ") + std::to_string(button));
+    const int imgui_button = button == 1 ? 0 : button == 3 ? 1 : 2;
+    expect_input([&](const nlohmann::json& in) { return in["buttons"][imgui_button] == down; },
+                 "mouse button " + std::to_string(button) + (down ? " down" : " up"));
+  }
+  template <class Seen>
+  void expect_input(Seen seen, const std::string& what) const {
+    nlohmann::json in;
+    for (int i = 0; i < 500 && !const_cast<Editor*>(this)->exited(); ++i) {
+      in = state()["input"];
+      if (in.is_object() && seen(in)) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    ADD_FAILURE() << "the editor never saw " << what << "; its frames saw " << in.dump();
   }
 
   std::string dump_, state_home_, log_, window_;
