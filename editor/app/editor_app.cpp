@@ -26,6 +26,7 @@
 #include "editor/session/session.h"
 #include "editor/script/state_dump.h"
 #include "editor/app/swapchain.h"
+#include "editor/app/texture_decoding.h"
 #include "kinema/gpu/buffer.h"
 #include "kinema/gpu/context.h"
 #include "kinema/gpu/gpu_skinner.h"
@@ -245,7 +246,7 @@ class EditorApp {
       ++frames_;
       if (options_.dump_every > 0 && frames_ % options_.dump_every == 0 && !options_.dump_state.empty())
         write_dump(options_.dump_state, session_, ui_, {frames_, context_.validation_messages(), width(), height(), rect_, script_.done()});
-      if (options_.quit_after_frames >= 0 && frames_ >= options_.quit_after_frames) quit_ = true;
+      if (options_.quit_after_frames >= 0 && frames_ >= options_.quit_after_frames && !textures_) quit_ = true;
       if (ui_.quit_confirmed) quit_ = true;
     }
     vkDeviceWaitIdle(context_.device());
@@ -273,6 +274,8 @@ class EditorApp {
   void upload_mesh() {
     const Model& rig = *session_.doc.rig;
     mesh_rig_ = session_.doc.rig;
+    textures_.reset();  // a previous document's
+    ui_.textures_from_frame = frames_ + 1;  // none to wait for, unless they decode below
     ui_.vertices = static_cast<std::size_t>(rig.V.rows());
     has_mesh_ = rig.V.rows() > 0 && rig.skin.vertex_count() == static_cast<std::size_t>(rig.V.rows());
     vkDeviceWaitIdle(context_.device());
@@ -281,10 +284,27 @@ class EditorApp {
     skinner_.upload(rig.skin, rig.V, rig.N, rig.skeleton.size());
     if (!rig.morphs.empty()) skinner_.upload_morphs(rig.morphs);
     renderer_.set_mesh(skinner_, rig.F, rig.skin);
-    renderer_.set_materials(rig.UV, rig.face_material, rig.materials, rig.textures);
+    // Drawn with the materials' colours until the textures have decoded.
+    std::vector<Material> untextured = rig.materials;
+    for (Material& m : untextured) m.base_colour_texture = -1;
+    renderer_.set_materials(rig.UV, rig.face_material, untextured, {});
+    if (!rig.textures.empty()) {
+      textures_ = std::make_unique<TextureDecoding>(mesh_rig_);
+      ui_.textures_from_frame = -1;
+    }
     if (!rig.V.rows()) return;
     box_min_ = rig.V.colwise().minCoeff().transpose().cast<float>();
     box_max_ = rig.V.colwise().maxCoeff().transpose().cast<float>();
+  }
+
+  // The decoded textures replace the colours they were drawn with; an image
+  // that did not decode is a message, and its faces keep their colour.
+  void upload_textures() {
+    for (const std::string& e : textures_->take_errors()) session_.report(e);
+    vkDeviceWaitIdle(context_.device());
+    renderer_.set_materials(mesh_rig_->UV, mesh_rig_->face_material, mesh_rig_->materials, textures_->textures());
+    ui_.textures_from_frame = frames_ + 1;
+    textures_.reset();
   }
 
   // The recovery file and any offer, for the prompt and the state dump.
@@ -313,7 +333,8 @@ class EditorApp {
     ImGui::NewFrame();
     const float w = width(), h = height();
     script_.frame(session_, {[this](const std::string& path) { screenshot_path_ = path; }, [this] { quit_ = true; },
-                             [this, w, h](const std::string& path) { playblast(session_, context_, view_rect(w, h), path); }});
+                             [this, w, h](const std::string& path) { playblast(session_, context_, view_rect(w, h), path); },
+                             [this] { return textures_ != nullptr; }});
     show_recovery();
     draw_panels(session_, ui_, w, h);
     keep_recovery();
@@ -324,6 +345,8 @@ class EditorApp {
     }
     ImGui::Render();
     if (session_.doc.rig != mesh_rig_) upload_mesh();  // a document was opened
+    if (textures_ && textures_->finished()) upload_textures();
+    ui_.textures_pending = textures_ != nullptr;
     glfwSetWindowTitle(window_.window, window_title(session_).c_str());
 
     FrameTimings& t = session_.timings;
@@ -474,6 +497,7 @@ class EditorApp {
   bool captured_any_ = false;
   ScriptRunner script_;
   std::shared_ptr<const Model> mesh_rig_;
+  std::unique_ptr<TextureDecoding> textures_;  // while mesh_rig_'s textures decode
   bool has_mesh_ = false;
   Eigen::Vector3f box_min_ = Eigen::Vector3f::Constant(-1), box_max_ = Eigen::Vector3f::Constant(1);
   ViewRect rect_;
@@ -485,7 +509,7 @@ class EditorApp {
 
 int run_editor(const EditorOptions& options) {
   keep_large_blocks_mapped();
-  Session session(open_drawable_document(options.file));
+  Session session(open_document(options.file));
   ScriptRunner script;  // checked whole before any window opens
   if (!options.script.empty())
     script = ScriptRunner(parse_script(read_file(options.script, 16 << 20), options.script), options.script);

@@ -96,6 +96,11 @@ struct UiState {
   CurveViewState curves;
   std::string device_name;
   std::size_t vertices = 0;
+  // Set by the app: whether the document's textures are still decoding (its
+  // faces drawn with their materials' colours meanwhile), and the first frame
+  // drawn with them (-1 while pending).
+  bool textures_pending = false;
+  long textures_from_frame = -1;
 };
 
 // The part of a width × height window that the panels leave to the 3D view.

@@ -122,7 +122,7 @@ void write_recovery(const std::string& file, const Document& doc) {
 }
 
 Document read_recovery(const std::string& file) {
-  Document doc = open_drawable_document(file);
+  Document doc = open_document(file);
   const json root = json::parse(read_file(file));  // valid: open_document has parsed it
   const auto recovers = root.find("recovers");
   if (recovers == root.end()) throw Error(file, "recovers", "missing: a recovery file names the document it recovers");

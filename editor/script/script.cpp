@@ -24,6 +24,7 @@ void ScriptRunner::frame(Session& s, const ScriptHost& host) {
     return;
   }
   while (next_ < steps_.size() && wait_ == 0 && drag_frames_left_ == 0) {
+    if (steps_[next_].verb == "screenshot" && host.textures_pending && host.textures_pending()) return;
     const ScriptStep& step = steps_[next_++];
     try {
       run(step, s, host);

@@ -25,7 +25,7 @@
 //   add-clip NAME [LENGTH] | rename-clip K NAME | duplicate-clip K NAME | delete-clip K
 //   bake                          keys for every bone the clip's glTF motion moves
 //   export PATH                   glTF (.gltf or .glb), as `kinema export` writes it
-//   screenshot PATH               the next presented frame, as PNG
+//   screenshot PATH               the next presented frame, as PNG (once the textures have decoded)
 //   playblast PATH                the clip as a video (.mp4, .gif) or PNGs (playblast.h)
 //   quit                          ends the session without asking
 //   next-key | prev-key           the playhead to the next / previous key (Session::jump_to_key)
@@ -50,6 +50,8 @@ struct ScriptHost {
   std::function<void(const std::string&)> screenshot;
   std::function<void()> quit;
   std::function<void(const std::string&)> playblast;
+  // True while the document's textures decode: a screenshot waits for them.
+  std::function<bool()> textures_pending;
 };
 
 class ScriptRunner {

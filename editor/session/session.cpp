@@ -530,15 +530,9 @@ bool Session::save(const std::string& path) {
   }
 }
 
-Document open_drawable_document(const std::string& path) {
-  Document doc = open_document(path);
-  for (const Texture& texture : doc.rig->textures) texture.rgba();
-  return doc;
-}
-
 bool Session::open(const std::string& path) {
   try {
-    replace_document(open_drawable_document(path), true);
+    replace_document(open_document(path), true);
     return true;
   } catch (const Error& e) {
     report(e.what());

@@ -22,10 +22,6 @@
 
 namespace kinema::editor {
 
-// open_document, with the rig's textures decoded now: they decode when first
-// drawn (Texture::rgba), and a corrupt image must be an error of the open,
-// which names the file and leaves the editor as it was, not of the upload.
-Document open_drawable_document(const std::string& path);
 
 constexpr double kExportRate = 60.0;  // glTF samples per second at least, as `kinema export` defaults
 

@@ -104,11 +104,7 @@ class Editor {
     }
     // A script's steps run at the start of frames; the test's own input comes after them.
     if (started() && std::find(extra.begin(), extra.end(), "--script") != extra.end())
-      for (int i = 0; i < 3000 && !exited(); ++i) {
-        const nlohmann::json s = state();
-        if (s.is_object() && s.value("script_done", false)) break;
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      }
+      wait_until([](const nlohmann::json& s) { return s.value("script_done", false); });
   }
 
   ~Editor() {
@@ -139,6 +135,17 @@ class Editor {
   long frames() const {
     const nlohmann::json s = state();
     return s.is_object() ? s.value("frames", 0L) : 0L;
+  }
+
+  // Waits up to 30 s for a frame whose dump satisfies `seen`; false if none did.
+  template <class Seen>
+  bool wait_until(Seen seen) const {
+    for (int i = 0; i < 1500 && !const_cast<Editor*>(this)->exited(); ++i) {
+      const nlohmann::json s = state();
+      if (s.is_object() && seen(s)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
   }
 
   // Lets n more frames pass (input reaches the editor at its next frame).
@@ -319,13 +326,8 @@ class Editor {
   }
   template <class Seen>
   void expect_input(Seen seen, const std::string& what) const {
-    nlohmann::json in;
-    for (int i = 0; i < 500 && !const_cast<Editor*>(this)->exited(); ++i) {
-      in = state()["input"];
-      if (in.is_object() && seen(in)) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-    ADD_FAILURE() << "the editor never saw " << what << "; its frames saw " << in.dump();
+    if (!wait_until([&](const nlohmann::json& s) { return s["input"].is_object() && seen(s["input"]); }))
+      ADD_FAILURE() << "the editor never saw " << what << "; its last frame saw " << state()["input"].dump();
   }
 
   std::string dump_, state_home_, log_, window_;

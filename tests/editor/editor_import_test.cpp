@@ -2,8 +2,9 @@
 // (File > Open..., then Ctrl+O): a malformed FBX gives a message naming the
 // file and the editor goes on with its scene; a BVH then opens with its
 // skeleton. Assimp reads in a child process of the editor (load_assimp.h).
-// A glTF whose image is corrupt (textures decode when first drawn) is an
-// error of the open too, not of the upload.
+// A glTF whose image is corrupt opens, drawn in its materials' colours, with a
+// message naming the file and the image: textures decode on a worker thread
+// after the first frames.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -40,7 +41,7 @@ TEST(EditorWindow, AMalformedFbxIsAMessageAndABvhThenOpensWithItsSkeleton) {
   EXPECT_EQ(s["bones"], 3) << s["messages"].dump();  // Hips, Spine and the end site
 }
 
-TEST(EditorWindow, AGltfWithACorruptImageIsAMessageAndTheSceneStays) {
+TEST(EditorWindow, AGltfWithACorruptImageOpensWithItsColoursAndAMessageNamingTheImage) {
   const std::string dir = kinema_test::scratch_dir("editor_corrupt_image");
   gltf_test::GltfFile f = gltf_test::textured_quad();
   const std::string png = gltf_test::png_rgba(4, 4, gltf_test::quad_texels());
@@ -52,9 +53,27 @@ TEST(EditorWindow, AGltfWithACorruptImageIsAMessageAndTheSceneStays) {
   const std::size_t scene_bones = editor.state()["bones"].get<std::size_t>();
   editor.key("ctrl+o");
   editor.enter_path(quad);
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return !s["textures"]["pending"].get<bool>(); }));
   const nlohmann::json s = editor.state();
   EXPECT_TRUE(kinema_test::has_message(s, quad + ": images[0]: cannot be decoded")) << s["messages"].dump();
-  EXPECT_EQ(s["bones"], scene_bones) << "the default scene stays open";
+  EXPECT_TRUE(kinema_test::has_message(s, "(drawn without it)")) << s["messages"].dump();
+  EXPECT_NE(s["bones"], scene_bones) << "the quad opened";
+  EXPECT_NE(s["document"].dump().find("quad.gltf"), std::string::npos) << s["document"].dump();
   editor.key("Return");
   EXPECT_EQ(editor.quit(), 0) << editor.log();
+  EXPECT_EQ(editor.state()["validation_messages"], 0) << editor.log();
+}
+
+// The Fox's PNG takes tens of milliseconds to decode: the editor draws frames
+// before it (the mesh in its material's colour), then with it.
+TEST(EditorWindow, TheFirstFramesComeBeforeTheTexturesHaveDecoded) {
+  REQUIRE_SHARED_ASSET(rig, "gltf/Fox/Fox.glb");
+  const std::string dir = kinema_test::scratch_dir("editor_textures_later");
+  START_EDITOR(editor, rig, dir);
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return !s["textures"]["pending"].get<bool>(); }));
+  const nlohmann::json s = editor.state();
+  EXPECT_GT(s["textures"]["from_frame"].get<long>(), 1) << "the first frame waited for the textures";
+  EXPECT_TRUE(s["messages"].empty()) << s["messages"].dump();
+  EXPECT_EQ(editor.quit(), 0) << editor.log();
+  EXPECT_EQ(editor.state()["validation_messages"], 0) << editor.log();
 }
