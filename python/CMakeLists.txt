@@ -38,4 +38,6 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c "import sys; print('dist-package
 set(KINEMA_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${kinema_python_packages_dir}"
   CACHE STRING "Where under the prefix cmake --install puts the kinema package")
 install(TARGETS kinema_python LIBRARY DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)
+# The video encoder's FFmpeg module, beside the extension that loads it (video_writer.cpp).
+install(TARGETS kinema_video_ffmpeg LIBRARY DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)
 install(FILES ${KINEMA_PYTHON_FILES} DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)

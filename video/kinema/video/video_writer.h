@@ -1,6 +1,7 @@
 #pragma once
 // Video files from RGBA frames, through FFmpeg's libraries (libavcodec,
-// libavformat, libswscale).
+// libavformat, libswscale), which a module loads on the first video
+// (video_encoder.h): a command that writes none does not load FFmpeg.
 //
 // Inputs:
 //   path           ends in .mp4 or .gif (any case): the container and codec
@@ -18,13 +19,16 @@
 //   finish()       flushes the encoder, writes the trailer and renames the
 //                  temporary file (.NAME.tmpPID beside it) onto `path`
 // A writer destroyed before finish() removes its temporary file: `path` is
-// written whole or not at all. Every failure is a kinema::Error naming `path`.
+// written whole or not at all. Every failure is a kinema::Error naming `path`,
+// a module that cannot be loaded among them.
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 
 namespace kinema::video {
+
+class VideoEncoder;
 
 enum class VideoFormat { Mp4, Gif };
 
@@ -44,8 +48,7 @@ class VideoWriter {
   std::string codec() const;
 
  private:
-  struct State;
-  std::unique_ptr<State> state_;
+  std::unique_ptr<VideoEncoder> encoder_;
 };
 
 }  // namespace kinema::video
