@@ -14,7 +14,17 @@ target_include_directories(kinema_engine PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(kinema_engine
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB draco::draco meshoptimizer::meshoptimizer assimp::assimp)
+  PRIVATE nlohmann_json::nlohmann_json TinyGLTF::TinyGLTF PkgConfig::STB draco::draco meshoptimizer::meshoptimizer ${CMAKE_DL_LIBS})
+# Modules (offline/module.h): the parts that pull in large libraries, loaded
+# on first use from lib/kinema (the build tree's, or the installed prefix's).
+set(KINEMA_MODULE_BUILD_DIR ${CMAKE_BINARY_DIR}/lib/kinema)
+target_compile_definitions(kinema_engine PRIVATE "KINEMA_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\""
+  "KINEMA_MODULE_INSTALL_DIR=\"${CMAKE_INSTALL_FULL_LIBDIR}/kinema\"" "KINEMA_MODULE_BUILD_DIR=\"${KINEMA_MODULE_BUILD_DIR}\"")
+# Assimp, in load_assimp's child process only.
+add_library(kinema_assimp MODULE kinema/modules/assimp_import.cpp)
+target_link_libraries(kinema_assimp PRIVATE kinema_engine nlohmann_json::nlohmann_json assimp::assimp)
+set_target_properties(kinema_assimp PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${KINEMA_MODULE_BUILD_DIR})
+install(TARGETS kinema_assimp LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/kinema)
 
 install(TARGETS kinema_engine EXPORT KinemaTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY kinema/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kinema FILES_MATCHING PATTERN "*.h")

@@ -38,4 +38,7 @@ foreach(name ${KINEMA_FUZZ_TARGETS})
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/engine ${CMAKE_SOURCE_DIR}/cli)
   target_link_libraries(${target} PRIVATE ${libraries})
+  if(name STREQUAL "assimp")
+    add_dependencies(${target} kinema_assimp)  # the module its importer child loads
+  endif()
 endforeach()

@@ -7,6 +7,8 @@
 // they were triaged).
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 
 #include "fuzz_support.h"
 #include "kinema/offline/load_assimp.h"
@@ -17,7 +19,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const char* kNames[] = {"fuzz.fbx", "fuzz.dae", "fuzz.bvh", "fuzz.obj", "fuzz.ply"};
   try {
     kinema::load_assimp(kinema::fuzz::scratch_file(kNames[data[0] % 5], data + 1, size - 1));
-  } catch (const kinema::Error&) {
+  } catch (const kinema::Error& e) {
+    // Without its module the import reads nothing, and every input would pass.
+    if (e.problem().rfind("cannot load libkinema_assimp.so", 0) == 0) {
+      std::fprintf(stderr, "%s\n", e.what());
+      std::abort();
+    }
   }
   return 0;
 }

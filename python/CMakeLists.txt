@@ -29,7 +29,7 @@ foreach(file ${KINEMA_PYTHON_FILES})
   list(APPEND package_copies ${KINEMA_PYTHON_PACKAGE}/${name})
 endforeach()
 add_custom_target(kinema_python_package ALL DEPENDS ${package_copies})
-add_dependencies(kinema_python kinema_python_package)
+add_dependencies(kinema_python kinema_python_package kinema_assimp)
 
 # Installed where the prefix's Python looks: Debian's python3 searches
 # PREFIX/lib/python3.X/dist-packages for /usr/local, other Pythons site-packages.
@@ -38,6 +38,6 @@ execute_process(COMMAND ${Python_EXECUTABLE} -c "import sys; print('dist-package
 set(KINEMA_PYTHON_INSTALL_DIR "lib/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/${kinema_python_packages_dir}"
   CACHE STRING "Where under the prefix cmake --install puts the kinema package")
 install(TARGETS kinema_python LIBRARY DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)
-# The video encoder's FFmpeg module, beside the extension that loads it (video_writer.cpp).
-install(TARGETS kinema_video_ffmpeg LIBRARY DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)
+# The modules (engine/kinema/offline/module.h), beside the extension that loads them.
+install(TARGETS kinema_video_ffmpeg kinema_assimp LIBRARY DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)
 install(FILES ${KINEMA_PYTHON_FILES} DESTINATION ${KINEMA_PYTHON_INSTALL_DIR}/kinema)

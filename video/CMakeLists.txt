@@ -4,7 +4,7 @@
 # free of FFmpeg.
 #
 # FFmpeg itself is linked only into the module libkinema_video_ffmpeg.so,
-# which kinema_video loads with dlopen on the first video: FFmpeg and its
+# which kinema_video loads on the first video (engine/kinema/offline/module.h): FFmpeg and its
 # hundred-odd libraries took most of every command's start (issue 20, item 4).
 pkg_check_modules(FFMPEG REQUIRED IMPORTED_TARGET GLOBAL libavcodec libavformat libswscale libavutil)
 include(GNUInstallDirs)
@@ -15,9 +15,7 @@ add_library(kinema_video_ffmpeg MODULE kinema/video/ffmpeg_video_encoder.cpp)
 target_link_libraries(kinema_video_ffmpeg PRIVATE kinema_video_common PkgConfig::FFMPEG)
 set_target_properties(kinema_video_ffmpeg PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib/kinema)
 add_library(kinema_video STATIC kinema/video/video_writer.cpp)
-target_link_libraries(kinema_video PUBLIC kinema_video_common PRIVATE ${CMAKE_DL_LIBS})
-target_compile_definitions(kinema_video PRIVATE "KINEMA_INSTALL_LIBDIR=\"${CMAKE_INSTALL_LIBDIR}\""
-  "KINEMA_VIDEO_MODULE_BUILD_PATH=\"$<TARGET_FILE:kinema_video_ffmpeg>\"")
+target_link_libraries(kinema_video PUBLIC kinema_video_common)
 add_dependencies(kinema_video kinema_video_ffmpeg)
 install(TARGETS kinema_video_ffmpeg LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/kinema)
 add_library(kinema_playblast STATIC kinema/video/playblast.cpp kinema/video/progress_bar.cpp)

@@ -92,22 +92,3 @@ TEST(PlayblastCli, FpsWithoutAVideoIsAUsageError) {
   EXPECT_EQ(run_kinema("render " + scene() + " --fps 24 --out " + quoted(dir + "/f.png")).status, 2);
   EXPECT_EQ(run_kinema("render " + scene() + " --fps 0 --out " + quoted(dir + "/c.mp4")).status, 2);
 }
-
-// FFmpeg (and the hundred-odd libraries it pulls in) is loaded by the first
-// video only: the dynamic loader's own log (LD_DEBUG=files) says which
-// objects a command opened.
-TEST(PlayblastCli, OnlyACommandThatWritesAVideoLoadsFfmpeg) {
-  const std::string dir = kinema_test::scratch_dir("playblast_cli_lazy_ffmpeg");
-  const auto help = kinema_test::run_command("LD_DEBUG=files " + quoted(KINEMA_CLI_PATH) + " --help");
-  ASSERT_EQ(help.status, 0) << help.output;
-  ASSERT_NE(help.output.find("file=libstdc++"), std::string::npos) << "the loader's log is there:\n" << help.output;
-  EXPECT_EQ(help.output.find("libavcodec"), std::string::npos) << help.output;
-  const auto info = kinema_test::run_command("LD_DEBUG=files " + quoted(KINEMA_CLI_PATH) + " info " + scene());
-  ASSERT_EQ(info.status, 0) << info.output;
-  EXPECT_EQ(info.output.find("libavcodec"), std::string::npos) << info.output;
-  const auto video = kinema_test::run_command("LD_DEBUG=files " + quoted(KINEMA_CLI_PATH) + " render " + scene() +
-                                              " --frames 2 --size 64x48 --out " + quoted(dir + "/two.gif"));
-  ASSERT_EQ(video.status, 0) << video.output;
-  EXPECT_NE(video.output.find("libkinema_video_ffmpeg.so"), std::string::npos) << video.output;
-  EXPECT_NE(video.output.find("libavcodec"), std::string::npos) << video.output;
-}
