@@ -12,6 +12,11 @@
 //   skin/<lbs|dqs>/<positions|normals>/threads:<N>/dense18
 // is the same rig with 18 influences per vertex (a bounded-biharmonic course
 // rig's count, some weights small negatives), in the compact skin's 24 slots.
+// The character kind,
+//   skin/<lbs|dqs>/<positions|normals>/threads:<N>/v65536
+// is the 4-influence rig cut to 65,536 vertices (a game character's size, two
+// threads' worth of the job's smallest part), where starting threads for each
+// Run would cost as much as the skinning.
 // Results: docs/benchmarks.md (CPU skinning).
 #include <benchmark/benchmark.h>
 
@@ -25,7 +30,6 @@
 namespace {
 
 using kinema::bench::kBones;
-using kinema::bench::kVertices;
 using kinema::bench::SyntheticRig;
 constexpr int kInfluences = 4;
 constexpr int kDenseInfluences = 18, kDenseSlots = 24;  // compact_influence_stride(18)
@@ -41,13 +45,22 @@ const SyntheticRig& dense_rig() {
   return instance;
 }
 
+constexpr std::size_t kCharacterVertices = 65536;
+const SyntheticRig& character_rig() {
+  static const SyntheticRig instance(kInfluences, kInfluences, kCharacterVertices);
+  return instance;
+}
+
+enum class Mesh { Sparse, Dense, Character };
+
 void skin(benchmark::State& state, kinema::SkinningMethod method, bool with_normals, int threads,
-          kinema::SkinSimd simd, bool dense) {
+          kinema::SkinSimd simd, Mesh mesh) {
   if (!kinema::skin_simd_supported(simd)) {
     state.SkipWithError("this CPU lacks the path");
     return;
   }
-  SyntheticRig& r = const_cast<SyntheticRig&>(dense ? dense_rig() : rig());  // outputs only
+  const SyntheticRig& chosen = mesh == Mesh::Dense ? dense_rig() : mesh == Mesh::Character ? character_rig() : rig();
+  SyntheticRig& r = const_cast<SyntheticRig&>(chosen);  // outputs only
   kinema::SkinJob job;
   job.method = method;
   job.skin = &r.skin;
@@ -64,7 +77,7 @@ void skin(benchmark::State& state, kinema::SkinningMethod method, bool with_norm
     benchmark::DoNotOptimize(r.positions.data());
     benchmark::ClobberMemory();
   }
-  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * kVertices));
+  state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations() * r.skin.vertex_count()));
 }
 
 void dense_seed(benchmark::State& state) {
@@ -92,13 +105,16 @@ const bool registered = [] {
           std::string name = std::string("skin/") + kinema::skinning_method_name(method) + "/" +
                              (with_normals ? "normals" : "positions") + "/threads:" + std::to_string(threads);
           if (simd != SkinSimd::Automatic) name += std::string("/simd:") + kinema::skin_simd_name(simd);
-          benchmark::RegisterBenchmark(name.c_str(), skin, method, with_normals, threads, simd, false)
+          benchmark::RegisterBenchmark(name.c_str(), skin, method, with_normals, threads, simd, Mesh::Sparse)
               ->Unit(benchmark::kMillisecond)
               ->UseRealTime();
-          if (simd == SkinSimd::Automatic)
-            benchmark::RegisterBenchmark((name + "/dense18").c_str(), skin, method, with_normals, threads, simd, true)
-                ->Unit(benchmark::kMillisecond)
-                ->UseRealTime();
+          if (simd != SkinSimd::Automatic) continue;
+          benchmark::RegisterBenchmark((name + "/dense18").c_str(), skin, method, with_normals, threads, simd, Mesh::Dense)
+              ->Unit(benchmark::kMillisecond)
+              ->UseRealTime();
+          benchmark::RegisterBenchmark((name + "/v65536").c_str(), skin, method, with_normals, threads, simd, Mesh::Character)
+              ->Unit(benchmark::kMicrosecond)
+              ->UseRealTime();
         }
   benchmark::RegisterBenchmark("skin/lbs/positions/threads:1/dense_seed_10k", dense_seed)
       ->Unit(benchmark::kMillisecond)

@@ -28,7 +28,7 @@ struct SyntheticRig {
 
   // `influences` non-zero weights per vertex in `slots` slots; with more than
   // four, every fifth weight is a small negative (rows still sum to 1).
-  SyntheticRig(int influences, int slots) {
+  SyntheticRig(int influences, int slots, std::size_t vertices = kVertices) {
     std::mt19937 random(20080101u);
     std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
     for (int i = 0; i < kBones; ++i) {
@@ -42,7 +42,7 @@ struct SyntheticRig {
     std::iota(order.begin(), order.end(), 0);
     std::vector<float> w(influences);
     std::vector<std::uint16_t> indices;
-    for (std::size_t j = 0; j < kVertices; ++j) {
+    for (std::size_t j = 0; j < vertices; ++j) {
       std::shuffle(order.begin(), order.end(), random);  // distinct bones per vertex
       float sum = 0.0f;
       for (int k = 0; k < influences; ++k)

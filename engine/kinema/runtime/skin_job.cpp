@@ -21,11 +21,11 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
-#include <thread>
 
 #include "kinema/runtime/dual_quaternion.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/skin_kernels.h"
+#include "kinema/runtime/thread_pool.h"
 
 namespace kinema {
 
@@ -171,23 +171,12 @@ void SkinJob::Run() const {
   const std::size_t useful = std::max<std::size_t>(1, vertices / kMinVerticesPerThread);
   const std::size_t parts = std::min<std::size_t>(static_cast<std::size_t>(threads), useful);
   const std::size_t step = (vertices / parts + kRangeAlignment - 1) / kRangeAlignment * kRangeAlignment;
-  std::vector<std::thread> workers;
-  workers.reserve(parts - 1);
-  struct Joiner {  // joins every started thread, also when a later start throws
-    std::vector<std::thread>& threads;
-    ~Joiner() {
-      for (std::thread& t : threads) t.join();
-    }
-  } joiner{workers};
-  for (std::size_t part = 1; part < parts; ++part) {
+  ThreadPool::shared().run(parts, [&](std::size_t part) {
     SkinKernelArgs range = args;
     range.begin = std::min(vertices, part * step);
     range.end = part + 1 == parts ? vertices : std::min(vertices, (part + 1) * step);
-    workers.emplace_back(kernel, range);
-  }
-  args.begin = 0;
-  args.end = parts == 1 ? vertices : std::min(vertices, step);
-  kernel(args);
+    kernel(range);
+  });
 }
 
 void skin_reference(SkinningMethod method, const CompactSkin& skin, const Eigen::MatrixXd& V,

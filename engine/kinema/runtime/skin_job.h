@@ -6,8 +6,10 @@
 //
 // The instruction set is picked at run time (AVX-512, else AVX2+FMA, else
 // plain scalar code), so the portable build uses the best the CPU has; `simd`
-// forces one path (tests cover each). Meshes too small to gain from threads
-// run on the calling thread whatever `threads` says. skin_job.cpp documents
+// forces one path (tests cover each). `threads` parts of the mesh run on the
+// process's shared pool (thread_pool.h), the calling thread among them;
+// meshes too small to gain from threads run on the calling thread whatever
+// `threads` says. skin_job.cpp documents
 // the kernels' data layout.
 //
 // Validate() rejects, with a kinema::Error naming the rule:
