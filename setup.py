@@ -34,6 +34,9 @@ class CMakeBuild(build_ext):
         target = pathlib.Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(built, target)
+        # The modules it loads on first use (Assimp's importer, the FFmpeg video encoder), beside it.
+        for module in (build / "lib" / "kinema").glob("libkinema_*.so"):
+            shutil.copyfile(module, target.parent / module.name)
 
 
 (ROOT / "build" / "pip").mkdir(parents=True, exist_ok=True)
