@@ -97,9 +97,12 @@ class Editor {
     args.insert(args.end(), extra.begin(), extra.end());
     log_ = scratch + "/editor.log";
     launch(args);
-    // A loaded X server now and then refuses a connection; one retry, and say so.
-    if (!started() && exited() && log().find("Failed to open display") != std::string::npos) {
-      std::fprintf(stderr, "editor_harness: the X server refused the editor once; retrying\n");
+    // A loaded X server now and then refuses a connection (CI saw it twice in
+    // a row, a moment apart): retried after a growing pause, and said so.
+    for (int retry = 0; retry < 4 && !started() && exited() && log().find("Failed to open display") != std::string::npos;
+         ++retry) {
+      std::fprintf(stderr, "editor_harness: the X server refused the editor; retrying\n");
+      std::this_thread::sleep_for(std::chrono::milliseconds(250 << retry));
       launch(args);
     }
     // A script's steps run at the start of frames; the test's own input comes after them.
