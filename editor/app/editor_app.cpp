@@ -346,7 +346,6 @@ class EditorApp {
     ImGui::Render();
     if (session_.doc.rig != mesh_rig_) upload_mesh();  // a document was opened
     if (textures_ && textures_->finished()) upload_textures();
-    ui_.textures_pending = textures_ != nullptr;
     glfwSetWindowTitle(window_.window, window_title(session_).c_str());
 
     FrameTimings& t = session_.timings;

@@ -96,10 +96,8 @@ struct UiState {
   CurveViewState curves;
   std::string device_name;
   std::size_t vertices = 0;
-  // Set by the app: whether the document's textures are still decoding (its
-  // faces drawn with their materials' colours meanwhile), and the first frame
-  // drawn with them (-1 while pending).
-  bool textures_pending = false;
+  // Set by the app: the first frame drawn with the document's textures, -1
+  // while they decode (its faces drawn in their materials' colours meanwhile).
   long textures_from_frame = -1;
 };
 

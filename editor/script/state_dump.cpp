@@ -140,7 +140,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   root["script_done"] = extras.script_done;
   root["device"] = ui.device_name;
   root["vertices"] = ui.vertices;
-  root["textures"] = {{"pending", ui.textures_pending},
+  root["textures"] = {{"pending", ui.textures_from_frame < 0},
                       {"from_frame", ui.textures_from_frame < 0 ? json(nullptr) : json(ui.textures_from_frame)}};
   root["bones"] = s.shown.size();
   root["validation_messages"] = extras.validation_messages;

@@ -154,8 +154,7 @@ class Editor {
   // Lets n more frames pass (input reaches the editor at its next frame).
   void wait_frames(long n) const {
     const long target = frames() + n;
-    for (int i = 0; i < 600 && frames() < target && !const_cast<Editor*>(this)->exited(); ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    wait_until([&](const nlohmann::json& s) { return s.value("frames", 0L) >= target; });
   }
 
   // A loaded X server now and then refuses a connection (as the editor's
