@@ -62,6 +62,10 @@ for _ in $(seq 50); do [ -e "/tmp/.X11-unix/X${display#:}" ] && break; sleep 0.1
 kill "$xvfb_pid" 2>/dev/null || true
 [ -f "$out/doc.kinema" ] || { echo "check_blender: the editor script saved no doc.kinema" >&2; exit 1; }
 
+# A rig bound by Kinema (kinema bind, bone heat): the robot arm's mesh on its
+# own skeleton, so that its clip plays on the new weights.
+"$kinema" bind "$assets/course/robot-arm.ply" --skeleton "$assets/course/robot-arm.json" --out "$out/bound-arm.json"
+
 # Export everything, then plan the times and Kinema's poses.
 declare -a sources=(
   "robot-arm=$assets/course/robot-arm.json"
@@ -72,6 +76,7 @@ declare -a sources=(
   "SimpleSkin=$assets/gltf/SimpleSkin/SimpleSkin.gltf"
   "blob=$root/assets/morph/blob.gltf"
   "document=$out/doc.kinema"
+  "bound-arm=$out/bound-arm.json"
 )
 declare -a planned=()
 for entry in "${sources[@]}"; do

@@ -18,7 +18,7 @@
 // the direction away from the bone, so that a bone behind the surface is
 // nearer than one in front of it. On the course robot arm they put the worst
 // vertex 9.4 % of the size from where the course's own weights put it, where
-// Baran's nearest *visible* bone put it 12.8 % away (docs/rigging.md). Ties have one
+// Baran's nearest *visible* bone put it 13.1 % away (docs/rigging.md). Ties have one
 // more rule: a vertex behind a bone's joint (its projection falls before the
 // joint) is left to the other bones at that distance, the bone ending or
 // sitting at that joint, when there are any.
