@@ -160,6 +160,33 @@ Command delete_marker(int marker);
 // slider drag included).
 Command autokeyed(const Command& pose_edit, const std::vector<int>& bones, double time);
 
+// Weight painting (weight_commands.cpp). A stroke is the dabs of one brush
+// (weight_brush.h) along the path the user drew, centres in rest space; the
+// editor issues the stroke so far each frame with one merge key, so that a
+// stroke is one undo step. Its step holds the chunks of the weight table the
+// stroke changed (painted_weights.h), not a copy of every weight. The bone
+// must be one that skins (in a course rig, one with a weight column) and not
+// locked; a stroke that changes no weight changes nothing.
+struct WeightStroke {
+  int bone = -1;
+  std::vector<int> locked;
+  BrushMode mode = BrushMode::Add;
+  BrushFalloff falloff = BrushFalloff::Smooth;
+  double radius = 0.0, strength = 0.5, value = 1.0;
+  std::vector<Eigen::Vector3d> dabs;
+};
+// What strokes on one rig share, built once: its weights as a table and its
+// vertex neighbours (for smoothing) and a grid of its rest positions.
+struct PaintSurface {
+  std::shared_ptr<const Model> rig;
+  std::shared_ptr<const PaintedWeights> rig_weights;
+  VertexNeighbours neighbours;
+  std::shared_ptr<const VertexGrid> grid;
+};
+std::shared_ptr<const PaintSurface> paint_surface(std::shared_ptr<const Model> rig);
+Command paint_weights(std::shared_ptr<const PaintSurface> surface, const WeightStroke& stroke,
+                      const std::string& merge_key = "");
+
 // Several commands as one undo step, applied in order (a target drag moves the
 // target and poses the bones IK solved for).
 Command combine(const std::string& label, const std::string& merge_key, const std::vector<Command>& commands);

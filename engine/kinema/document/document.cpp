@@ -89,7 +89,8 @@ bool operator==(const DocumentState& a, const DocumentState& b) {
     if (!same_clip(a.clips[i], b.clips[i])) return false;
   for (std::size_t i = 0; i < a.targets.size(); ++i)
     if (!same_target(a.targets[i], b.targets[i])) return false;
-  return true;
+  if (!a.weights || !b.weights) return a.weights == b.weights;
+  return a.weights->same_as(*b.weights);
 }
 
 void frame_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Camera& camera) {

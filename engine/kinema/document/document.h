@@ -8,7 +8,8 @@
 //   DocumentState  what edits change and undo restores exactly: pose angles
 //                  and joint limits per bone, morph weights, the named clips
 //                  with their tracks (bone and morph) and lengths, which clip
-//                  is being edited, IK targets, pose overrides
+//                  is being edited, IK targets, pose overrides, and the skin
+//                  weights once painted (painted_weights.h)
 //   the rest       view settings that are not edits: playhead, playback,
 //                  camera, display toggles, selection, IK solver settings
 //
@@ -29,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "kinema/document/painted_weights.h"
 #include "kinema/runtime/ik_target.h"
 #include "kinema/runtime/keyframes.h"
 #include "kinema/runtime/model.h"
@@ -73,6 +75,7 @@ struct DocumentState {
   std::vector<DocumentClip> clips;  // at least one
   int current = 0;                 // the clip being edited and played
   std::vector<IkTarget> targets;
+  std::shared_ptr<const PaintedWeights> weights;  // null: the rig's own weights, never painted
 
   DocumentClip& clip() { return clips[current]; }
   const DocumentClip& clip() const { return clips[current]; }

@@ -251,6 +251,56 @@ void write_morph_state(const Document& doc, json& root) {
   root["morphs"] = sets;
 }
 
+// Painted weights: the rows the user painted, each [vertex, [[bone, weight],
+// ...]] with its bones in increasing order (weights are floats: written in
+// their shortest round-trip form, read back as the same floats).
+void write_weights(const Document& doc, json& root) {
+  if (!doc.state.weights) return;
+  json rows = json::array();
+  for (int j = 0; j < doc.state.weights->vertex_count(); ++j) {
+    if (!doc.state.weights->painted(j)) continue;
+    json influences = json::array();
+    for (const Influence& influence : doc.state.weights->row(j))
+      influences.push_back({influence.bone, static_cast<float>(influence.weight)});
+    rows.push_back({j, influences});
+  }
+  root["painted_weights"] = rows;
+}
+
+void read_weights(const Reader& r, const json& root, const Document& doc, DocumentState& s) {
+  s.weights = nullptr;
+  if (!root.contains("painted_weights")) return;
+  const json& rows = r.array(root["painted_weights"], "painted_weights");
+  const int vertices = static_cast<int>(doc.rig->V.rows());
+  const int bones = static_cast<int>(doc.rig->skeleton.size());
+  std::vector<std::pair<int, InfluenceRow>> changed;
+  std::vector<char> seen(vertices, 0);
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    const std::string at = "painted_weights[" + std::to_string(k) + "]";
+    const json& row = r.array(rows[k], at);
+    if (row.size() != 2) r.fail(at, "must be [vertex, [[bone, weight], ...]]");
+    const int vertex = r.integer(row[0], at + "[0]");
+    if (vertex < 0 || vertex >= vertices)
+      r.fail(at + "[0]", "vertex " + std::to_string(vertex) + " is not in the rig " + doc.rig->path + " (was the rig changed?)");
+    if (seen[vertex]) r.fail(at + "[0]", "a second row for vertex " + std::to_string(vertex));
+    seen[vertex] = 1;
+    const json& influences = r.array(row[1], at + "[1]");
+    if (influences.size() > static_cast<std::size_t>(bones)) r.fail(at + "[1]", "more influences than bones");
+    InfluenceRow out;
+    for (std::size_t i = 0; i < influences.size(); ++i) {
+      const std::string place = at + "[1][" + std::to_string(i) + "]";
+      const json& influence = r.array(influences[i], place);
+      if (influence.size() != 2) r.fail(place, "must be [bone, weight]");
+      const int bone = r.integer(influence[0], place + "[0]");
+      if (bone < 0 || bone >= bones) r.fail(place + "[0]", "no bone " + std::to_string(bone));
+      if (!out.empty() && bone <= out.back().bone) r.fail(place + "[0]", "bones must be listed once each, in increasing order");
+      out.push_back({bone, r.number(influence[1], place + "[1]")});
+    }
+    changed.emplace_back(vertex, std::move(out));
+  }
+  s.weights = PaintedWeights::from_rig(doc.rig)->with_rows(changed);
+}
+
 void read_morph_state(const Reader& r, const json& root, const Document& doc, DocumentState& s) {
   const std::vector<MorphSet>& rig = doc.rig->morphs;
   s.morph_weights = default_morph_weights(rig);
@@ -388,6 +438,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
                        {"chain", t.chain},
                        {"weights", json::array({t.position_weight, t.rotation_weight})}});
   root["ik_targets"] = targets;
+  write_weights(doc, root);
   root["camera"] = {{"target", vec(doc.camera.target)}, {"yaw", doc.camera.yaw}, {"pitch", doc.camera.pitch},
                     {"distance", doc.camera.distance}, {"fov", doc.camera.fov}};
   root["display"] = {{"mesh", doc.display.mesh}, {"wireframe", doc.display.wireframe}, {"bones", doc.display.bones},
@@ -490,6 +541,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
       r.fail("clip", "must be the index of one of the document's clips");
   }
 
+  read_weights(r, root, doc, s);
   s.targets.clear();
   const json& targets = r.array(r.member(root, "ik_targets", ""), "ik_targets");
   for (std::size_t i = 0; i < targets.size(); ++i) {

@@ -4,8 +4,8 @@
 // joint limits, morph weights with their overrides, the named clips (length,
 // the rig's clip each edits, keys and morph keys with their interpolation,
 // its preview range and named markers), the clip being
-// edited, IK targets, camera, display and playback settings (autokey among
-// them). Version 2; members added to it later are optional on read (absent:
+// edited, IK targets, painted skin weights (the rows that differ from the
+// rig's), camera, display and playback settings (autokey among them). Version 2; members added to it later are optional on read (absent:
 // the default: no preview range, no markers, no morph keys, the rig's morph
 // weights, autokey off). Version 1 files
 // (one clip of keys) still open. Doubles are written in their shortest

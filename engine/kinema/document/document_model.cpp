@@ -10,6 +10,10 @@ Model document_model(const Document& doc) {
   for (std::size_t s = 0; s < model.morphs.size(); ++s) model.morphs[s].default_weights = doc.state.morph_weights[s];
   model.clips.clear();
   for (std::size_t k = 0; k < doc.state.clips.size(); ++k) model.clips.push_back(engine_clip(doc, static_cast<int>(k)));
+  if (doc.state.weights) {
+    model.skin = doc.state.weights->compact_skin(model.skeleton);
+    if (model.W.rows() == model.V.rows()) model.W = doc.state.weights->dense(model.skeleton);
+  }
   model.ik_targets = doc.state.targets;
   if (!doc.state.targets.empty()) {
     model.ik_effectors.clear();

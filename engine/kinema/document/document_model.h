@@ -5,7 +5,8 @@
 // Inputs:
 //   doc  a document
 // Outputs:
-//   returns  the rig with the document's bones (angles and limits), its morph
+//   returns  the rig with the document's bones (angles and limits), its
+//            painted weights (the compact skin, and a course rig's W), its morph
 //            weights as the sets' default weights, its clips
 //            (engine_clip, in order), its IK targets, and as IK effectors the
 //            bones of those targets (the rig's own when there are none); path
