@@ -274,6 +274,7 @@ class EditorApp {
   void upload_mesh() {
     const Model& rig = *session_.doc.rig;
     mesh_rig_ = session_.doc.rig;
+    uploaded_weights_ = nullptr;  // the rig's own skin
     textures_.reset();  // a previous document's
     ui_.textures_from_frame = frames_ + 1;  // none to wait for, unless they decode below
     ui_.vertices = static_cast<std::size_t>(rig.V.rows());
@@ -295,6 +296,22 @@ class EditorApp {
     if (!rig.V.rows()) return;
     box_min_ = rig.V.colwise().minCoeff().transpose().cast<float>();
     box_max_ = rig.V.colwise().maxCoeff().transpose().cast<float>();
+  }
+
+  // A document whose weights are painted skins with them (Session::skin):
+  // uploaded whenever they change, a stroke's every frame included.
+  void upload_skin() {
+    uploaded_weights_ = session_.doc.state.weights;
+    const Model& rig = *mesh_rig_;
+    const CompactSkin& skin = session_.skin();
+    vkDeviceWaitIdle(context_.device());
+    skinner_.upload(skin, rig.V, rig.N, rig.skeleton.size());
+    if (!rig.morphs.empty()) skinner_.upload_morphs(rig.morphs);
+    renderer_.set_mesh(skinner_, rig.F, skin);
+    std::vector<Material> materials = rig.materials;
+    if (textures_)  // still decoding: drawn in their colours until upload_textures
+      for (Material& m : materials) m.base_colour_texture = -1;
+    renderer_.set_materials(rig.UV, rig.face_material, materials, textures_ ? std::vector<Texture>{} : rig.textures);
   }
 
   // The decoded textures replace the colours they were drawn with; an image
@@ -346,6 +363,7 @@ class EditorApp {
     ImGui::Render();
     if (session_.doc.rig != mesh_rig_) upload_mesh();  // a document was opened
     if (textures_ && textures_->finished()) upload_textures();
+    if (has_mesh_ && session_.doc.state.weights != uploaded_weights_) upload_skin();
     glfwSetWindowTitle(window_.window, window_title(session_).c_str());
 
     FrameTimings& t = session_.timings;
@@ -496,6 +514,7 @@ class EditorApp {
   bool captured_any_ = false;
   ScriptRunner script_;
   std::shared_ptr<const Model> mesh_rig_;
+  std::shared_ptr<const PaintedWeights> uploaded_weights_;  // the weights the GPU skins with; null: the rig's
   std::unique_ptr<TextureDecoding> textures_;  // while mesh_rig_'s textures decode
   bool has_mesh_ = false;
   Eigen::Vector3f box_min_ = Eigen::Vector3f::Constant(-1), box_max_ = Eigen::Vector3f::Constant(1);

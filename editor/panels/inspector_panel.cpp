@@ -171,6 +171,7 @@ void inspector(Session& s, UiState& ui, float height) {
   if (!s.doc.rig->morphs.empty() && ImGui::CollapsingHeader("Morphs", ImGuiTreeNodeFlags_DefaultOpen)) morph_panel(s, ui);
   if (ImGui::CollapsingHeader("Joint limits", ImGuiTreeNodeFlags_DefaultOpen)) limits_panel(s, ui);
   if (ImGui::CollapsingHeader("Inverse kinematics", ImGuiTreeNodeFlags_DefaultOpen)) ik_panel(s, ui);
+  if (ImGui::CollapsingHeader("Weight paint")) weight_paint_panel(s, ui);
   ImGui::End();
 }
 

@@ -39,6 +39,7 @@ void messages(Session& s);
 void viewport(Session& s, UiState& ui, float width, float height);
 void inspector(Session& s, UiState& ui, float height);
 void morph_panel(Session& s, UiState& ui);  // morph_panel.cpp, in the inspector when the rig has morph targets
+void weight_paint_panel(Session& s, UiState& ui);  // weight_paint_panel.cpp
 void timeline(Session& s, UiState& ui, float width, float height);
 void transport(Session& s, UiState& ui);
 void clip_controls(Session& s, UiState& ui);

@@ -56,6 +56,7 @@ struct UiState {
   bool orbiting = false, panning = false, scrubbing = false;
   bool dragging_keys = false;
   bool mouse_drag = false;  // the dragged IK target follows the mouse
+  bool painting_stroke = false;  // a weight-paint stroke follows the mouse
   int gizmo = -1;           // while mouse_drag: -1 the target, 0..2 its rotation ring, 3 its pole
   double grab_x = 0, grab_y = 0;  // where the ring was grabbed
   IkTarget grab_start;            // the target when its ring or pole was grabbed

@@ -23,7 +23,15 @@ void viewport(Session& s, UiState& ui, float width, float height) {
       ui.orbiting = !io.KeyShift;
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Right)))
       ui.panning = true;
-    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt) {
+    Eigen::Vector3d at_rest;
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt && s.painting && [&] {
+          Eigen::Vector3d origin, direction;
+          pixel_ray(camera, rect, mouse.x, mouse.y, origin, direction);
+          return s.surface_point(origin, direction, at_rest);
+        }()) {
+      // Weight Paint: a click on the mesh starts a stroke (one off it picks a bone).
+      ui.painting_stroke = s.begin_stroke(at_rest);
+    } else if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt) {
       // A target, its pole or its rotation ring under the mouse starts a drag
       // (pole and target markers first, rings within 6 pixels after); otherwise
       // the click picks a bone.
@@ -73,6 +81,16 @@ void viewport(Session& s, UiState& ui, float width, float height) {
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Middle) && !ImGui::IsMouseDown(ImGuiMouseButton_Right)) ui.panning = false;
   if (ui.orbiting) orbit(camera, io.MouseDelta.x, io.MouseDelta.y);
   if (ui.panning) pan(camera, io.MouseDelta.x, io.MouseDelta.y, rect.y1 - rect.y0);
+  if (ui.painting_stroke) {
+    Eigen::Vector3d origin, direction, at_rest;
+    pixel_ray(camera, rect, mouse.x, mouse.y, origin, direction);
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      s.end_stroke();
+      ui.painting_stroke = false;
+    } else if (s.surface_point(origin, direction, at_rest)) {
+      s.stroke_to(at_rest);
+    }
+  }
   if (s.dragged_target >= 0 && ui.mouse_drag) {  // scripted drags end themselves
     if (ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
       if (ui.gizmo < 0) {

@@ -161,6 +161,38 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     else if (v == "move-marker") s.execute(move_marker(m, num(1)));
     else s.execute(delete_marker(m));
   } else if (v == "autokey") s.doc.autokey = script_on_off(st, 0, file_);
+  else if (v == "paint") {
+    s.painting = script_on_off(st, 0, file_);
+    if (s.painting) s.doc.display.weight_colours = true;
+  } else if (v == "brush") {
+    Session::Brush& brush = s.brush;
+    const std::string& what = st.args[0];
+    const std::string& arg = st.args[1];
+    auto fail = [&](const std::string& problem) { throw Error(file_, "line " + std::to_string(st.line), problem); };
+    if (what == "mode") {
+      const char* names[] = {"add", "subtract", "set", "smooth"};
+      const auto found = std::find(std::begin(names), std::end(names), arg);
+      if (found == std::end(names)) fail("brush mode is add, subtract, set or smooth, not \"" + arg + "\"");
+      brush.mode = static_cast<BrushMode>(found - std::begin(names));
+    } else if (what == "falloff") {
+      const char* names[] = {"smooth", "linear", "constant"};
+      const auto found = std::find(std::begin(names), std::end(names), arg);
+      if (found == std::end(names)) fail("brush falloff is smooth, linear or constant, not \"" + arg + "\"");
+      brush.falloff = static_cast<BrushFalloff>(found - std::begin(names));
+    } else if (what == "radius" || what == "strength" || what == "value") {
+      const double x = script_number(st, 1, file_);
+      if (what == "radius" && !(x > 0 && x <= 1)) fail("brush radius is a fraction of the model's size in (0, 1]");
+      if (what != "radius" && !(x >= 0 && x <= 1)) fail("brush " + what + " lies in [0, 1]");
+      (what == "radius" ? brush.radius : what == "strength" ? brush.strength : brush.value) = x;
+    } else if (what == "lock" || what == "unlock") {
+      const int bone = script_integer(st, 1, file_);
+      if (bone < 0 || bone >= static_cast<int>(s.doc.state.skeleton.size())) fail("no bone " + arg);
+      brush.locked.erase(std::remove(brush.locked.begin(), brush.locked.end(), bone), brush.locked.end());
+      if (what == "lock") brush.locked.push_back(bone);
+    } else {
+      fail("brush takes mode, falloff, radius, strength, value, lock or unlock, not \"" + what + "\"");
+    }
+  }
   else if (v == "set-morph" || v == "key-morph" || v == "unkey-morph") {
     const std::vector<MorphSet>& sets = s.doc.rig->morphs;
     const int set = morph_set_index(sets, st.args[0]);

@@ -30,6 +30,8 @@ const std::map<std::string, std::pair<int, int>>& verbs() {
       {"next-key", {0, 0}}, {"prev-key", {0, 0}}, {"preview-range", {2, 2}}, {"clear-preview", {0, 0}},
       {"add-marker", {0, 1}}, {"rename-marker", {2, 2}}, {"move-marker", {2, 2}}, {"delete-marker", {1, 1}},
       {"autokey", {1, 1}},
+      // Weight painting: the mode, and the brush (mode, falloff, radius, strength, value, lock, unlock).
+      {"paint", {1, 1}}, {"brush", {2, 2}},
       // Morph targets.
       {"set-morph", {3, 3}}, {"key-morph", {2, 2}}, {"unkey-morph", {2, 2}}};
   return table;
@@ -89,7 +91,7 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
                            ((step.verb == "pin-target" || step.verb == "orient-target" || step.verb == "pole-target") && i == 1) ||
                            (step.verb == "select-key" && i == 2) || step.verb == "add-marker" ||
                            step.verb == "rename-marker" || step.verb == "delete-marker" ||
-                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey" ||
+                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey" || step.verb == "paint" || (step.verb == "brush" && (i == 0 || step.args[0] == "mode" || step.args[0] == "falloff")) ||
                            ((step.verb == "set-morph" || step.verb == "key-morph" || step.verb == "unkey-morph") && i < 2);
       if (!textual) script_number(step, i, file);
       if (step.verb == "select-key" && i == 2 && a != "add")

@@ -73,6 +73,13 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   json keys = json::array();
   for (const KeyRef& k : d.selected_keys) keys.push_back({{"bone", k.bone}, {"time", k.time}});
   root["selected_keys"] = keys;
+  json dabs = json::array();
+  for (const Eigen::Vector3d& dab : s.last_stroke.dabs) dabs.push_back(vec(dab));
+  root["paint"] = {{"on", s.painting},
+                   {"brush", {{"mode", static_cast<int>(s.brush.mode)}, {"radius", s.brush.radius},
+                              {"strength", s.brush.strength}, {"locked", s.brush.locked}}},
+                   {"last_stroke", {{"bone", s.last_stroke.bone}, {"radius", s.last_stroke.radius}, {"dabs", dabs}}},
+                   {"stroking", !s.stroke.dabs.empty()}};
   root["undo_depth"] = s.history.undo_depth();
   root["redo_depth"] = s.history.redo_depth();
   root["dirty"] = s.history.dirty();

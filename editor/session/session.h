@@ -143,6 +143,30 @@ class Session {
   void chain_joints(const IkTarget& target, Eigen::Vector3d& root, Eigen::Vector3d& middle) const;
   Eigen::Vector4d frame_orientation(int bone) const;
 
+  // Weight painting, a mode as Blender's Weight Paint (weight_paint.cpp): a
+  // left drag over the mesh paints the selected bone with `brush`, each
+  // stroke one undo step (paint_weights). The brush's radius is a fraction
+  // of the model's size; dabs fall a quarter of it apart along the drag.
+  struct Brush {
+    BrushMode mode = BrushMode::Add;
+    BrushFalloff falloff = BrushFalloff::Smooth;
+    double radius = 0.05, strength = 0.5, value = 1.0;
+    std::vector<int> locked;  // bones whose weights strokes keep
+  };
+  bool painting = false;
+  Brush brush;
+  WeightStroke stroke;  // the stroke being drawn (rest space); no dabs between strokes
+  WeightStroke last_stroke;  // the last one drawn, for the state dump
+  // The skin the document poses with: the rig's, or its painted weights' (built once per change).
+  const CompactSkin& skin();
+  // Where the ray meets the mesh as shown (the nearest hit), as the point of
+  // the rest mesh at the same place on its triangle; false when it misses.
+  bool surface_point(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d& rest_point);
+  // False, with a message, when no bone that skins is selected.
+  bool begin_stroke(const Eigen::Vector3d& rest_point);
+  void stroke_to(const Eigen::Vector3d& rest_point);
+  void end_stroke();
+
   // Camera.
   void frame_selected();
   void frame_all();
@@ -163,6 +187,11 @@ class Session {
   // Shows `document` instead, with no undo history; `saved` says whether it
   // matches its file (an opened one) or not (one recovered after a crash).
   void replace_document(Document document, bool saved);
+
+ private:
+  std::shared_ptr<const PaintSurface> paint_surface_;     // for doc.rig, built at the first stroke
+  std::shared_ptr<const PaintedWeights> skin_weights_;    // the weights painted_skin_ was built from
+  CompactSkin painted_skin_;
 };
 
 }  // namespace kinema::editor
