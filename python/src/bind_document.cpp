@@ -1,5 +1,6 @@
 // kinema.Document: a .kinema document, edited through the same commands (and
 // undo history) as the editor's, saved and exported as the command line does.
+#include <algorithm>
 #include <cmath>
 
 #include "bindings.h"
@@ -16,6 +17,7 @@ namespace {
 struct PyDocument {
   Document doc;
   History history;
+  std::shared_ptr<const PaintSurface> surface;  // built at the first paint() or weights()
 
   const Model& rig() const { return *doc.rig; }
   void execute(const Command& command) { history.execute(doc.state, command), history.end_gesture(); }
@@ -157,6 +159,37 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         d.execute(move_ik_target(index, vector3(position, "position")));
       }, py::arg("index"), py::arg("position"))
       .def("remove_target", [](PyDocument& d, int index) { d.execute(remove_ik_target(index)); }, py::arg("index"))
+      .def("paint", [](PyDocument& d, const py::object& bone, const py::object& dabs, double radius, double strength,
+                       const std::string& mode, const std::string& falloff, double value, const py::object& locked) {
+        const char* modes[] = {"add", "subtract", "set", "smooth"};
+        const char* falloffs[] = {"smooth", "linear", "constant"};
+        const auto m = std::find(std::begin(modes), std::end(modes), mode);
+        const auto f = std::find(std::begin(falloffs), std::end(falloffs), falloff);
+        if (m == std::end(modes)) throw py::value_error("mode is add, subtract, set or smooth, not " + mode);
+        if (f == std::end(falloffs)) throw py::value_error("falloff is smooth, linear or constant, not " + falloff);
+        WeightStroke stroke;
+        stroke.bone = bone_index(d.rig(), bone);
+        for (const py::handle& b : locked) stroke.locked.push_back(bone_index(d.rig(), b));
+        stroke.mode = static_cast<BrushMode>(m - std::begin(modes));
+        stroke.falloff = static_cast<BrushFalloff>(f - std::begin(falloffs));
+        stroke.radius = radius;
+        stroke.strength = strength;
+        stroke.value = value;
+        for (const py::handle& dab : dabs) stroke.dabs.push_back(vector3(dab, "each dab"));
+        if (!d.surface || d.surface->rig != d.doc.rig) d.surface = paint_surface(d.doc.rig);
+        d.execute(paint_weights(d.surface, stroke));
+      }, py::arg("bone"), py::arg("dabs"), py::arg("radius"), py::arg("strength") = 0.5, py::arg("mode") = "add",
+         py::arg("falloff") = "smooth", py::arg("value") = 1.0, py::arg("locked") = py::tuple(),
+         "One brush stroke on a bone's weights, as the editor's Weight Paint: dabs are rest-space centres, the "
+         "radius in model units; one undo step.")
+      .def("weights", [](PyDocument& d, int vertex) {
+        if (vertex < 0 || vertex >= d.rig().V.rows()) throw py::index_error("no vertex " + std::to_string(vertex));
+        if (!d.doc.state.weights && (!d.surface || d.surface->rig != d.doc.rig)) d.surface = paint_surface(d.doc.rig);
+        const std::shared_ptr<const PaintedWeights> table = d.doc.state.weights ? d.doc.state.weights : d.surface->rig_weights;
+        std::vector<std::pair<int, double>> out;
+        for (const Influence& influence : table->row(vertex)) out.emplace_back(influence.bone, influence.weight);
+        return out;
+      }, py::arg("vertex"), "A vertex's (bone, weight) pairs, painted or the rig's.")
       .def("undo", [](PyDocument& d) { return d.history.undo(d.doc.state); }, "undoes the last edit; False when none")
       .def("redo", [](PyDocument& d) { return d.history.redo(d.doc.state); })
       .def_property_readonly("dirty", [](const PyDocument& d) { return d.history.dirty(); }, "unsaved edits")

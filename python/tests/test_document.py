@@ -132,3 +132,31 @@ def test_morph_weights_and_keys_are_edited_by_name_and_pose_the_mesh(tmp_path):
         doc.set_morph_weight(mesh, "frown", 1.0)
     with pytest.raises(kinema.Error):
         doc.set_morph_weight(0, 0, float("nan"))
+
+
+def test_a_paint_stroke_raises_a_bones_weight_under_the_brush_saves_and_undoes_exactly(tmp_path):
+    doc = kinema.Document.new(FIGURE)
+    rig = kinema.load(FIGURE)
+    rest = rig.pose(angles=np.zeros((len(doc.bone_names), 3)))
+    spine = doc.bone_names.index("spine")
+    centre = rest[0]
+    radius = 0.1
+    distance = np.linalg.norm(rest - centre, axis=1)
+    near = [j for j in range(len(rest)) if distance[j] < 0.999 * radius]  # pose() is float: a margin
+    far = [j for j in range(len(rest)) if distance[j] > 1.001 * radius]
+    assert len(near) > 1 and far
+    before = [doc.weights(j) for j in range(len(rest))]
+    doc.paint("spine", [centre], radius, strength=1.0, falloff="constant")
+    after = [doc.weights(j) for j in range(len(rest))]
+    for j in near:
+        assert dict(after[j]).get(spine, 0.0) == pytest.approx(1.0, abs=1e-6)
+    assert all(after[j] == before[j] for j in far)
+    assert all(sum(w for _, w in row) == pytest.approx(1.0, abs=1e-6) for row in after)
+    path = tmp_path / "painted.kinema"
+    doc.save(path)
+    reopened = kinema.Document.open(str(path))
+    assert [reopened.weights(j) for j in range(len(rest))] == after
+    assert doc.undo()
+    assert [doc.weights(j) for j in range(len(rest))] == before
+    with pytest.raises(kinema.Error, match="the brush radius must be finite and above 0"):
+        doc.paint("spine", [centre], 0.0)
