@@ -1,6 +1,7 @@
 # Blender 3.4's "With Automatic Weights" (bone heat) on a course rig, written as a .dmat
 # for comparison with kinema bind (tests/engine/bone_heat_test.cpp, docs/rigging.md).
 # usage: blender -b --factory-startup --python scripts/blender_automatic_weights.py -- RIG.json OUT.dmat
+# The rig's PLY must be binary little endian, as the course rigs' and kinema bind's are.
 import bpy, sys, os, json, struct, time, math
 from mathutils import Vector, Matrix
 

@@ -23,6 +23,7 @@ void weight_paint_panel(Session& s, UiState& ui) {
   if (ImGui::SliderFloat("radius", &radius, 0.005f, 0.5f, "%.3f of the size", ImGuiSliderFlags_Logarithmic)) brush.radius = radius;
   if (ImGui::SliderFloat("strength", &strength, 0.0f, 1.0f)) brush.strength = strength;
   if (brush.mode == BrushMode::Set && ImGui::SliderFloat("value", &value, 0.0f, 1.0f)) brush.value = value;
+  ImGui::Checkbox("X-mirror (the other side's bone, by its L/R name)", &brush.mirror);
   const int bone = s.doc.selected_bone;
   if (bone < 0) {
     ImGui::TextDisabled("Select a bone to paint or lock it.");

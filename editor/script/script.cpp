@@ -184,13 +184,15 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
       if (what == "radius" && !(x > 0 && x <= 1)) fail("brush radius is a fraction of the model's size in (0, 1]");
       if (what != "radius" && !(x >= 0 && x <= 1)) fail("brush " + what + " lies in [0, 1]");
       (what == "radius" ? brush.radius : what == "strength" ? brush.strength : brush.value) = x;
+    } else if (what == "mirror") {
+      brush.mirror = script_on_off(st, 1, file_);
     } else if (what == "lock" || what == "unlock") {
       const int bone = script_integer(st, 1, file_);
       if (bone < 0 || bone >= static_cast<int>(s.doc.state.skeleton.size())) fail("no bone " + arg);
       brush.locked.erase(std::remove(brush.locked.begin(), brush.locked.end(), bone), brush.locked.end());
       if (what == "lock") brush.locked.push_back(bone);
     } else {
-      fail("brush takes mode, falloff, radius, strength, value, lock or unlock, not \"" + what + "\"");
+      fail("brush takes mode, falloff, radius, strength, value, mirror, lock or unlock, not \"" + what + "\"");
     }
   }
   else if (v == "set-morph" || v == "key-morph" || v == "unkey-morph") {

@@ -91,7 +91,7 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
                            ((step.verb == "pin-target" || step.verb == "orient-target" || step.verb == "pole-target") && i == 1) ||
                            (step.verb == "select-key" && i == 2) || step.verb == "add-marker" ||
                            step.verb == "rename-marker" || step.verb == "delete-marker" ||
-                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey" || step.verb == "paint" || (step.verb == "brush" && (i == 0 || step.args[0] == "mode" || step.args[0] == "falloff")) ||
+                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey" || step.verb == "paint" || (step.verb == "brush" && (i == 0 || step.args[0] == "mode" || step.args[0] == "falloff" || step.args[0] == "mirror")) ||
                            ((step.verb == "set-morph" || step.verb == "key-morph" || step.verb == "unkey-morph") && i < 2);
       if (!textual) script_number(step, i, file);
       if (step.verb == "select-key" && i == 2 && a != "add")

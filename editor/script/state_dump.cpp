@@ -77,7 +77,7 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   for (const Eigen::Vector3d& dab : s.last_stroke.dabs) dabs.push_back(vec(dab));
   root["paint"] = {{"on", s.painting},
                    {"brush", {{"mode", static_cast<int>(s.brush.mode)}, {"radius", s.brush.radius},
-                              {"strength", s.brush.strength}, {"locked", s.brush.locked}}},
+                              {"strength", s.brush.strength}, {"locked", s.brush.locked}, {"mirror", s.brush.mirror}}},
                    {"last_stroke", {{"bone", s.last_stroke.bone}, {"radius", s.last_stroke.radius}, {"dabs", dabs}}},
                    {"stroking", !s.stroke.dabs.empty()}};
   root["undo_depth"] = s.history.undo_depth();

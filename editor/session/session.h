@@ -152,6 +152,7 @@ class Session {
     BrushFalloff falloff = BrushFalloff::Smooth;
     double radius = 0.05, strength = 0.5, value = 1.0;
     std::vector<int> locked;  // bones whose weights strokes keep
+    bool mirror = false;      // X-mirror: the other side's bone too (WeightStroke::mirror)
   };
   bool painting = false;
   Brush brush;

@@ -60,6 +60,7 @@ bool Session::begin_stroke(const Eigen::Vector3d& rest_point) {
   stroke.radius = brush.radius * doc.rig->skin.size;
   stroke.strength = brush.strength;
   stroke.value = brush.value;
+  stroke.mirror = brush.mirror;
   stroke.dabs = {rest_point};
   history.end_gesture();
   if (execute(paint_weights(paint_surface_, stroke, "paint stroke"))) return true;

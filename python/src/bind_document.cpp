@@ -160,7 +160,8 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
       }, py::arg("index"), py::arg("position"))
       .def("remove_target", [](PyDocument& d, int index) { d.execute(remove_ik_target(index)); }, py::arg("index"))
       .def("paint", [](PyDocument& d, const py::object& bone, const py::object& dabs, double radius, double strength,
-                       const std::string& mode, const std::string& falloff, double value, const py::object& locked) {
+                       const std::string& mode, const std::string& falloff, double value, const py::object& locked,
+                       bool mirror) {
         const char* modes[] = {"add", "subtract", "set", "smooth"};
         const char* falloffs[] = {"smooth", "linear", "constant"};
         const auto m = std::find(std::begin(modes), std::end(modes), mode);
@@ -175,11 +176,12 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         stroke.radius = radius;
         stroke.strength = strength;
         stroke.value = value;
+        stroke.mirror = mirror;
         for (const py::handle& dab : dabs) stroke.dabs.push_back(vector3(dab, "each dab"));
         if (!d.surface || d.surface->rig != d.doc.rig) d.surface = paint_surface(d.doc.rig);
         d.execute(paint_weights(d.surface, stroke));
       }, py::arg("bone"), py::arg("dabs"), py::arg("radius"), py::arg("strength") = 0.5, py::arg("mode") = "add",
-         py::arg("falloff") = "smooth", py::arg("value") = 1.0, py::arg("locked") = py::tuple(),
+         py::arg("falloff") = "smooth", py::arg("value") = 1.0, py::arg("locked") = py::tuple(), py::arg("mirror") = false,
          "One brush stroke on a bone's weights, as the editor's Weight Paint: dabs are rest-space centres, the "
          "radius in model units; one undo step.")
       .def("weights", [](PyDocument& d, int vertex) {

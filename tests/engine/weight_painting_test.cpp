@@ -12,6 +12,7 @@
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
 #include "kinema/rigging/bone_heat_job.h"
+#include "kinema/rigging/mirror_names.h"
 #include "kinema/rigging/weight_brush.h"
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/error.h"
@@ -346,6 +347,72 @@ TEST(PaintSoak, AThousandStrokesOnA100kVertexMeshHoldUnder100MBAndUndoExactly) {
   }
   EXPECT_FALSE(doc.state.weights);  // the rig's own weights, exactly
   EXPECT_FALSE(history.undo(doc.state));
+}
+
+}  // namespace
+
+namespace {
+
+TEST(MirrorNames, SidesSwapAsBlenderPairsThemAndCentreBonesKeepTheirNames) {
+  EXPECT_EQ(kinema::mirrored_name("arm.L"), "arm.R");
+  EXPECT_EQ(kinema::mirrored_name("arm_r"), "arm_l");
+  EXPECT_EQ(kinema::mirrored_name("forearm-R"), "forearm-L");
+  EXPECT_EQ(kinema::mirrored_name("L_hand"), "R_hand");
+  EXPECT_EQ(kinema::mirrored_name("LeftArm"), "RightArm");
+  EXPECT_EQ(kinema::mirrored_name("b_Right_Leg"), "b_Left_Leg");
+  EXPECT_EQ(kinema::mirrored_name("RIGHT_FOOT"), "LEFT_FOOT");
+  EXPECT_EQ(kinema::mirrored_name("spine"), "spine");
+  EXPECT_EQ(kinema::mirrored_name("Ball"), "Ball");  // no separator before the L: not a side
+}
+
+TEST(PaintStroke, AMirroredStrokePaintsTheOtherSidesBoneAtTheMirroredPlace) {
+  // Two tubes mirrored across x = 0, each with its own bone: arm.L on +x, arm.R on -x.
+  auto model = std::make_shared<kinema::Model>();
+  model->path = "pair.json";
+  kinema::Skeleton chain;
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  kinema_test::tube_rig(2.0, 0.3, 21, 16, 1, V, F, chain);
+  model->V.resize(2 * V.rows(), 3);
+  model->V.topRows(V.rows()) = V;
+  model->V.topRows(V.rows()).col(0).array() += 0.5;
+  model->V.bottomRows(V.rows()) = model->V.topRows(V.rows());
+  model->V.bottomRows(V.rows()).col(0) *= -1.0;
+  model->F.resize(2 * F.rows(), 3);
+  model->F.topRows(F.rows()) = F;
+  model->F.bottomRows(F.rows()) = F.array() + static_cast<int>(V.rows());
+  for (const char* name : {"arm.L", "arm.R"}) {
+    kinema::Bone bone;
+    bone.name = name;
+    bone.weight_index = static_cast<int>(model->skeleton.size());
+    bone.length = 2.0;
+    model->skeleton.push_back(bone);
+  }
+  model->skeleton[0].rest_T = Eigen::Translation3d(0.5, 0, 0) * Eigen::Affine3d::Identity();
+  model->skeleton[1].rest_T = Eigen::Translation3d(-0.5, 0, 0) * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ());
+  model->W = Eigen::MatrixXd::Zero(model->V.rows(), 2);
+  model->W.topRows(V.rows()).col(0).setOnes();
+  model->W.bottomRows(V.rows()).col(1).setOnes();
+  kinema::build_compact_skin(model->skeleton, model->V, model->W, 4, model->skin);
+  kinema::Document doc = kinema::make_document(model);
+  kinema::History history;
+  kinema::WeightStroke stroke = stroke_along(1, {1.5, 0.3, 0}, {1.5, 0.3, 0}, 1, 0.25);
+  stroke.mode = BrushMode::Add;
+  stroke.strength = 1.0;
+  stroke.falloff = kinema::BrushFalloff::Constant;
+  stroke.mirror = true;
+  history.execute(doc.state, kinema::paint_weights(kinema::paint_surface(model), stroke));
+  ASSERT_TRUE(doc.state.weights);
+  // Bone arm.R painted at (1.5, 0.3, 0) on the +x tube, and its mirror arm.L at (-1.5, 0.3, 0) on the -x tube.
+  int plus = 0, minus = 0;
+  for (int j = 0; j < model->V.rows(); ++j) {
+    if (!doc.state.weights->painted(j)) continue;
+    const bool on_plus = model->V(j, 0) > 0;
+    EXPECT_EQ(weight_of(doc.state.weights->row(j), on_plus ? 1 : 0), 1.0f) << "vertex " << j;
+    (on_plus ? plus : minus) += 1;
+  }
+  EXPECT_GT(plus, 3);
+  EXPECT_EQ(plus, minus);
 }
 
 }  // namespace

@@ -174,6 +174,10 @@ struct WeightStroke {
   BrushFalloff falloff = BrushFalloff::Smooth;
   double radius = 0.0, strength = 0.5, value = 1.0;
   std::vector<Eigen::Vector3d> dabs;
+  // X-mirror: each dab also paints, mirrored across the plane x = 0 of the
+  // rest space, the bone of the other side (mirror_names.h; a bone with no
+  // side paints itself there), with the other side's bones locked.
+  bool mirror = false;
 };
 // What strokes on one rig share, built once: its weights as a table and its
 // vertex neighbours (for smoothing) and a grid of its rest positions.

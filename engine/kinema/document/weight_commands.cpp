@@ -2,6 +2,7 @@
 #include <string>
 
 #include "kinema/document/commands.h"
+#include "kinema/rigging/mirror_names.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema {
@@ -40,24 +41,35 @@ Command paint_weights(std::shared_ptr<const PaintSurface> surface, const WeightS
     job.neighbours = &surface->neighbours;
     job.grid = surface->grid.get();
     job.bones = bones;
-    job.bone = stroke.bone;
-    job.locked = stroke.locked;
     job.radius = stroke.radius;
     job.strength = stroke.strength;
     job.value = stroke.value;
     job.mode = stroke.mode;
     job.falloff = stroke.falloff;
-    for (const Eigen::Vector3d& centre : stroke.dabs) {
+    std::vector<int> mirrored_locked;
+    for (int bone : stroke.locked) mirrored_locked.push_back(mirrored_bone(state.skeleton, bone));
+    const int other_side = mirrored_bone(state.skeleton, stroke.bone);
+    if (stroke.mirror && rig.W.rows() == rig.V.rows() && rig.W.cols() > 0 && state.skeleton[other_side].weight_index < 0)
+      reject("bone " + state.skeleton[other_side].name + ", the mirror of " + state.skeleton[stroke.bone].name +
+             ", has no weight column in " + rig.path);
+    auto dab = [&](const Eigen::Vector3d& centre, int bone, const std::vector<int>& locked) {
       job.centre = centre;
+      job.bone = bone;
+      job.locked = locked;
       job.row = [&table](int vertex) { return table->row(vertex); };
       try {
         job.Run();
       } catch (const Error& e) {
         reject(e.problem());
       }
-      if (job.changed.empty()) continue;
+      if (job.changed.empty()) return;
       table = table->with_rows(job.changed);
       changed = true;
+    };
+    for (const Eigen::Vector3d& centre : stroke.dabs) {
+      dab(centre, stroke.bone, stroke.locked);
+      const Eigen::Vector3d mirrored(-centre.x(), centre.y(), centre.z());
+      if (stroke.mirror && (other_side != stroke.bone || mirrored != centre)) dab(mirrored, other_side, mirrored_locked);
     }
     if (changed) state.weights = std::move(table);
   };

@@ -284,9 +284,14 @@ void BoneHeatJob::Run() {
   W.resize(V->rows(), columns);
   for (Eigen::Index j = 0; j < V->rows(); ++j) W.row(j) = welded_weights.row(welded[j]);
 
-  for (const Segment& s : sources)
-    if (!(W.col(s.column).array() > 0.0).any())
-      notes.push_back("bone " + bones[s.bone].name + " gets no weight: no vertex sees it before another bone");
+  for (int s = 0; s < source_count; ++s) {
+    if ((W.col(sources[s].column).array() > 0.0).any()) continue;
+    const bool heated = unknowns > 0 && solved.col(s).maxCoeff() >= kMinBoneHeat;
+    notes.push_back("bone " + bones[sources[s].bone].name + " gets no weight: " +
+                    (heated ? "it is never among a vertex's " + std::to_string(max_influences) +
+                                  " largest weights (more influences would keep it)"
+                            : std::string("no vertex sees it before another bone")));
+  }
 }
 
 }  // namespace kinema

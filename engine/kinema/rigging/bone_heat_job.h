@@ -40,7 +40,8 @@
 //   - a connected part that no bone sees, a part whose every triangle is
 //     degenerate, and a vertex in no triangle follow, with weight 1, the bone
 //     nearest to them;
-//   - a bone that ends up with no weight on any vertex is named.
+//   - a bone that ends up with no weight on any vertex is named, with why: no
+//     vertex sees it first, or it is never among a vertex's largest weights.
 //
 // Inputs:
 //   V               #V×3 rest positions, finite

@@ -1,0 +1,66 @@
+#include "kinema/rigging/mirror_names.h"
+
+#include <cctype>
+
+namespace kinema {
+namespace {
+
+bool separator(char c) { return c == '.' || c == '_' || c == '-' || c == ' '; }
+
+char swapped_side(char c) {
+  switch (c) {
+    case 'L': return 'R';
+    case 'R': return 'L';
+    case 'l': return 'r';
+    case 'r': return 'l';
+  }
+  return 0;
+}
+
+// "Left" <-> "Right" in the case the name writes it.
+std::string swapped_word(const std::string& word) {
+  const bool upper = std::isupper(static_cast<unsigned char>(word[0])) != 0;
+  const bool all_upper = upper && std::isupper(static_cast<unsigned char>(word[1])) != 0;
+  const bool left = std::tolower(static_cast<unsigned char>(word[0])) == 'l';
+  std::string out = left ? "right" : "left";
+  if (all_upper)
+    for (char& c : out) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  else if (upper)
+    out[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(out[0])));
+  return out;
+}
+
+}  // namespace
+
+std::string mirrored_name(const std::string& name) {
+  const std::size_t n = name.size();
+  if (n >= 3 && separator(name[n - 2]) && swapped_side(name[n - 1])) {
+    std::string out = name;
+    out[n - 1] = swapped_side(name[n - 1]);
+    return out;
+  }
+  if (n >= 3 && separator(name[1]) && swapped_side(name[0])) {
+    std::string out = name;
+    out[0] = swapped_side(name[0]);
+    return out;
+  }
+  std::string lower = name;
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* word : {"left", "right"}) {
+    const std::size_t at = lower.find(word);
+    if (at == std::string::npos) continue;
+    const std::size_t length = std::string(word).size();
+    return name.substr(0, at) + swapped_word(name.substr(at, length)) + name.substr(at + length);
+  }
+  return name;
+}
+
+int mirrored_bone(const Skeleton& skeleton, int bone) {
+  const std::string other = mirrored_name(skeleton[bone].name);
+  if (other == skeleton[bone].name) return bone;
+  for (std::size_t i = 0; i < skeleton.size(); ++i)
+    if (skeleton[i].name == other) return static_cast<int>(i);
+  return bone;
+}
+
+}  // namespace kinema
