@@ -3,7 +3,7 @@
 # on, each becomes fuzz_<name>_replay, which CTest runs on the inputs kept in
 # tests/data/fuzz/<name>/ (so that a fixed finding stays fixed) and on the
 # hand-made seeds in fuzz/seeds/<name>/.
-set(KINEMA_FUZZ_TARGETS ply dmat course_json gltf assimp kinema_document script arguments)
+set(KINEMA_FUZZ_TARGETS ply dmat course_json gltf assimp kinema_document script arguments bind)
 
 add_library(kinema_fuzz_support STATIC fuzz_support.cpp)
 target_compile_definitions(kinema_fuzz_support PUBLIC KINEMA_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

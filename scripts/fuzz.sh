@@ -16,7 +16,7 @@
 source "$(dirname "${BASH_SOURCE[0]}")/setup.sh"
 cd "$KINEMA_ROOT"
 
-TARGETS_ALL=(ply dmat course_json gltf assimp kinema_document script arguments)
+TARGETS_ALL=(ply dmat course_json gltf assimp kinema_document script arguments bind)
 replay=0
 seconds=60
 if [ "${1:-}" = "--replay" ]; then replay=1; shift
@@ -34,6 +34,7 @@ SHARED="$KINEMA_ROOT/../shared/assets"
 seed() {  # seed TARGET: the files that start its corpus
   case "$1" in
     ply) ls assets/default/*.ply "$SHARED"/course/*.ply ;;
+    bind) ls assets/default/*.ply "$SHARED"/course/*.ply ;;
     dmat) ls assets/default/*.dmat "$SHARED"/course/*.dmat ;;
     course_json) ls assets/default/*.json "$SHARED"/course/*.json ;;
     gltf) find "$SHARED/gltf" \( -name '*.gltf' -o -name '*.glb' \); compressed_gltf_seeds ;;
