@@ -269,15 +269,26 @@ TEST(PaintStroke, PaintedWeightsSurviveSavingAndReopeningBitForBit) {
   EXPECT_TRUE(reopened.state == doc.state);
   // An unpainted document writes no weights, and a damaged row is an error naming its place.
   EXPECT_EQ(kinema::document_to_json(kinema::make_document(model), dir + "/doc.kinema").find("painted_weights"), std::string::npos);
-  std::string damaged = text;
-  damaged.replace(damaged.find("\"painted_weights\": [") + 20, 0, "[99999, [[0, 1.0]]],");
-  kinema::Document target = kinema::make_document(model);
-  try {
-    kinema::document_from_json(damaged, dir + "/doc.kinema", target);
-    FAIL() << "a row for a vertex the rig does not have was accepted";
-  } catch (const kinema::Error& e) {
-    EXPECT_EQ(e.place(), "painted_weights[0][0]");
-    EXPECT_NE(e.problem().find("vertex 99999 is not in the rig"), std::string::npos) << e.what();
+  const std::pair<const char*, const char*> damages[] = {
+      {"[99999, [[0, 1.0]]],", "vertex 99999 is not in the rig"},
+      {"[5, [[7, 1.0]]],", "no bone 7"},
+      {"[5, [[2, 0.5], [1, 0.5]]],", "bones must be listed once each, in increasing order"},
+      {"[5, [[1, 0.5], [1, 0.5]]],", "bones must be listed once each, in increasing order"},
+      {"[5],", "must be [vertex, [[bone, weight], ...]]"},
+      {"[5, [[1]]],", "must be [bone, weight]"},
+      {"[5, [[1, \"x\"]]],", "painted_weights[0][1][0][1]"},
+  };
+  for (const auto& [row, problem] : damages) {
+    std::string damaged = text;
+    damaged.replace(damaged.find("\"painted_weights\": [") + 20, 0, row);
+    kinema::Document target = kinema::make_document(model);
+    try {
+      kinema::document_from_json(damaged, dir + "/doc.kinema", target);
+      ADD_FAILURE() << "accepted " << row;
+    } catch (const kinema::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << row << ": " << e.what();
+      EXPECT_FALSE(target.state.weights) << row;  // nothing half read
+    }
   }
 }
 
