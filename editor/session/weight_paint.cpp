@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "editor/session/session.h"
+#include "kinema/rigging/triangle_bvh.h"
 #include "kinema/runtime/skin_job.h"
 
 namespace kinema::editor {
@@ -24,20 +25,11 @@ bool Session::surface_point(const Eigen::Vector3d& origin, const Eigen::Vector3d
   skin_reference(SkinningMethod::Lbs, skin(), rig.V, Eigen::MatrixXd(0, 3), T, U, unused);
   double nearest = std::numeric_limits<double>::infinity();
   for (Eigen::Index f = 0; f < rig.F.rows(); ++f) {
-    // Möller–Trumbore, both sides.
-    const Eigen::Vector3d p0 = U.row(rig.F(f, 0)).transpose();
-    const Eigen::Vector3d e1 = U.row(rig.F(f, 1)).transpose() - p0, e2 = U.row(rig.F(f, 2)).transpose() - p0;
-    const Eigen::Vector3d p = direction.cross(e2);
-    const double determinant = e1.dot(p);
-    if (std::abs(determinant) < 1e-300) continue;
-    const Eigen::Vector3d to = origin - p0;
-    const double u = to.dot(p) / determinant;
-    if (u < 0 || u > 1) continue;
-    const Eigen::Vector3d q = to.cross(e1);
-    const double v = direction.dot(q) / determinant;
-    if (v < 0 || u + v > 1) continue;
-    const double t = e2.dot(q) / determinant;
-    if (t <= 0 || t >= nearest) continue;
+    double t, u, v;
+    if (!line_meets_triangle(origin, direction, U.row(rig.F(f, 0)).transpose(), U.row(rig.F(f, 1)).transpose(),
+                             U.row(rig.F(f, 2)).transpose(), t, u, v) ||
+        t <= 0 || t >= nearest)
+      continue;
     nearest = t;
     rest_point = (1 - u - v) * rig.V.row(rig.F(f, 0)).transpose() + u * rig.V.row(rig.F(f, 1)).transpose() +
                  v * rig.V.row(rig.F(f, 2)).transpose();

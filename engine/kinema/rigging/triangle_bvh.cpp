@@ -70,26 +70,31 @@ int TriangleBvh::build(int first, int count, const std::vector<Eigen::Vector3d>&
   return index;
 }
 
-// Möller–Trumbore on the open segment a + t·d, t in (0, 1).
+bool line_meets_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& d, const Eigen::Vector3d& p0,
+                         const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, double& t, double& u, double& v) {
+  const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;
+  const Eigen::Vector3d p = d.cross(e2);
+  const double determinant = e1.dot(p);
+  if (!(std::abs(determinant) > 1e-12 * e1.cross(e2).norm() * d.norm())) return false;
+  const double inverse = 1.0 / determinant;
+  const Eigen::Vector3d s = a - p0;
+  u = s.dot(p) * inverse;
+  if (u < 0.0 || u > 1.0) return false;
+  const Eigen::Vector3d q = s.cross(e1);
+  v = d.dot(q) * inverse;
+  if (v < 0.0 || u + v > 1.0) return false;
+  t = e2.dot(q) * inverse;
+  return true;
+}
+
+// The open segment a + t·d, t in (0, 1).
 bool TriangleBvh::triangle_crosses(int face, const Eigen::Vector3d& a, const Eigen::Vector3d& d,
                                    int from_vertex) const {
   const int i0 = F_(face, 0), i1 = F_(face, 1), i2 = F_(face, 2);
   if (i0 == from_vertex || i1 == from_vertex || i2 == from_vertex) return false;
-  const Eigen::Vector3d p0 = V_.row(i0).transpose();
-  const Eigen::Vector3d e1 = V_.row(i1).transpose() - p0, e2 = V_.row(i2).transpose() - p0;
-  const Eigen::Vector3d p = d.cross(e2);
-  const double determinant = e1.dot(p);
-  const double scale = e1.cross(e2).norm() * d.norm();
-  if (!(std::abs(determinant) > 1e-12 * scale)) return false;  // parallel to the segment, or degenerate
-  const double inverse = 1.0 / determinant;
-  const Eigen::Vector3d s = a - p0;
-  const double u = s.dot(p) * inverse;
-  if (u < 0.0 || u > 1.0) return false;
-  const Eigen::Vector3d q = s.cross(e1);
-  const double v = d.dot(q) * inverse;
-  if (v < 0.0 || u + v > 1.0) return false;
-  const double t = e2.dot(q) * inverse;
-  return t > 1e-9 && t < 1.0 - 1e-9;
+  double t, u, v;
+  return line_meets_triangle(a, d, V_.row(i0).transpose(), V_.row(i1).transpose(), V_.row(i2).transpose(), t, u, v) &&
+         t > 1e-9 && t < 1.0 - 1e-9;
 }
 
 bool TriangleBvh::segment_crosses(const Eigen::Vector3d& a, const Eigen::Vector3d& b, int from_vertex) const {

@@ -18,6 +18,13 @@
 
 namespace kinema {
 
+// Where the line a + t·d meets the triangle (p0, p1, p2), by Möller–Trumbore:
+// false when it misses or runs parallel to it (or the triangle is degenerate);
+// else t and the barycentric u, v of the hit (p0 + u·(p1 − p0) + v·(p2 − p0)),
+// for t of either sign.
+bool line_meets_triangle(const Eigen::Vector3d& a, const Eigen::Vector3d& d, const Eigen::Vector3d& p0,
+                         const Eigen::Vector3d& p1, const Eigen::Vector3d& p2, double& t, double& u, double& v);
+
 class TriangleBvh {
  public:
   TriangleBvh(const Eigen::MatrixXd& V, const Eigen::MatrixXi& F);
