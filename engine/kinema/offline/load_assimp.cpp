@@ -1,6 +1,7 @@
 #include "kinema/offline/load_assimp.h"
 
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,6 +10,7 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -48,10 +50,16 @@ void write_all(int fd, const std::string& bytes) {
 
 // The child's limits: a malformed file must neither make Assimp run forever
 // nor take the machine's memory (not under AddressSanitizer, whose shadow
-// memory needs the address space).
-constexpr std::chrono::seconds kImportTimeLimit(120);
-
-void limit_memory() {
+// memory needs the address space), and the child must not outlive its
+// parent: the parent's watchdog kills it in time, but a parent that is
+// killed first (Ctrl+C, a fuzzer's timeout) would leave it spinning. CPU
+// time is capped too, one second past the watchdog, in case both fail.
+void limit_child(pid_t parent, std::chrono::milliseconds time_limit) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(1);  // the parent died before the line above
+  const rlim_t seconds = static_cast<rlim_t>(time_limit.count() / 1000 + 2);
+  const rlimit cpu = {seconds, seconds + 1};
+  setrlimit(RLIMIT_CPU, &cpu);
 #if !defined(__SANITIZE_ADDRESS__) && !(defined(__has_feature) && __has_feature(address_sanitizer))
   const rlim_t bytes = rlim_t(16) << 30;
   const rlimit limit = {bytes, bytes};
@@ -59,7 +67,8 @@ void limit_memory() {
 #endif
 }
 
-Imported import_in_child(const std::string& path) {
+Imported import_in_child(const std::string& path, std::chrono::milliseconds time_limit) {
+  const pid_t parent = getpid();
   int fds[2];
   if (pipe(fds) != 0) throw Error(path, "", std::string("cannot start the importer: ") + std::strerror(errno));
   const pid_t child = fork();
@@ -69,7 +78,7 @@ Imported import_in_child(const std::string& path) {
   }
   if (child == 0) {
     close(fds[0]);
-    limit_memory();
+    limit_child(parent, time_limit);
     std::string message;
     try {
       auto import = reinterpret_cast<AssimpImport>(module_function("libkinema_assimp.so", "kinema_assimp_import", path));
@@ -84,7 +93,7 @@ Imported import_in_child(const std::string& path) {
   close(fds[1]);
   std::string message;
   char chunk[1 << 16];
-  const auto deadline = std::chrono::steady_clock::now() + kImportTimeLimit;
+  const auto deadline = std::chrono::steady_clock::now() + time_limit;
   bool late = false;
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
@@ -109,10 +118,12 @@ Imported import_in_child(const std::string& path) {
   int status = 0;
   while (waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
-  if (late)
-    throw Error(path, "", "Assimp did not finish reading it within " +
-                              std::to_string(std::chrono::duration_cast<std::chrono::seconds>(kImportTimeLimit).count()) +
+  if (late) {
+    char seconds[32];
+    std::snprintf(seconds, sizeof seconds, "%g", std::chrono::duration<double>(time_limit).count());
+    throw Error(path, "", std::string("Assimp did not finish reading it within ") + seconds +
                               " s; the file is malformed or too large");
+  }
   if (WIFSIGNALED(status))
     throw Error(path, "", "Assimp crashed reading it (signal " + std::to_string(WTERMSIG(status)) +
                               "); the file is malformed or uses a feature Assimp mishandles");
@@ -138,12 +149,12 @@ Imported import_in_child(const std::string& path) {
 
 bool assimp_reads(const std::string& extension) { return kExtensions.count(extension) > 0; }
 
-Model load_assimp(const std::string& path) {
+Model load_assimp(const std::string& path, std::chrono::milliseconds time_limit) {
   std::error_code ec;
   const auto size = fs::file_size(path, ec);
   if (ec) throw Error(path, "", "cannot open the file: " + ec.message());
   if (size > kMaxInputBytes) throw Error(path, "", "the file is larger than " + std::to_string(kMaxInputBytes >> 20) + " MiB");
-  Imported imported = import_in_child(path);
+  Imported imported = import_in_child(path, time_limit);
   Model model = load_gltf_glb(path, std::move(imported.glb));
   std::string extension = fs::path(path).extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

@@ -25,18 +25,23 @@
 // Untrusted input: Assimp has crashed on malformed files before, so it runs
 // in a child process (fork), which hands back the document or an error; a
 // child that dies gives kinema::Error(path, "", "Assimp crashed reading it
-// ..."), never a crash of the caller (the editor). The child has 120 s and
-// 16 GiB of address space (none under AddressSanitizer), then it is killed
-// and the caller gets an error. Assimp opens other files (an OBJ's .mtl,
+// ..."), never a crash of the caller (the editor). The child has time_limit
+// (120 s by default) and 16 GiB of address space (none under
+// AddressSanitizer), then it is killed and the caller gets an error; it also
+// dies with its caller (a Ctrl+C, or a fuzzer's own timeout, leaves no
+// importer running: Assimp 5.2 loops forever on some malformed PLY files). Assimp opens other files (an OBJ's .mtl,
 // textures) only inside the file's folder, and the file itself is under
 // read_file's size limit.
 //
 // Inputs:
-//   path     a .fbx, .dae, .bvh, .obj or .ply file
+//   path        a .fbx, .dae, .bvh, .obj or .ply file
+//   time_limit  how long the importer may take (the fuzz target gives it less
+//               than libFuzzer's own limit)
 // Outputs:
 //   returns  the model, format "fbx", "dae", "bvh", "obj" or "ply"
 // Throws kinema::Error(path, place, problem) for what Assimp refuses (its
 // message), for what the glTF reader then refuses, and for a crash.
+#include <chrono>
 #include <string>
 
 #include "kinema/runtime/model.h"
@@ -45,6 +50,6 @@ namespace kinema {
 
 bool assimp_reads(const std::string& extension);  // ".fbx" and the others above, lower case
 
-Model load_assimp(const std::string& path);
+Model load_assimp(const std::string& path, std::chrono::milliseconds time_limit = std::chrono::seconds(120));
 
 }  // namespace kinema
