@@ -30,7 +30,9 @@ Command paint_weights(std::shared_ptr<const PaintSurface> surface, const WeightS
     const Model& rig = *surface->rig;
     const int bones = static_cast<int>(state.skeleton.size());
     if (stroke.bone < 0 || stroke.bone >= bones) reject("no bone " + std::to_string(stroke.bone));
-    if (rig.W.rows() == rig.V.rows() && rig.W.cols() > 0 && state.skeleton[stroke.bone].weight_index < 0)
+    // In a course rig, only a bone with a weight column skins anything.
+    const bool dense = rig.W.rows() == rig.V.rows() && rig.W.cols() > 0;
+    if (dense && state.skeleton[stroke.bone].weight_index < 0)
       reject("bone " + state.skeleton[stroke.bone].name + " has no weight column in " + rig.path + ", so it skins nothing");
     for (int bone : stroke.locked)
       if (bone < 0 || bone >= bones) reject("locked bone " + std::to_string(bone) + " is not a bone");
@@ -49,7 +51,7 @@ Command paint_weights(std::shared_ptr<const PaintSurface> surface, const WeightS
     std::vector<int> mirrored_locked;
     for (int bone : stroke.locked) mirrored_locked.push_back(mirrored_bone(state.skeleton, bone));
     const int other_side = mirrored_bone(state.skeleton, stroke.bone);
-    if (stroke.mirror && rig.W.rows() == rig.V.rows() && rig.W.cols() > 0 && state.skeleton[other_side].weight_index < 0)
+    if (stroke.mirror && dense && state.skeleton[other_side].weight_index < 0)
       reject("bone " + state.skeleton[other_side].name + ", the mirror of " + state.skeleton[stroke.bone].name +
              ", has no weight column in " + rig.path);
     auto dab = [&](const Eigen::Vector3d& centre, int bone, const std::vector<int>& locked) {

@@ -218,17 +218,13 @@ void BoneHeatJob::Run() {
   std::vector<char> part_seen(count, 0);
   for (int j = 0; j < count; ++j)
     if (heat[j] > 0.0) part_seen[part[j]] = 1;
-  std::map<int, int> unseen_part_bone;  // part root -> nearest source
-  std::map<int, double> unseen_part_distance;
+  std::map<int, std::pair<double, int>> unseen_part_bone;  // part root -> (distance, nearest source)
   int unseen_vertices = 0;
   for (int j = 0; j < count; ++j) {
     if (part_seen[part[j]]) continue;
     ++unseen_vertices;
-    auto [place, inserted] = unseen_part_distance.emplace(part[j], nearest_distance[j]);
-    if (inserted || nearest_distance[j] < place->second) {
-      place->second = nearest_distance[j];
-      unseen_part_bone[part[j]] = nearest_source[j];
-    }
+    const auto [place, inserted] = unseen_part_bone.emplace(part[j], std::make_pair(nearest_distance[j], nearest_source[j]));
+    if (!inserted && nearest_distance[j] < place->second.first) place->second = {nearest_distance[j], nearest_source[j]};
   }
   if (!unseen_part_bone.empty())
     notes.push_back(std::to_string(unseen_part_bone.size()) + " part" + (unseen_part_bone.size() == 1 ? "" : "s") + " (" +
@@ -265,8 +261,7 @@ void BoneHeatJob::Run() {
   std::vector<std::pair<double, int>> row(source_count);
   for (int j = 0; j < count; ++j) {
     if (unknown[j] < 0) {
-      const auto bone = unseen_part_bone.find(part[j]);
-      welded_weights(j, sources[bone->second].column) = 1.0;
+      welded_weights(j, sources[unseen_part_bone.at(part[j]).second].column) = 1.0;
       continue;
     }
     for (int s = 0; s < source_count; ++s) row[s] = {std::clamp(solved(unknown[j], s), 0.0, 1.0), s};
