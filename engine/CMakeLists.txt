@@ -5,7 +5,8 @@ include(CMakePackageConfigHelpers)
 file(GLOB KINEMA_ENGINE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/kinema/runtime/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/kinema/offline/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/kinema/rigging/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/kinema/rigging/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/kinema/retargeting/*.cpp)
 add_library(kinema_engine STATIC ${KINEMA_ENGINE_SOURCES})
 set_target_properties(kinema_engine PROPERTIES EXPORT_NAME engine)
 # kinema/version.h: the project's version, for `kinema --version` and kinema.__version__.

@@ -112,7 +112,10 @@ void remove_empty_tracks(DocumentState& s) {
   std::vector<Track>& tracks = s.clip().tracks;
   for (const Track& track : tracks)
     if (track.keys.empty()) s.posed[track.bone] = 0;
-  tracks.erase(std::remove_if(tracks.begin(), tracks.end(), [](const Track& t) { return t.keys.empty(); }), tracks.end());
+  const auto empty = [](const Track& t) { return t.keys.empty(); };
+  tracks.erase(std::remove_if(tracks.begin(), tracks.end(), empty), tracks.end());
+  std::vector<Track>& offsets = s.clip().translation_tracks;
+  offsets.erase(std::remove_if(offsets.begin(), offsets.end(), empty), offsets.end());
 }
 
 void check_target(const DocumentState& s, int index, const std::string& command) {
@@ -312,6 +315,11 @@ Command delete_keys(const std::vector<KeyRef>& keys) {
               // A bone whose last key goes keeps the pose that key gave it.
               if (track.keys.size() == 1) s.skeleton[key.bone].xzx = at->second;
               track.keys.erase(at);
+              for (Track& offsets : s.clip().translation_tracks)
+                if (offsets.bone == key.bone)
+                  offsets.keys.erase(std::remove_if(offsets.keys.begin(), offsets.keys.end(),
+                                                    [&](const Keyframe& k) { return k.first == key.time; }),
+                                     offsets.keys.end());
             }
             remove_empty_tracks(s);
           }};
@@ -325,24 +333,30 @@ Command move_keys(const std::vector<KeyRef>& keys, double dt) {
               check_key(s, key, label);
               check_time(s, key.time + dt, label);
             }
-            std::vector<Track> moved = s.clip().tracks;
-            for (Track& track : moved) {
-              std::vector<Keyframe> kept, shifted;
-              for (const Keyframe& k : track.keys) {
-                const bool selected = std::any_of(keys.begin(), keys.end(), [&](const KeyRef& r) {
-                  return r.bone == track.bone && r.time == k.first;
-                });
-                (selected ? shifted : kept).push_back({selected ? k.first + dt : k.first, k.second});
+            const auto shift = [&](std::vector<Track> tracks) {
+              for (Track& track : tracks) {
+                std::vector<Keyframe> kept, shifted;
+                for (const Keyframe& k : track.keys) {
+                  const bool selected = std::any_of(keys.begin(), keys.end(), [&](const KeyRef& r) {
+                    return r.bone == track.bone && r.time == k.first;
+                  });
+                  (selected ? shifted : kept).push_back({selected ? k.first + dt : k.first, k.second});
+                }
+                kept.insert(kept.end(), shifted.begin(), shifted.end());
+                std::sort(kept.begin(), kept.end(),
+                          [](const Keyframe& a, const Keyframe& b) { return a.first < b.first; });
+                for (std::size_t k = 1; k < kept.size(); ++k)
+                  if (kept[k].first == kept[k - 1].first)
+                    reject(label, "bone " + std::to_string(track.bone) + " would have two keys at " +
+                                      std::to_string(kept[k].first) + " s");
+                track.keys = std::move(kept);
               }
-              kept.insert(kept.end(), shifted.begin(), shifted.end());
-              std::sort(kept.begin(), kept.end(), [](const Keyframe& a, const Keyframe& b) { return a.first < b.first; });
-              for (std::size_t k = 1; k < kept.size(); ++k)
-                if (kept[k].first == kept[k - 1].first)
-                  reject(label, "bone " + std::to_string(track.bone) + " would have two keys at " +
-                                    std::to_string(kept[k].first) + " s");
-              track.keys = std::move(kept);
-            }
+              return tracks;
+            };
+            std::vector<Track> moved = shift(s.clip().tracks);
+            std::vector<Track> moved_offsets = shift(s.clip().translation_tracks);
             s.clip().tracks = std::move(moved);
+            s.clip().translation_tracks = std::move(moved_offsets);
           }};
 }
 
@@ -386,6 +400,10 @@ Command set_clip_length(double seconds) {
             for (const Marker& m : s.clip().markers)
               if (m.time > seconds)
                 reject(label, "marker \"" + m.name + "\" lies at " + std::to_string(m.time) + " s, after the new end");
+            for (const Track& track : s.clip().translation_tracks)
+              if (track.keys.back().first > seconds)
+                reject(label, "bone " + std::to_string(track.bone) + " has an offset key at " +
+                                  std::to_string(track.keys.back().first) + " s, after the new end");
             for (const MorphTrack& track : s.clip().morph_tracks)
               if (track.keys.back().first > seconds)
                 reject(label, "morph " + std::to_string(track.set) + ":" + std::to_string(track.target) +
@@ -424,6 +442,34 @@ Command add_clip(const std::string& name, double length) {
             check_new_name(s, name, label);
             if (!std::isfinite(length) || length <= 0) reject(label, "the clip length must be a positive number of seconds");
             s.clips.push_back({name, length, {}, -1, {}, {}});
+            switch_to(s, static_cast<int>(s.clips.size()) - 1);
+          }};
+}
+
+Command add_keyed_clip(const DocumentClip& clip) {
+  const std::string label = "Add clip \"" + clip.name + "\"";
+  return {label, "", [=](DocumentState& s) {
+            check_new_name(s, clip.name, label);
+            if (!std::isfinite(clip.length) || clip.length <= 0)
+              reject(label, "the clip length must be a positive number of seconds");
+            if (clip.source != -1) reject(label, "a keyed clip has no source clip");
+            for (const std::vector<Track>* tracks : {&clip.tracks, &clip.translation_tracks}) {
+              for (std::size_t i = 0; i < tracks->size(); ++i) {
+                const Track& track = (*tracks)[i];
+                check_bone(s, track.bone, label);
+                if (i && track.bone <= (*tracks)[i - 1].bone) reject(label, "tracks must be sorted by bone, one per bone");
+                if (track.keys.empty()) reject(label, "a track needs at least one key");
+                for (std::size_t k = 0; k < track.keys.size(); ++k) {
+                  const double t = track.keys[k].first;
+                  if (!std::isfinite(t) || t < 0 || t > clip.length) reject(label, "a key lies outside the clip");
+                  if (k && t <= track.keys[k - 1].first) reject(label, "keys must be sorted by time");
+                  check_finite(track.keys[k].second, label, "key values");
+                }
+              }
+            }
+            if (!clip.morph_tracks.empty() || clip.preview.on || !clip.markers.empty())
+              reject(label, "a keyed clip brings no morph keys, preview range or markers");
+            s.clips.push_back(clip);
             switch_to(s, static_cast<int>(s.clips.size()) - 1);
           }};
 }

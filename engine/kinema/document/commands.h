@@ -139,6 +139,11 @@ Command autokeyed_morph(const Command& weight_edit, int set, int target, double 
 // Adding, duplicating, deleting and choosing a clip make the resulting clip
 // the current one and drop the pose overrides, which belonged to the old one.
 Command add_clip(const std::string& name, double length);
+// A clip made elsewhere (a retargeted one, retarget_clip.h) with its keys:
+// every track's bone must exist and each key lie in [0, its length] with
+// finite values, sorted, one track per bone; angles are kept as they come
+// (unclamped: a motion is not cut at the target's limits without a word).
+Command add_keyed_clip(const DocumentClip& clip);
 Command rename_clip(int clip, const std::string& name);
 Command duplicate_clip(int clip, const std::string& name);  // the copy follows the original
 Command delete_clip(int clip);

@@ -55,7 +55,7 @@ bool same_markers(const std::vector<Marker>& a, const std::vector<Marker>& b) {
 
 bool same_clip(const DocumentClip& a, const DocumentClip& b) {
   if (a.name != b.name || a.length != b.length || a.source != b.source || a.tracks.size() != b.tracks.size() ||
-      a.morph_tracks.size() != b.morph_tracks.size())
+      a.morph_tracks.size() != b.morph_tracks.size() || a.translation_tracks.size() != b.translation_tracks.size())
     return false;
   if (a.preview.on != b.preview.on || a.preview.start != b.preview.start || a.preview.end != b.preview.end ||
       !same_markers(a.markers, b.markers))
@@ -64,6 +64,8 @@ bool same_clip(const DocumentClip& a, const DocumentClip& b) {
     if (!same_track(a.tracks[i], b.tracks[i])) return false;
   for (std::size_t i = 0; i < a.morph_tracks.size(); ++i)
     if (!same_morph_track(a.morph_tracks[i], b.morph_tracks[i])) return false;
+  for (std::size_t i = 0; i < a.translation_tracks.size(); ++i)
+    if (!same_track(a.translation_tracks[i], b.translation_tracks[i])) return false;
   return true;
 }
 
@@ -112,8 +114,11 @@ Document make_document(std::shared_ptr<const Model> rig) {
     authored.name = clip.name.empty() ? "clip " + std::to_string(k) : clip.name;
     for (const Track& track : clip.tracks)
       if (!track.keys.empty()) authored.tracks.push_back(track);
-    std::sort(authored.tracks.begin(), authored.tracks.end(),
-              [](const Track& a, const Track& b) { return a.bone < b.bone; });
+    for (const Track& track : clip.translation_tracks)
+      if (!track.keys.empty()) authored.translation_tracks.push_back(track);
+    const auto by_bone = [](const Track& a, const Track& b) { return a.bone < b.bone; };
+    std::sort(authored.tracks.begin(), authored.tracks.end(), by_bone);
+    std::sort(authored.translation_tracks.begin(), authored.translation_tracks.end(), by_bone);
     if (clip.transforms) authored.source = static_cast<int>(k);
     // Clips play from 0: a glTF clip whose keys start later holds its first pose until then.
     if (clip.end() > 0) authored.length = clip.end();
@@ -146,6 +151,7 @@ Clip engine_clip(const Document& doc, int k) {
   clip.name = authored.name;
   clip.tracks = authored.tracks;
   clip.morph_tracks = authored.morph_tracks;
+  clip.translation_tracks = authored.translation_tracks;
   clip.length = authored.length;
   if (authored.source >= 0) {
     const Clip& source = doc.rig->clips.at(authored.source);

@@ -65,6 +65,11 @@ struct DocumentClip {
   // At most one per (set, target) of the rig's morphs, sorted by set then
   // target, each with at least one key in [0, length].
   std::vector<MorphTrack> morph_tracks = {};  // "= {}": brace lists that end before it stay complete
+  // At most one per bone, sorted by bone, each with at least one key in
+  // [0, length]: joint offsets (clip.h), a retargeted clip's root motion. A
+  // bone's offset key at the time of one of its angle keys is part of that
+  // key: it moves and goes with it.
+  std::vector<Track> translation_tracks = {};
 };
 
 struct DocumentState {

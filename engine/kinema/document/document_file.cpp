@@ -148,9 +148,11 @@ json parse(const std::string& text, const std::string& path) {
 }
 
 
-// A clip's tracks: keys in [0, length], one track per bone, sorted by bone.
+// A clip's tracks: keys in [0, length], one track per bone, sorted by bone;
+// each key's value is the member `value` ("xzx" angles, "offset" for a
+// translation track).
 std::vector<Track> read_tracks(const Reader& r, const json& list, const std::string& place, double length,
-                               std::size_t bones) {
+                               std::size_t bones, const char* value = "xzx") {
   std::vector<Track> tracks;
   const json& items = r.array(list, place);
   std::size_t key_count = 0;
@@ -170,7 +172,7 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
       const std::string kat = at + ".keys[" + std::to_string(k) + "]";
       const double t = r.number(r.member(keys[k], "t", kat), kat + ".t");
       if (t < 0 || t > length) r.fail(kat + ".t", "lies outside the clip [0, " + std::to_string(length) + "]");
-      track.keys.push_back({t, r.vector(r.member(keys[k], "xzx", kat), kat + ".xzx")});
+      track.keys.push_back({t, r.vector(r.member(keys[k], value, kat), kat + "." + value)});
     }
     if (sort_keys_by_time(track.keys) >= 0) r.fail(at + ".keys", "two keys at the same time");
     for (const Track& other : tracks)
@@ -409,17 +411,24 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   }
   root["bones"] = bones;
   write_morph_state(doc, root);
+  const auto tracks_json = [&](const std::vector<Track>& tracks, const char* value) {
+    json list = json::array();
+    for (const Track& track : tracks) {
+      json keys = json::array();
+      for (const Keyframe& k : track.keys) keys.push_back({{"t", k.first}, {value, vec(k.second)}});
+      list.push_back({{"bone", track.bone}, {"interpolation", interpolation_name(track.interpolation)}, {"keys", keys}});
+    }
+    return list;
+  };
   json clips = json::array();
   for (const DocumentClip& clip : doc.state.clips) {
-    json tracks = json::array();
-    for (const Track& track : clip.tracks) {
-      json keys = json::array();
-      for (const Keyframe& k : track.keys) keys.push_back({{"t", k.first}, {"xzx", vec(k.second)}});
-      tracks.push_back({{"bone", track.bone}, {"interpolation", interpolation_name(track.interpolation)}, {"keys", keys}});
-    }
     json source = nullptr;
     if (clip.source >= 0) source = {{"index", clip.source}, {"name", doc.rig->clips[clip.source].name}};
-    json entry = {{"name", clip.name}, {"length", clip.length}, {"source", source}, {"tracks", tracks}};
+    json entry = {{"name", clip.name}, {"length", clip.length}, {"source", source},
+                  {"tracks", tracks_json(clip.tracks, "xzx")}};
+    // Written only where there are some, so documents without root motion
+    // stay readable by earlier versions of Kinema.
+    if (!clip.translation_tracks.empty()) entry["translation_tracks"] = tracks_json(clip.translation_tracks, "offset");
     write_morph_tracks(clip, entry);
     write_timeline(clip, entry);
     clips.push_back(std::move(entry));
@@ -532,6 +541,9 @@ void document_from_json(const std::string& text, const std::string& path, Docume
                                           " (was the rig changed?)");
       }
       clip.tracks = read_tracks(r, r.member(clips[c], "tracks", at), at + ".tracks", clip.length, rig.size());
+      if (clips[c].contains("translation_tracks"))
+        clip.translation_tracks = read_tracks(r, clips[c]["translation_tracks"], at + ".translation_tracks",
+                                              clip.length, rig.size(), "offset");
       read_morph_tracks(r, clips[c], at, doc.rig->morphs, clip);
       read_timeline(r, clips[c], at, clip);
       s.clips.push_back(std::move(clip));

@@ -333,9 +333,10 @@ void GltfExportJob::Validate() const {
     if (chosen[c]++) throw Error(file, place, "listed twice");
     const Clip& clip = m.clips[c];
     if (!std::isfinite(clip.length) || clip.length < 0) throw Error(file, place, "its length is not a finite duration");
-    for (const Track& track : clip.tracks)
-      if (track.bone < 0 || track.bone >= static_cast<int>(n))
-        throw Error(file, place, "a track drives bone " + std::to_string(track.bone) + ", which does not exist");
+    for (const std::vector<Track>* tracks : {&clip.tracks, &clip.translation_tracks})
+      for (const Track& track : *tracks)
+        if (track.bone < 0 || track.bone >= static_cast<int>(n))
+          throw Error(file, place, "a track drives bone " + std::to_string(track.bone) + ", which does not exist");
     if (clip.transforms && clip.transforms->bone_node.size() != n)
       throw Error(file, place, "its transform animation drives " + std::to_string(clip.transforms->bone_node.size()) +
                                    " bones, the model has " + std::to_string(n));

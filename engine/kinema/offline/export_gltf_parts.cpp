@@ -119,8 +119,9 @@ double quaternion_distance(const Eigen::Quaterniond& a, const Eigen::Quaterniond
 // Key times of a clip and whether each belongs to a stepped track or channel.
 std::vector<std::pair<double, bool>> clip_key_times(const Clip& clip) {
   std::vector<std::pair<double, bool>> keys;
-  for (const Track& track : clip.tracks)
-    for (const Keyframe& key : track.keys) keys.push_back({key.first, track.interpolation == Interpolation::Step});
+  for (const std::vector<Track>* tracks : {&clip.tracks, &clip.translation_tracks})
+    for (const Track& track : *tracks)
+      for (const Keyframe& key : track.keys) keys.push_back({key.first, track.interpolation == Interpolation::Step});
   if (clip.transforms)
     for (const TransformChannel& channel : clip.transforms->channels)
       for (const double t : channel.times) keys.push_back({t, channel.sampler == TransformChannel::Sampler::Step});

@@ -96,8 +96,9 @@ std::vector<int> driven_nodes(const Clip& clip, const Source& src) {
   if (!clip.transforms || clip.transforms->animation < 0) {
     for (const int node : src.nodes.bone_node) driven[node] = 1;
   } else {
-    for (const Track& track : clip.tracks)
-      if (!track.keys.empty()) driven[src.nodes.bone_node[track.bone]] = 1;
+    for (const std::vector<Track>* tracks : {&clip.tracks, &clip.translation_tracks})
+      for (const Track& track : *tracks)
+        if (!track.keys.empty()) driven[src.nodes.bone_node[track.bone]] = 1;
   }
   std::vector<int> out;
   for (const int i : src.order)
@@ -149,6 +150,7 @@ std::size_t add_clip(const GltfExportJob& job, int clip_index, const Source& src
 
   bool keyed = false;
   for (const Track& track : clip.tracks) keyed |= !track.keys.empty();
+  for (const Track& track : clip.translation_tracks) keyed |= !track.keys.empty();
   std::set<int> keyed_sets;
   for (const MorphTrack& track : clip.morph_tracks)
     if (!track.keys.empty()) keyed_sets.insert(track.set);

@@ -96,6 +96,7 @@ std::vector<std::string> write_course_rig(const Model& model, const std::string&
     rig["fk_animation"] = tracks;
     if (clip.transforms) left_out.push_back("clip " + clip.name + "'s transform animation (only its angle keys are kept)");
     if (!clip.morph_channels.empty() || !clip.morph_tracks.empty()) left_out.push_back("clip " + clip.name + "'s morph weights");
+    if (!clip.translation_tracks.empty()) left_out.push_back("clip " + clip.name + "'s joint offsets (root motion)");
     for (size_t k = 1; k < model.clips.size(); ++k)
       left_out.push_back("clip " + model.clips[k].name + " (a course rig holds one clip)");
   }

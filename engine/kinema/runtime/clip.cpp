@@ -13,6 +13,8 @@ double Clip::start() const {
   for (const MorphChannel& channel : morph_channels) t = std::min(t, channel.times.front());
   for (const MorphTrack& track : morph_tracks)
     if (!track.keys.empty()) t = std::min(t, track.keys.front().first);
+  for (const Track& track : translation_tracks)
+    if (!track.keys.empty()) t = std::min(t, track.keys.front().first);
   return t == std::numeric_limits<double>::infinity() ? 0.0 : t;
 }
 
@@ -23,6 +25,8 @@ double Clip::end() const {
     if (!track.keys.empty()) t = std::max(t, track.keys.back().first);
   for (const MorphChannel& channel : morph_channels) t = std::max(t, channel.times.back());
   for (const MorphTrack& track : morph_tracks)
+    if (!track.keys.empty()) t = std::max(t, track.keys.back().first);
+  for (const Track& track : translation_tracks)
     if (!track.keys.empty()) t = std::max(t, track.keys.back().first);
   return t == -std::numeric_limits<double>::infinity() ? 0.0 : t;
 }
@@ -35,6 +39,9 @@ void apply_clip(const Clip& clip, double t, Skeleton& skeleton) {
   } else {
     for (Bone& bone : skeleton) bone.motion = Eigen::Affine3d::Identity();
   }
+  for (const Track& track : clip.translation_tracks)
+    if (!track.keys.empty())
+      skeleton[track.bone].motion.pretranslate(sample_track(track, t));
   for (const Track& track : clip.tracks)
     if (!track.keys.empty()) skeleton[track.bone].xzx = sample_track(track, t);
 }

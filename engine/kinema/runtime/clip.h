@@ -3,7 +3,8 @@
 // editor's keys), a glTF transform animation played back exactly, or both:
 // then the clip's motion drives every bone (Bone::motion) and the tracks'
 // angles turn bones on top of it, so editing a glTF clip keeps every channel
-// it has exact wherever the user did not change it (SPEC §4).
+// it has exact wherever the user did not change it (SPEC §4). Translation
+// tracks move bones' joints (a retargeted clip's root motion).
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,10 @@ struct Clip {
   double length = 0.0;  // seconds the clip plays, from 0 (authored clips); 0: the span of its keys
   std::vector<MorphChannel> morph_channels;  // glTF "weights" channels, at most one per morph set
   std::vector<MorphTrack> morph_tracks = {};  // the editor's morph keys, at most one per (set, target)
+  // At most one per bone: keys hold the offset of the bone's joint in model
+  // units, as its parent sees it (rest space, before the parent's pose), and
+  // move the joint on top of the transform animation's motion.
+  std::vector<Track> translation_tracks = {};
 
   // Time range the clip plays: [0, length] when it has a length, else the
   // span of its keys and channels (morph channels and tracks too) (0, 0 for none).
@@ -30,8 +35,9 @@ struct Clip {
 };
 
 // The clip's pose at time t on a skeleton: every bone's motion from the
-// transform animation (identity without one), and the angles of each tracked
-// bone from its track; untracked bones keep their angles (SPEC §2).
+// transform animation (identity without one), translated by the bone's
+// translation track where it has one, and the angles of each tracked bone
+// from its track; untracked bones keep their angles (SPEC §2).
 //
 // Inputs:
 //   clip      a clip whose tracks and animation fit the skeleton

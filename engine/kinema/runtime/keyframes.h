@@ -1,7 +1,8 @@
 #pragma once
 // Keyframe tracks of pose angles (SPEC §2).
 //
-// A track animates one bone's xzx angles. Keys are sorted by time with no two
+// A track animates one bone's xzx angles (or, as a clip's translation track,
+// the offset of its joint in model units, clip.h). Keys are sorted by time with no two
 // at the same time (loaders reject duplicates). Outside the key range the value
 // is the first/last key; a track with one key is constant.
 #include <Eigen/Core>
