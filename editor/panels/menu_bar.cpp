@@ -37,6 +37,8 @@ void menu_bar(Session& s, UiState& ui) {
     note(ui, "menu.file.export");
     if (ImGui::MenuItem("Playblast...")) ui.playblast_prompt = true;
     note(ui, "menu.file.playblast");
+    if (ImGui::MenuItem("Retarget from...")) ui.retarget_prompt = true;
+    note(ui, "menu.file.retarget");
     if (ImGui::MenuItem("Quit", "Ctrl+Q")) ui.quit_prompt = true;
     ImGui::EndMenu();
   }

@@ -30,7 +30,7 @@ double snap(double t);
 Eigen::Vector3d direction_of(const Eigen::Vector3d& xzx);
 glm::vec3 to_glm(const Eigen::Vector3d& v);
 
-enum class PathAction { Open, Save, Export, Playblast };
+enum class PathAction { Open, Save, Export, Playblast, Retarget };
 
 void shortcuts(Session& s, UiState& ui);
 void menu_bar(Session& s, UiState& ui);
@@ -40,6 +40,7 @@ void viewport(Session& s, UiState& ui, float width, float height);
 void inspector(Session& s, UiState& ui, float height);
 void morph_panel(Session& s, UiState& ui);  // morph_panel.cpp, in the inspector when the rig has morph targets
 void weight_paint_panel(Session& s, UiState& ui);  // weight_paint_panel.cpp
+void retarget_window(Session& s, UiState& ui);     // retarget_window.cpp, while a source is loaded
 void timeline(Session& s, UiState& ui, float width, float height);
 void transport(Session& s, UiState& ui);
 void clip_controls(Session& s, UiState& ui);

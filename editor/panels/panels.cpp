@@ -42,6 +42,8 @@ void draw_panels(Session& s, UiState& ui, float width, float height) {
   path_prompt(s, ui, ui.save_prompt, PathAction::Save);
   path_prompt(s, ui, ui.export_prompt, PathAction::Export);
   path_prompt(s, ui, ui.playblast_prompt, PathAction::Playblast);
+  path_prompt(s, ui, ui.retarget_prompt, PathAction::Retarget);
+  retarget_window(s, ui);
   draw_quit_prompt(s, ui);
   draw_recovery_prompt(s, ui);
   messages(s);

@@ -74,6 +74,7 @@ struct UiState {
   bool open_prompt = false, save_prompt = false, export_prompt = false, quit_prompt = false;
   char path_buffer[1024] = {0};
   bool playblast_prompt = false;
+  bool retarget_prompt = false;  // File > Retarget from...: the source's path
   std::string playblast_path;  // asked for by File > Playblast; the app renders it after the panels
   char clip_name[256] = {0};  // the rename prompt's text
   bool quit_confirmed = false;  // the user chose to quit (saved or discarded)

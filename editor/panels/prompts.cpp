@@ -14,18 +14,20 @@ namespace kinema::editor {
 // document's (or the rig's) name with a .glb extension (.mp4 for a playblast).
 std::string suggested_path(const Session& s, PathAction action) {
   if (action == PathAction::Open) return "";
+  if (action == PathAction::Retarget) return s.doc.state.clip().retargeted ? s.doc.state.clip().retargeted->source : "";
   if (action == PathAction::Save) return s.doc.path;
   const std::string base = s.doc.path.empty() ? s.doc.rig->path : s.doc.path;
   return std::filesystem::path(base).replace_extension(action == PathAction::Playblast ? ".mp4" : ".glb").string();
 }
 
 void path_prompt(Session& s, UiState& ui, bool& open_flag, PathAction action) {
-  static const char* titles[] = {"Open", "Save as", "Export glTF", "Playblast"};
+  static const char* titles[] = {"Open", "Save as", "Export glTF", "Playblast", "Retarget from"};
   static const char* questions[] = {"Open a document or a rig (.kinema, .json, .gltf, .glb, .fbx, .dae, .bvh, .obj, .ply):",
                                     "Save the document (.kinema) as:",
                                     "Export every clip as glTF (.glb binary, or .gltf):",
-                                    "Play the clip into a video (.mp4, .gif) or a folder of PNGs:"};
-  static const char* names[] = {"open.path", "save.path", "export.path", "playblast.path"};
+                                    "Play the clip into a video (.mp4, .gif) or a folder of PNGs:",
+                                    "Retarget a clip of (any file Kinema reads) onto this rig:"};
+  static const char* names[] = {"open.path", "save.path", "export.path", "playblast.path", "retarget.path"};
   const int a = static_cast<int>(action);
   if (open_flag) {
     ImGui::OpenPopup(titles[a]);
@@ -44,6 +46,10 @@ void path_prompt(Session& s, UiState& ui, bool& open_flag, PathAction action) {
     if (action == PathAction::Playblast) {
       ui.playblast_path = path;  // rendered on the device once the panels are drawn (editor_app)
       ImGui::CloseCurrentPopup();
+    } else if (action == PathAction::Retarget) {
+      // The clip being made again: its source, clip and map as it recorded them.
+      const std::optional<RetargetRecord>& record = s.doc.state.clip().retargeted;
+      if (s.load_retarget_source(path, record && record->source == path ? &*record : nullptr)) ImGui::CloseCurrentPopup();
     } else {
       const bool done = action == PathAction::Open ? s.open(path) : action == PathAction::Save ? s.save(path) : s.export_gltf(path);
       if (done) ImGui::CloseCurrentPopup();

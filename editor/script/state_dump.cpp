@@ -80,6 +80,8 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
                               {"strength", s.brush.strength}, {"locked", s.brush.locked}, {"mirror", s.brush.mirror}}},
                    {"last_stroke", {{"bone", s.last_stroke.bone}, {"radius", s.last_stroke.radius}, {"dabs", dabs}}},
                    {"stroking", !s.stroke.dabs.empty()}};
+  if (s.retarget_source.model)
+    root["retarget"] = {{"source", s.retarget_source.path}, {"clip", s.retarget_source.clip}, {"map", s.retarget_source.map}};
   root["undo_depth"] = s.history.undo_depth();
   root["redo_depth"] = s.history.redo_depth();
   root["dirty"] = s.history.dirty();

@@ -543,6 +543,7 @@ bool Session::open(const std::string& path) {
 void Session::replace_document(Document document, bool saved) {
   end_drag();
   doc = std::move(document);
+  retarget_source = {};  // its map was made for the old rig's bones
   history.clear();
   if (!saved) history.mark_unsaved();
   evaluate();

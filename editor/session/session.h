@@ -168,6 +168,25 @@ class Session {
   void stroke_to(const Eigen::Vector3d& rest_point);
   void end_stroke();
 
+  // Retargeting (retarget.cpp): a clip of another file played on this rig,
+  // added as a new keyed clip (retarget_clip.h) in one undo step. The source
+  // is loaded once; its map starts from the bones' names (find_bone_map) or
+  // from the record of the retargeted clip being made again, and the
+  // Retarget window edits it.
+  struct RetargetSource {
+    std::string path;
+    std::shared_ptr<const Model> model;  // null: none loaded
+    int clip = 0;
+    std::vector<int> map;  // #bones of the rig: the source bone driving each, or -1
+  };
+  RetargetSource retarget_source;
+  // Loads `path` as the source (any file Kinema reads); with `record`, its
+  // clip and map as the record keeps them. False, with a message, when it
+  // cannot be read or has no clip.
+  bool load_retarget_source(const std::string& path, const RetargetRecord* record = nullptr);
+  // Adds the retargeted clip and makes it current; false, with a message, on failure.
+  bool retarget();
+
   // Camera.
   void frame_selected();
   void frame_all();

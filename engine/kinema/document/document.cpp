@@ -66,7 +66,9 @@ bool same_clip(const DocumentClip& a, const DocumentClip& b) {
     if (!same_morph_track(a.morph_tracks[i], b.morph_tracks[i])) return false;
   for (std::size_t i = 0; i < a.translation_tracks.size(); ++i)
     if (!same_track(a.translation_tracks[i], b.translation_tracks[i])) return false;
-  return true;
+  if (a.retargeted.has_value() != b.retargeted.has_value()) return false;
+  return !a.retargeted || (a.retargeted->source == b.retargeted->source && a.retargeted->clip == b.retargeted->clip &&
+                           a.retargeted->bones == b.retargeted->bones);
 }
 
 bool same_target(const IkTarget& a, const IkTarget& b) {

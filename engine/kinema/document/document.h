@@ -27,7 +27,9 @@
 // the document's own weight (the rig's default until the user sets one).
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "kinema/document/painted_weights.h"
@@ -52,6 +54,14 @@ struct PreviewRange {
   double start = 0, end = 0;  // when on: 0 <= start < end <= clip length
 };
 
+// Where a retargeted clip came from (retarget_clip.h), so that it can be made
+// again with an edited bone map.
+struct RetargetRecord {
+  std::string source;  // the source file, as opened (relative to the document's folder in the file)
+  std::string clip;    // the source clip's name
+  std::vector<std::pair<std::string, std::string>> bones;  // (target bone, source bone) names: the map used
+};
+
 struct DocumentClip {
   std::string name;
   double length = 1.0;        // seconds, > 0; keys lie in [0, length]
@@ -70,6 +80,7 @@ struct DocumentClip {
   // bone's offset key at the time of one of its angle keys is part of that
   // key: it moves and goes with it.
   std::vector<Track> translation_tracks = {};
+  std::optional<RetargetRecord> retargeted = {};  // set for a retargeted clip
 };
 
 struct DocumentState {

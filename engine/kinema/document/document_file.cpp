@@ -183,6 +183,48 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
   return tracks;
 }
 
+// Where a retargeted clip came from: an optional member, "retargeted":
+// {"source": path relative to the document, "clip": name, "bones": [[target,
+// source], ...]}, each target bone one of the rig's, named once.
+void write_retarget_record(const DocumentClip& clip, const fs::path& folder, json& entry) {
+  if (!clip.retargeted) return;
+  json bones = json::array();
+  for (const auto& [target, source] : clip.retargeted->bones) bones.push_back({target, source});
+  const std::string source =
+      fs::absolute(clip.retargeted->source).lexically_normal().lexically_relative(folder.lexically_normal()).generic_string();
+  entry["retargeted"] = {{"source", source}, {"clip", clip.retargeted->clip}, {"bones", bones}};
+}
+
+void read_retarget_record(const Reader& r, const json& entry, const std::string& place, const fs::path& folder,
+                          const Skeleton& rig, DocumentClip& clip) {
+  if (!entry.contains("retargeted")) return;
+  const std::string at = place + ".retargeted";
+  const json& record = entry["retargeted"];
+  const json& source = r.member(record, "source", at);
+  if (!source.is_string() || source.get<std::string>().empty()) r.fail(at + ".source", "must name the source file");
+  if (fs::path(source.get<std::string>()).is_absolute()) r.fail(at + ".source", "must be relative to the document");
+  const json& name = r.member(record, "clip", at);
+  if (!name.is_string()) r.fail(at + ".clip", "must be the source clip's name");
+  const json& bones = r.array(r.member(record, "bones", at), at + ".bones");
+  if (bones.size() > rig.size()) r.fail(at + ".bones", "more pairs than the rig has bones");
+  RetargetRecord out;
+  out.source = (folder / source.get<std::string>()).lexically_normal().string();
+  out.clip = name.get<std::string>();
+  for (std::size_t i = 0; i < bones.size(); ++i) {
+    const std::string pair_at = at + ".bones[" + std::to_string(i) + "]";
+    const json& pair = bones[i];
+    if (!pair.is_array() || pair.size() != 2 || !pair[0].is_string() || !pair[1].is_string())
+      r.fail(pair_at, "must be [target bone, source bone] names");
+    const std::string target = pair[0].get<std::string>();
+    if (std::none_of(rig.begin(), rig.end(), [&](const Bone& b) { return b.name == target; }))
+      r.fail(pair_at, "the rig has no bone named \"" + target + "\" (was the rig changed?)");
+    for (const auto& [seen, _] : out.bones)
+      if (seen == target) r.fail(pair_at, "bone \"" + target + "\" is paired twice");
+    out.bones.push_back({target, pair[1].get<std::string>()});
+  }
+  clip.retargeted = std::move(out);
+}
+
 // A clip's morph keys: an optional member (documents saved before morph keys
 // have none), "morph_tracks": [{"set", "target", "interpolation", "keys":
 // [{"t", "w"}]}]. Each set and target is one of the rig's, at most one track
@@ -429,6 +471,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
     // Written only where there are some, so documents without root motion
     // stay readable by earlier versions of Kinema.
     if (!clip.translation_tracks.empty()) entry["translation_tracks"] = tracks_json(clip.translation_tracks, "offset");
+    write_retarget_record(clip, folder, entry);
     write_morph_tracks(clip, entry);
     write_timeline(clip, entry);
     clips.push_back(std::move(entry));
@@ -545,6 +588,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
         clip.translation_tracks = read_tracks(r, clips[c]["translation_tracks"], at + ".translation_tracks",
                                               clip.length, rig.size(), "offset");
       read_morph_tracks(r, clips[c], at, doc.rig->morphs, clip);
+      read_retarget_record(r, clips[c], at, fs::path(path).parent_path(), rig, clip);
       read_timeline(r, clips[c], at, clip);
       s.clips.push_back(std::move(clip));
     }

@@ -3,10 +3,11 @@
 // to the document's folder, and everything the user edited on it: pose angles,
 // joint limits, morph weights with their overrides, the named clips (length,
 // the rig's clip each edits, keys and morph keys with their interpolation,
-// its preview range and named markers), the clip being
+// joint offset keys (root motion), where a retargeted clip came from, its
+// preview range and named markers), the clip being
 // edited, IK targets, painted skin weights (the rows that differ from the
 // rig's), camera, display and playback settings (autokey among them). Version 2; members added to it later are optional on read (absent:
-// the default: no preview range, no markers, no morph keys, the rig's morph
+// the default: no preview range, no markers, no morph keys, no joint offsets, the rig's morph
 // weights, autokey off). Version 1 files
 // (one clip of keys) still open. Doubles are written in their shortest
 // round-trip form, so saving and reopening gives back the same bits; an

@@ -75,15 +75,28 @@ RetargetedClip retarget_clip(const Model& source, int clip, const Document& targ
   out.clip.length = std::max(from.end(), 1.0 / kFrameRate);
   out.clip.tracks = std::move(job.tracks);
   out.clip.translation_tracks = std::move(job.translation_tracks);
+  RetargetRecord record{source.path, from.name, {}};
   std::vector<std::string> unmapped;
-  for (std::size_t b = 0; b < map.size(); ++b)
+  for (std::size_t b = 0; b < map.size(); ++b) {
     if (map[b] < 0) unmapped.push_back(target.rig->skeleton[b].name);
+    else record.bones.push_back({target.rig->skeleton[b].name, source.skeleton[map[b]].name});
+  }
+  out.clip.retargeted = std::move(record);
   if (!unmapped.empty()) {
     std::string line = std::to_string(unmapped.size()) + " target bones keep their angles (no source bone):";
     for (const std::string& bone : unmapped) line += " " + bone;
     out.notes.push_back(line);
   }
   return out;
+}
+
+std::vector<int> recorded_bone_map(const RetargetRecord& record, const Skeleton& target, const Skeleton& source) {
+  std::vector<int> map(target.size(), -1);
+  for (const auto& [target_name, source_name] : record.bones) {
+    const int t = bone_named(target, target_name), s = bone_named(source, source_name);
+    if (t >= 0 && s >= 0 && std::find(map.begin(), map.end(), s) == map.end()) map[t] = s;
+  }
+  return map;
 }
 
 void read_bone_map_file(const std::string& path, const Skeleton& target, const Skeleton& source,

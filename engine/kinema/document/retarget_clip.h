@@ -7,7 +7,8 @@
 // on a kFrameRate grid over [0, its end], keyed at each sample with linear
 // interpolation, and plays as long as the source clip. The root moves by the
 // ratio of the legs (leg_length, bone_map.h) when both rigs have a thigh and
-// a shin, else as far as the source's (a note says so).
+// a shin, else as far as the source's (a note says so). The clip records its
+// source file, clip and map (RetargetRecord), so that it can be made again.
 #include <string>
 #include <vector>
 
@@ -30,6 +31,10 @@ struct RetargetedClip {
 // Throws kinema::Error (RetargetJob's rules, and a clip out of range).
 RetargetedClip retarget_clip(const Model& source, int clip, const Document& target, const std::vector<int>& map,
                              const std::string& name);
+
+// The map a record saved (bone names), where both skeletons still have the
+// bones; names gone from either are left unmapped.
+std::vector<int> recorded_bone_map(const RetargetRecord& record, const Skeleton& target, const Skeleton& source);
 
 // The map after the overrides of a bone map file, {"bones": {"TARGET": "SOURCE"
 // or null}}: each names a target bone and the source bone that drives it, or
