@@ -29,9 +29,9 @@ int run_retarget(const std::vector<std::string>& args) {
   const int clip = chosen_clip(source, arguments);
   if (clip < 0) throw Error(source_path, "clips", "the file has no clip to retarget");
   Document target = open_document(target_path);
-  std::vector<int> map = find_bone_map(target.rig->skeleton, source.model.skeleton);
+  std::vector<int> map = find_bone_map(target.state.skeleton, source.model.skeleton);
   if (const auto map_path = arguments.value("--map"))
-    read_bone_map_file(*map_path, target.rig->skeleton, source.model.skeleton, map);
+    read_bone_map_file(*map_path, target.state.skeleton, source.model.skeleton, map);
 
   RetargetedClip retargeted;
   try {
@@ -42,7 +42,7 @@ int run_retarget(const std::vector<std::string>& args) {
   }
   std::cerr << "kinema: bone map, target <- source:\n";
   for (std::size_t b = 0; b < map.size(); ++b)
-    if (map[b] >= 0) std::cerr << "  " << target.rig->skeleton[b].name << " <- " << source.model.skeleton[map[b]].name << "\n";
+    if (map[b] >= 0) std::cerr << "  " << target.state.skeleton[b].name << " <- " << source.model.skeleton[map[b]].name << "\n";
   for (const std::string& note : retargeted.notes) std::cerr << "kinema: " << target_path << ": " << note << "\n";
 
   History history;

@@ -61,7 +61,7 @@ if(TARGET kinema_gpu)
 endif()
 if(TARGET kinema_editor_lib)
   # Editor tests share one X display and its input focus, so they run one at a time.
-  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PkgConfig::FFMPEG PROPERTIES LABELS editor RESOURCE_LOCK x_display)
+  kinema_add_tests(editor LIBRARIES kinema_engine kinema_gpu kinema_editor_lib PkgConfig::FFMPEG PROPERTIES LABELS editor)
 endif()
 kinema_add_tests(cli LIBRARIES kinema_engine kinema_document nlohmann_json::nlohmann_json PkgConfig::FFMPEG PROPERTIES LABELS cli)
 
@@ -118,4 +118,4 @@ add_test(NAME Install.InstalledKinemaRunsFromAnyFolderAndItsPackageBuildsAConsum
           "-DFLAGS=${KINEMA_CONSUMER_FLAGS}" ${KINEMA_INSTALLED_PYTHON}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
 set_tests_properties(Install.InstalledKinemaRunsFromAnyFolderAndItsPackageBuildsAConsumer PROPERTIES
-  LABELS "install;editor" RESOURCE_LOCK x_display TIMEOUT 900)
+  LABELS "install;editor" TIMEOUT 900)

@@ -15,8 +15,8 @@ bool Session::load_retarget_source(const std::string& path, const RetargetRecord
     if (source->clips.empty()) throw Error(path, "clips", "the file has no clip to retarget");
     RetargetSource loaded;
     loaded.path = path;
-    loaded.map = record ? recorded_bone_map(*record, doc.rig->skeleton, source->skeleton)
-                        : find_bone_map(doc.rig->skeleton, source->skeleton);
+    loaded.map = record ? recorded_bone_map(*record, doc.state.skeleton, source->skeleton)
+                        : find_bone_map(doc.state.skeleton, source->skeleton);
     if (record)
       for (std::size_t k = 0; k < source->clips.size(); ++k)
         if (source->clips[k].name == record->clip) loaded.clip = static_cast<int>(k);

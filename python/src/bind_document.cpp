@@ -7,6 +7,9 @@
 #include "kinema/document/commands.h"
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
+#include "kinema/document/opened_file.h"
+#include "kinema/document/retarget_clip.h"
+#include "kinema/retargeting/bone_map.h"
 #include "kinema/offline/export_gltf.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
@@ -192,6 +195,41 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         for (const Influence& influence : table->row(vertex)) out.emplace_back(influence.bone, influence.weight);
         return out;
       }, py::arg("vertex"), "A vertex's (bone, weight) pairs, painted or the rig's.")
+      .def("retarget", [](PyDocument& d, const std::string& source_path, const py::object& clip, const py::object& map) {
+        const Model source = open_rig_or_document(source_path).model;
+        std::vector<std::string> clip_names;
+        for (const Clip& c : source.clips) clip_names.push_back(c.name);
+        if (clip_names.empty()) throw Error(source_path, "clips", "the file has no clip to retarget");
+        const int k = clip.is_none() ? 0 : name_or_index(clip, clip_names, "clip", source_path);
+        std::vector<int> bones = find_bone_map(d.doc.state.skeleton, source.skeleton);
+        if (!map.is_none()) {
+          std::vector<std::string> source_names;
+          for (const Bone& b : source.skeleton) source_names.push_back(b.name);
+          for (const auto& [target, from] : map.cast<py::dict>()) {
+            const int t = bone_index(d.rig(), target);
+            if (from.is_none()) {
+              bones[t] = -1;
+              continue;
+            }
+            const int s = name_or_index(from, source_names, "bone", source_path);
+            std::replace(bones.begin(), bones.end(), s, -1);
+            bones[t] = s;
+          }
+        }
+        RetargetedClip out = retarget_clip(source, k, d.doc, bones, unused_clip_name(d.doc.state, clip_names[k]));
+        d.execute(add_keyed_clip(out.clip));
+        return out.clip.name;
+      }, py::arg("source"), py::arg("clip") = py::none(), py::arg("map") = py::none(),
+         "Adds a clip of another file played on this rig, as kinema retarget does (bones paired by name; map "
+         "overrides pairs, {target bone: source bone or None}); one undo step. Returns the new clip's name.")
+      .def("translation_keys", [](const PyDocument& d, const py::object& bone) {
+        const int b = bone_index(d.rig(), bone);
+        std::vector<std::pair<double, py::array>> out;
+        for (const Track& track : d.doc.state.clip().translation_tracks)
+          if (track.bone == b)
+            for (const Keyframe& key : track.keys) out.emplace_back(key.first, row(key.second));
+        return out;
+      }, py::arg("bone"), "The current clip's joint offsets of a bone (root motion): (time, offset) pairs.")
       .def("undo", [](PyDocument& d) { return d.history.undo(d.doc.state); }, "undoes the last edit; False when none")
       .def("redo", [](PyDocument& d) { return d.history.redo(d.doc.state); })
       .def_property_readonly("dirty", [](const PyDocument& d) { return d.history.dirty(); }, "unsaved edits")

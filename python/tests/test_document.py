@@ -160,3 +160,31 @@ def test_a_paint_stroke_raises_a_bones_weight_under_the_brush_saves_and_undoes_e
     assert [doc.weights(j) for j in range(len(rest))] == before
     with pytest.raises(kinema.Error, match="the brush radius must be finite and above 0"):
         doc.paint("spine", [centre], 0.0)
+
+
+def test_retarget_adds_a_keyed_clip_with_root_motion_that_undo_takes_back(tmp_path):
+    # A two-joint BVH with the CMU/Mixamo names Hips and Spine drives the figure's pelvis and spine.
+    bvh = tmp_path / "sway.bvh"
+    frames = [[0.1 * k, 90.0, 0.0, 5.0 * k, 0.0, 0.0, 0.0, 3.0 * k, 0.0] for k in range(4)]
+    bvh.write_text(
+        "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 90 0\n  CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation\n"
+        "  JOINT Spine\n  {\n    OFFSET 0 10 0\n    CHANNELS 3 Zrotation Xrotation Yrotation\n"
+        "    End Site\n    {\n      OFFSET 0 30 0\n    }\n  }\n}\n"
+        f"MOTION\nFrames: {len(frames)}\nFrame Time: 0.0333333\n"
+        + "".join(" ".join(str(v) for v in f) + "\n" for f in frames))
+    doc = kinema.Document.new(FIGURE)
+    clips = doc.clips
+    name = doc.retarget(str(bvh), map={"spine": "Spine", "neck": None})
+    assert doc.clips == clips + [name]
+    assert doc.clips[doc.current_clip] == name
+    offsets = doc.translation_keys("pelvis")
+    at_frame = {round(t / 0.0333333): offset for t, offset in offsets if abs(t / 0.0333333 - round(t / 0.0333333)) < 1e-4}
+    assert sorted(at_frame) == [0, 1, 2, 3]
+    # No leg on the source: the root moves as far as the source's, 0.1 along x a frame (Assimp reads floats).
+    assert abs((at_frame[3][0] - at_frame[0][0]) - 0.3) < 1e-6
+    assert [t for t, _ in doc.keys("spine")] == [t for t, _ in offsets]
+    assert doc.keys("neck") == []
+    with pytest.raises(ValueError, match="Chest"):
+        doc.retarget(str(bvh), map={"spine": "Chest"})
+    assert doc.undo()
+    assert doc.clips == clips

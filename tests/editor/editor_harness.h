@@ -1,7 +1,7 @@
 #pragma once
 // Drives the real `kinema edit` with real X input events: the editor runs as a
-// child process on an X display (DISPLAY if set, else an Xvfb this harness
-// starts and stops), xdotool moves, clicks, drags and types on its GLFW
+// child process on an X display (an Xvfb this harness starts and stops, or
+// KINEMA_TEST_DISPLAY), xdotool moves, clicks, drags and types on its GLFW
 // window, found by its title, and the editor's state dump (rewritten every
 // frame) says what happened. Validation layers are on (KINEMA_VALIDATION=1).
 #include <gtest/gtest.h>
@@ -37,7 +37,11 @@ inline std::string shell_output(const std::string& command) {
   return out;
 }
 
-// An X display for the whole test program: DISPLAY, or an Xvfb started here.
+// An X display for the whole test program: an Xvfb of its own, so that
+// editor tests run side by side (ctest -j) without one's pointer and keys
+// reaching another's window; KINEMA_TEST_DISPLAY names a shared display
+// instead (to watch a test run). Xvfb picks a free display number itself and
+// writes it back (-displayfd), so two programs starting at once never share one.
 class XDisplay {
  public:
   static XDisplay& get() {
@@ -56,28 +60,30 @@ class XDisplay {
 
  private:
   XDisplay() {
-    if (const char* d = std::getenv("DISPLAY"); d && *d) {
+    if (const char* d = std::getenv("KINEMA_TEST_DISPLAY"); d && *d) {
       name_ = d;
+      setenv("DISPLAY", d, 1);
       return;
     }
-    for (int n = 90 + getpid() % 100; n < 300; ++n) {
-      const std::string socket = "/tmp/.X11-unix/X" + std::to_string(n);
-      if (std::filesystem::exists(socket) || std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock")) continue;
-      const std::string display = ":" + std::to_string(n);
-      xvfb_ = fork();
-      if (xvfb_ == 0) {
-        std::freopen("/dev/null", "w", stderr);
-        execlp("Xvfb", "Xvfb", display.c_str(), "-screen", "0", "1400x900x24", "-nolisten", "tcp", nullptr);
-        _exit(127);
-      }
-      for (int i = 0; i < 100 && !std::filesystem::exists(socket); ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      if (std::filesystem::exists(socket)) {
-        name_ = display;
-        setenv("DISPLAY", display.c_str(), 1);
-      }
-      return;
+    int fds[2];
+    if (pipe(fds) != 0) return;
+    xvfb_ = fork();
+    if (xvfb_ == 0) {
+      close(fds[0]);
+      std::freopen("/dev/null", "w", stderr);
+      const std::string fd = std::to_string(fds[1]);
+      execlp("Xvfb", "Xvfb", "-displayfd", fd.c_str(), "-screen", "0", "1400x900x24", "-nolisten", "tcp", nullptr);
+      _exit(127);
     }
+    close(fds[1]);
+    // The number arrives once the server listens; EOF means it did not start.
+    std::string number;
+    char c;
+    while (xvfb_ > 0 && read(fds[0], &c, 1) == 1 && c != '\n') number.push_back(c);
+    close(fds[0]);
+    if (number.empty() || number.find_first_not_of("0123456789") != std::string::npos) return;
+    name_ = ":" + number;
+    setenv("DISPLAY", name_.c_str(), 1);
   }
   std::string name_;
   pid_t xvfb_ = -1;

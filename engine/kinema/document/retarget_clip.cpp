@@ -51,7 +51,7 @@ RetargetedClip retarget_clip(const Model& source, int clip, const Document& targ
                                           std::to_string(source.clips.size()) + ")");
   const Clip& from = source.clips[clip];
   RetargetedClip out;
-  const double target_leg = leg_length(target.rig->skeleton), source_leg = leg_length(source.skeleton);
+  const double target_leg = leg_length(target.state.skeleton), source_leg = leg_length(source.skeleton);
   if (target_leg > 0 && source_leg > 0) {
     out.root_scale = target_leg / source_leg;
   } else {
@@ -78,8 +78,8 @@ RetargetedClip retarget_clip(const Model& source, int clip, const Document& targ
   RetargetRecord record{source.path, from.name, {}};
   std::vector<std::string> unmapped;
   for (std::size_t b = 0; b < map.size(); ++b) {
-    if (map[b] < 0) unmapped.push_back(target.rig->skeleton[b].name);
-    else record.bones.push_back({target.rig->skeleton[b].name, source.skeleton[map[b]].name});
+    if (map[b] < 0) unmapped.push_back(target.state.skeleton[b].name);
+    else record.bones.push_back({target.state.skeleton[b].name, source.skeleton[map[b]].name});
   }
   out.clip.retargeted = std::move(record);
   if (!unmapped.empty()) {
