@@ -7,6 +7,7 @@
 #include <imgui_impl_glfw.h>
 #include <imgui_impl_vulkan.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #ifdef __GLIBC__
@@ -395,7 +396,9 @@ class EditorApp {
     if (has_mesh_) {
       skinner_.set_method(session_.doc.display.skinning);
       if (!mesh_rig_->morphs.empty()) skinner_.update_morph_weights(shown_morph_weights(session_.doc));
-      skinner_.update_palette(session_.T);
+      // Bones added in skeleton editing come after the rig's and skin nothing.
+      const std::size_t skinned = std::min(session_.T.size(), mesh_rig_->skeleton.size());
+      skinner_.update_palette(Transforms(session_.T.begin(), session_.T.begin() + skinned));
     }
     gpu::SceneView view;
     const Eigen::Matrix4f v = view_matrix(session_.doc.camera).cast<float>();

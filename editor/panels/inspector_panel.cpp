@@ -171,6 +171,9 @@ void inspector(Session& s, UiState& ui, float height) {
   if (!s.doc.rig->morphs.empty() && ImGui::CollapsingHeader("Morphs", ImGuiTreeNodeFlags_DefaultOpen)) morph_panel(s, ui);
   if (ImGui::CollapsingHeader("Joint limits", ImGuiTreeNodeFlags_DefaultOpen)) limits_panel(s, ui);
   if (ImGui::CollapsingHeader("Inverse kinematics", ImGuiTreeNodeFlags_DefaultOpen)) ik_panel(s, ui);
+  const bool skeleton_open = ImGui::CollapsingHeader("Skeleton");
+  note(ui, "inspector.skeleton");
+  if (skeleton_open) skeleton_panel(s, ui);
   if (ImGui::CollapsingHeader("Weight paint")) weight_paint_panel(s, ui);
   ImGui::End();
 }

@@ -40,6 +40,7 @@ void viewport(Session& s, UiState& ui, float width, float height);
 void inspector(Session& s, UiState& ui, float height);
 void morph_panel(Session& s, UiState& ui);  // morph_panel.cpp, in the inspector when the rig has morph targets
 void weight_paint_panel(Session& s, UiState& ui);  // weight_paint_panel.cpp
+void skeleton_panel(Session& s, UiState& ui);      // skeleton_panel.cpp
 void retarget_window(Session& s, UiState& ui);     // retarget_window.cpp, while a source is loaded
 void timeline(Session& s, UiState& ui, float width, float height);
 void transport(Session& s, UiState& ui);

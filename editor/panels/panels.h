@@ -77,6 +77,11 @@ struct UiState {
   bool retarget_prompt = false;  // File > Retarget from...: the source's path
   std::string playblast_path;  // asked for by File > Playblast; the app renders it after the panels
   char clip_name[256] = {0};  // the rename prompt's text
+  char bone_name[256] = {0};  // the Skeleton panel's name field, for bone_name_of
+  int bone_name_of = -1;
+  bool handle_drag = false;  // a skeleton handle follows the mouse
+  Eigen::Vector3d handle_anchor = Eigen::Vector3d::Zero();  // the handle's point when grabbed
+  Eigen::Vector3d handle_offset = Eigen::Vector3d::Zero();  // from the mouse's point on the view plane to it
   bool quit_confirmed = false;  // the user chose to quit (saved or discarded)
   // Crash recovery (recovery.h), set by the app each frame: the document's
   // recovery file, and one on offer (empty: none) with its description. The

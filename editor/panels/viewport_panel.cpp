@@ -11,6 +11,41 @@
 
 namespace kinema::editor {
 
+// A click in skeleton editing: a handle of the selected bone within 10 pixels
+// starts its drag; Shift+click adds a bone inside the mesh; any other click
+// picks a bone.
+void skeleton_click(Session& s, UiState& ui, const ViewRect& rect, const ImVec2& mouse) {
+  const Camera& camera = s.doc.camera;
+  const bool shift = ImGui::GetIO().KeyShift;
+  Eigen::Vector3d handles[2];
+  if (!shift && s.skeleton_handles(handles)) {
+    double best = 10.0;
+    int hit = -1;
+    for (int h = 1; h >= 0; --h) {  // the tip first: a short bone's handles overlap
+      Eigen::Vector2d px;
+      if (project_to_pixel(camera, rect, handles[h], px) && (px - Eigen::Vector2d(mouse.x, mouse.y)).norm() < best) {
+        best = (px - Eigen::Vector2d(mouse.x, mouse.y)).norm();
+        hit = h;
+      }
+    }
+    if (hit >= 0) {
+      s.begin_handle_drag(hit);
+      ui.handle_drag = true;
+      ui.handle_anchor = handles[hit];
+      ui.handle_offset = handles[hit] - drag_on_view_plane(camera, rect, mouse.x, mouse.y, handles[hit]);
+      return;
+    }
+  }
+  Eigen::Vector3d origin, direction;
+  pixel_ray(camera, rect, mouse.x, mouse.y, origin, direction);
+  if (shift) {
+    Eigen::Vector3d inside;
+    if (s.inside_point(origin, direction, inside)) s.add_bone_at(inside);
+    return;
+  }
+  s.doc.selected_bone = pick_bone(s.shown, s.T, origin, direction);
+}
+
 void viewport(Session& s, UiState& ui, float width, float height) {
   const ViewRect rect = view_rect(width, height);
   ImGuiIO& io = ImGui::GetIO();
@@ -24,7 +59,9 @@ void viewport(Session& s, UiState& ui, float width, float height) {
     if (ImGui::IsMouseClicked(ImGuiMouseButton_Middle) || (io.KeyShift && ImGui::IsMouseClicked(ImGuiMouseButton_Right)))
       ui.panning = true;
     Eigen::Vector3d at_rest;
-    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt && s.painting && [&] {
+    if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt && s.editing_skeleton) {
+      skeleton_click(s, ui, rect, mouse);
+    } else if (ImGui::IsMouseClicked(ImGuiMouseButton_Left) && !alt && s.painting && [&] {
           Eigen::Vector3d origin, direction;
           pixel_ray(camera, rect, mouse.x, mouse.y, origin, direction);
           return s.surface_point(origin, direction, at_rest);
@@ -81,6 +118,14 @@ void viewport(Session& s, UiState& ui, float width, float height) {
   if (!ImGui::IsMouseDown(ImGuiMouseButton_Middle) && !ImGui::IsMouseDown(ImGuiMouseButton_Right)) ui.panning = false;
   if (ui.orbiting) orbit(camera, io.MouseDelta.x, io.MouseDelta.y);
   if (ui.panning) pan(camera, io.MouseDelta.x, io.MouseDelta.y, rect.y1 - rect.y0);
+  if (ui.handle_drag) {
+    if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) {
+      s.end_handle_drag();
+      ui.handle_drag = false;
+    } else if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0) {
+      s.drag_handle_to(drag_on_view_plane(camera, rect, mouse.x, mouse.y, ui.handle_anchor) + ui.handle_offset);
+    }
+  }
   if (ui.painting_stroke) {
     Eigen::Vector3d origin, direction, at_rest;
     pixel_ray(camera, rect, mouse.x, mouse.y, origin, direction);
@@ -172,6 +217,15 @@ void scene_overlays(const Session& s, gpu::SceneView& view) {
     }
   }
   motion_path_overlays(s.motion_paths.paths(), scale, view);
+  Eigen::Vector3d handles[2];
+  if (s.skeleton_handles(handles))
+    for (int h = 0; h < 2; ++h) {
+      gpu::Marker marker;
+      marker.position = to_glm(handles[h]);
+      marker.radius = static_cast<float>(0.04 * scale);
+      marker.colour = h == 0 ? glm::vec4(1, 1, 1, 1) : glm::vec4(1, 0.6f, 0.2f, 1);
+      view.markers.push_back(marker);
+    }
   // Limit arcs of the selected bone, in its parent's frame at the joint:
   // bend sweeps Rz over [min, max] at the current second twist, the second
   // twist sweeps Rx around the bent direction, the first twist sweeps a spoke

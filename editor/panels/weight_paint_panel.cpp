@@ -9,7 +9,10 @@
 namespace kinema::editor {
 
 void weight_paint_panel(Session& s, UiState& ui) {
-  if (ImGui::Checkbox("Paint the selected bone's weights", &s.painting) && s.painting) s.doc.display.weight_colours = true;
+  if (ImGui::Checkbox("Paint the selected bone's weights", &s.painting) && s.painting) {
+    s.doc.display.weight_colours = true;
+    s.editing_skeleton = false;
+  }
   note(ui, "paint weights");
   Session::Brush& brush = s.brush;
   int mode = static_cast<int>(brush.mode);

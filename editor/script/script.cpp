@@ -161,9 +161,15 @@ void ScriptRunner::run(const ScriptStep& st, Session& s, const ScriptHost& host)
     else if (v == "move-marker") s.execute(move_marker(m, num(1)));
     else s.execute(delete_marker(m));
   } else if (v == "autokey") s.doc.autokey = script_on_off(st, 0, file_);
-  else if (v == "paint") {
+  else if (v == "edit-skeleton") {
+    s.editing_skeleton = script_on_off(st, 0, file_);
+    if (s.editing_skeleton) s.painting = false;
+  } else if (v == "paint") {
     s.painting = script_on_off(st, 0, file_);
-    if (s.painting) s.doc.display.weight_colours = true;
+    if (s.painting) {
+      s.doc.display.weight_colours = true;
+      s.editing_skeleton = false;
+    }
   } else if (v == "brush") {
     Session::Brush& brush = s.brush;
     const std::string& what = st.args[0];

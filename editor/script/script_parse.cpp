@@ -32,6 +32,8 @@ const std::map<std::string, std::pair<int, int>>& verbs() {
       {"autokey", {1, 1}},
       // Weight painting: the mode, and the brush (mode, falloff, radius, strength, value, lock, unlock).
       {"paint", {1, 1}}, {"brush", {2, 2}},
+      // Skeleton editing: the mode.
+      {"edit-skeleton", {1, 1}},
       // Morph targets.
       {"set-morph", {3, 3}}, {"key-morph", {2, 2}}, {"unkey-morph", {2, 2}}};
   return table;
@@ -91,7 +93,7 @@ std::vector<ScriptStep> parse_script(const std::string& text, const std::string&
                            ((step.verb == "pin-target" || step.verb == "orient-target" || step.verb == "pole-target") && i == 1) ||
                            (step.verb == "select-key" && i == 2) || step.verb == "add-marker" ||
                            step.verb == "rename-marker" || step.verb == "delete-marker" ||
-                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey" || step.verb == "paint" || (step.verb == "brush" && (i == 0 || step.args[0] == "mode" || step.args[0] == "falloff" || step.args[0] == "mirror")) ||
+                           (step.verb == "move-marker" && i == 0) || step.verb == "autokey" || step.verb == "paint" || step.verb == "edit-skeleton" || (step.verb == "brush" && (i == 0 || step.args[0] == "mode" || step.args[0] == "falloff" || step.args[0] == "mirror")) ||
                            ((step.verb == "set-morph" || step.verb == "key-morph" || step.verb == "unkey-morph") && i < 2);
       if (!textual) script_number(step, i, file);
       if (step.verb == "select-key" && i == 2 && a != "add")

@@ -80,6 +80,15 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
                               {"strength", s.brush.strength}, {"locked", s.brush.locked}, {"mirror", s.brush.mirror}}},
                    {"last_stroke", {{"bone", s.last_stroke.bone}, {"radius", s.last_stroke.radius}, {"dabs", dabs}}},
                    {"stroking", !s.stroke.dabs.empty()}};
+  json handle_pixels = json::array();
+  Eigen::Vector3d handles[2];
+  if (s.skeleton_handles(handles))
+    for (const Eigen::Vector3d& h : handles) {
+      Eigen::Vector2d px(-1, -1);
+      project_to_pixel(d.camera, rect, h, px);
+      handle_pixels.push_back({px.x(), px.y()});
+    }
+  root["skeleton_edit"] = {{"on", s.editing_skeleton}, {"handle", s.dragged_handle}, {"handle_pixels", handle_pixels}};
   if (s.retarget_source.model)
     root["retarget"] = {{"source", s.retarget_source.path}, {"clip", s.retarget_source.clip}, {"map", s.retarget_source.map}};
   root["undo_depth"] = s.history.undo_depth();

@@ -77,6 +77,11 @@ void Session::animate(double dt) {
     doc.playing = still_playing;
   }
   animate_skeleton(doc, shown);
+  if (editing_skeleton)  // the rest pose: what skeleton edits move
+    for (Bone& bone : shown) {
+      bone.xzx.setZero();
+      bone.motion.setIdentity();
+    }
 }
 
 void Session::solve_ik() {
@@ -544,6 +549,7 @@ void Session::replace_document(Document document, bool saved) {
   end_drag();
   doc = std::move(document);
   retarget_source = {};  // its map was made for the old rig's bones
+  dragged_handle = -1;
   history.clear();
   if (!saved) history.mark_unsaved();
   evaluate();

@@ -168,6 +168,29 @@ class Session {
   void stroke_to(const Eigen::Vector3d& rest_point);
   void end_stroke();
 
+  // Skeleton editing (skeleton_edit.cpp), a mode like Blender's Edit Mode:
+  // the view shows the rest pose, the selected bone's joint and tip are
+  // handles dragged on the view plane (one undo step a drag), and a
+  // Shift+click on the mesh adds a bone from the selected bone's tip (a root
+  // bone with none selected) to the point inside the mesh under the mouse,
+  // the middle of the ray's first two hits on the surface; the new bone is
+  // selected, so clicks draw a chain (skeleton commands, commands.h).
+  bool editing_skeleton = false;
+  int dragged_handle = -1;  // while a handle drag: 0 the selected bone's joint, 1 its tip
+  // The middle of the first two surface hits of a ray on the rest mesh; false
+  // (with a message) when it meets the surface fewer than twice.
+  bool inside_point(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d& point);
+  // A bone to `point` from the selected bone's tip, or a root bone with its
+  // joint at `point` a tenth of the model's size long, when none is selected.
+  void add_bone_at(const Eigen::Vector3d& point);
+  void extrude_selected();  // a bone at the selected bone's tip, along it, half as long
+  void delete_selected_bone();
+  // The selected bone's joint and tip (rest space) while the skeleton is edited; false otherwise.
+  bool skeleton_handles(Eigen::Vector3d handles[2]) const;
+  void begin_handle_drag(int handle);
+  void drag_handle_to(const Eigen::Vector3d& position);
+  void end_handle_drag();
+
   // Retargeting (retarget.cpp): a clip of another file played on this rig,
   // added as a new keyed clip (retarget_clip.h) in one undo step. The source
   // is loaded once; its map starts from the bones' names (find_bone_map) or

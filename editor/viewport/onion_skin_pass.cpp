@@ -1,5 +1,7 @@
 #include "editor/viewport/onion_skin_pass.h"
 
+#include <algorithm>
+
 namespace kinema::editor {
 
 glm::vec4 ghost_colour(const OnionSkins& settings, const OnionGhost& ghost) {
@@ -28,6 +30,8 @@ void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
   for (std::size_t g = 0; g < s.ghosts.size(); ++g) {
     skinners_[g]->set_method(s.doc.display.skinning);
     if (!rig_->morphs.empty()) skinners_[g]->update_morph_weights(morphs_[g]);
+    // Bones added in skeleton editing come after the rig's and skin nothing.
+    poses_[g].resize(std::min(poses_[g].size(), rig_->skeleton.size()));
     skinners_[g]->update_palette(poses_[g]);
     view.ghosts.push_back({skinners_[g].get(), ghost_colour(s.doc.display.onion, s.ghosts[g])});
   }

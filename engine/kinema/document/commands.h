@@ -135,6 +135,30 @@ Command edit_morph_keys(const std::vector<MorphKeyEdit>& edits, const std::strin
 // weight it gave, at `time`, as one command with the edit's merge key.
 Command autokeyed_morph(const Command& weight_edit, int set, int target, double time);
 
+// Skeleton editing, in the rest pose (skeleton_commands.cpp). Positions are
+// in rest space; a bone runs from its joint rest_T·0 to its tip
+// rest_T·(length, 0, 0), and an edit turns its rest frame by the shortest arc
+// to the new direction, so its roll stays. Angles, limits and keys stay as
+// they were: they are relative to the rest frame, so a moved joint becomes
+// the pivot and the skin's weights stay (the bind follows the rest). As in
+// Blender's Edit Mode, moving a joint keeps the tip and moving a tip keeps
+// the joint, and a bone's tip and its children's joints that lie at the same
+// point (within 1e-6 of its length) move together. A bone keeps a length
+// above zero. Names are unique and not empty. Bones added come after the
+// rig's (whose weights and clip channels refer to them by index) and skin
+// nothing until bound; only they can be deleted (their children go to the
+// parent, their keys and IK targets with them). Drags pass a merge key, so
+// that one drag is one undo step.
+Command move_joint(int bone, const Eigen::Vector3d& position, const std::string& merge_key = "");
+Command move_tip(int bone, const Eigen::Vector3d& position, const std::string& merge_key = "");
+Command rename_bone(int bone, const std::string& name);
+// A bone from `joint` to `tip` under `parent` (-1 for a root), named `name`.
+Command add_bone(int parent, const Eigen::Vector3d& joint, const Eigen::Vector3d& tip, const std::string& name);
+// rig_bones: how many bones the rig has (the ones that cannot be deleted).
+Command delete_bone(int bone, int rig_bones);
+// A name for a new bone: "bone", "bone.001", ... the first none has (Blender's scheme).
+std::string unused_bone_name(const Skeleton& skeleton, const std::string& wanted);
+
 // Clips. Names are unique and not empty; a document keeps at least one clip.
 // Adding, duplicating, deleting and choosing a clip make the resulting clip
 // the current one and drop the pose overrides, which belonged to the old one.

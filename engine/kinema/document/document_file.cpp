@@ -22,7 +22,7 @@ namespace {
 constexpr std::size_t kMaxDocumentBytes = std::size_t(256) << 20;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Far beyond any hand-made document; they bound what a damaged or hostile file costs.
-constexpr std::size_t kMaxClips = 10000, kMaxKeys = 1000000, kMaxMarkers = 10000;
+constexpr std::size_t kMaxClips = 10000, kMaxKeys = 1000000, kMaxMarkers = 10000, kMaxAddedBones = 10000;
 
 json vec(const Eigen::Vector3d& v) {
   json a = json::array();
@@ -181,6 +181,31 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
   }
   std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
   return tracks;
+}
+
+// A bone's rest when the skeleton was edited: {"parent", "length", "T": the
+// top three rows of rest_T}. A rig bone keeps its parent (its clip channels
+// and weights hang on it); an added bone's parent comes before it. rest_T
+// must be rigid (a rotation within 1e-9, finite) and the length finite, and
+// above zero for an added bone.
+void read_rest(const Reader& r, const json& rest, const std::string& at, std::size_t i, const Skeleton& rig, Bone& bone) {
+  const int parent = r.integer(r.member(rest, "parent", at), at + ".parent");
+  if (i < rig.size() && parent != rig[i].parent)
+    r.fail(at + ".parent", "a bone of the rig keeps its parent, " + std::to_string(rig[i].parent));
+  if (i >= rig.size() && (parent < -1 || parent >= static_cast<int>(i)))
+    r.fail(at + ".parent", "must be -1 or a bone listed before it");
+  const double length = r.number(r.member(rest, "length", at), at + ".length");
+  if (length < 0 || (i >= rig.size() && length == 0)) r.fail(at + ".length", "must be positive");
+  const json& T = r.array(r.member(rest, "T", at), at + ".T");
+  if (T.size() != 12) r.fail(at + ".T", "must hold 12 numbers, the top three rows of a 4×4 matrix");
+  Eigen::Affine3d rest_T = Eigen::Affine3d::Identity();
+  for (int k = 0; k < 12; ++k) rest_T.matrix()(k / 4, k % 4) = r.number(T[k], at + ".T[" + std::to_string(k) + "]");
+  const Eigen::Matrix3d R = rest_T.linear();
+  if ((R.transpose() * R - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-9 || R.determinant() < 0)
+    r.fail(at + ".T", "is not a rotation and a translation");
+  bone.parent = parent;
+  bone.length = length;
+  bone.rest_T = rest_T;
 }
 
 // Where a retargeted clip came from: an optional member, "retargeted":
@@ -446,10 +471,21 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["version"] = 2;
   root["rig"] = fs::absolute(doc.rig->path).lexically_normal().lexically_relative(folder.lexically_normal()).generic_string();
   json bones = json::array();
+  const Skeleton& rig_bones = doc.rig->skeleton;
   for (std::size_t i = 0; i < doc.state.skeleton.size(); ++i) {
     const Bone& b = doc.state.skeleton[i];
-    bones.push_back({{"name", b.name}, {"xzx", vec(b.xzx)}, {"xzx_min", vec(b.xzx_min)},
-                     {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}});
+    json entry = {{"name", b.name}, {"xzx", vec(b.xzx)}, {"xzx_min", vec(b.xzx_min)},
+                  {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}};
+    // Skeleton edits: a bone added here, or one of the rig's moved or renamed.
+    const bool added = i >= rig_bones.size();
+    if (added || b.rest_T.matrix() != rig_bones[i].rest_T.matrix() || b.length != rig_bones[i].length) {
+      json rest = json::array();
+      for (int row = 0; row < 3; ++row)
+        for (int col = 0; col < 4; ++col) rest.push_back(b.rest_T.matrix()(row, col));
+      entry["rest"] = {{"parent", b.parent}, {"length", b.length}, {"T", rest}};
+    }
+    if (!added && b.name != rig_bones[i].name) entry["rig_name"] = rig_bones[i].name;
+    bones.push_back(std::move(entry));
   }
   root["bones"] = bones;
   write_morph_state(doc, root);
@@ -514,18 +550,32 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   const Skeleton& rig = doc.rig->skeleton;
   DocumentState& s = out.state;
   s.skeleton = rig;
-  s.posed.assign(rig.size(), 0);
   const json& bones = r.array(r.member(root, "bones", ""), "bones");
-  if (bones.size() != rig.size())
+  if (bones.size() < rig.size())
     r.fail("bones", "lists " + std::to_string(bones.size()) + " bones but the rig " + doc.rig->path + " has " +
                         std::to_string(rig.size()) + " (was the rig changed?)");
-  for (std::size_t i = 0; i < rig.size(); ++i) {
+  if (bones.size() > rig.size() + kMaxAddedBones)
+    r.fail("bones", "more than " + std::to_string(kMaxAddedBones) + " bones added to the rig's");
+  s.skeleton.resize(bones.size());
+  s.posed.assign(bones.size(), 0);
+  for (std::size_t i = 0; i < bones.size(); ++i) {
     const std::string at = "bones[" + std::to_string(i) + "]";
     const json& b = bones[i];
-    if (r.member(b, "name", at) != rig[i].name)
-      r.fail(at + ".name", "does not match bone \"" + rig[i].name + "\" of the rig " + doc.rig->path +
-                               " (was the rig changed?)");
+    const json& name = r.member(b, "name", at);
+    if (!name.is_string() || name.get<std::string>().empty()) r.fail(at + ".name", "must be a bone's name");
+    if (i < rig.size()) {
+      const json& rig_name = b.contains("rig_name") ? b["rig_name"] : name;
+      if (rig_name != rig[i].name)
+        r.fail(at + (b.contains("rig_name") ? ".rig_name" : ".name"),
+               "does not match bone \"" + rig[i].name + "\" of the rig " + doc.rig->path + " (was the rig changed?)");
+    } else if (!b.contains("rest")) {
+      r.fail(at, "a bone added to the rig's needs its \"rest\"");
+    }
     Bone& bone = s.skeleton[i];
+    bone.name = name.get<std::string>();
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.skeleton[j].name == bone.name) r.fail(at + ".name", "a second bone named \"" + bone.name + "\"");
+    if (b.contains("rest")) read_rest(r, b["rest"], at + ".rest", i, rig, bone);
     bone.xzx_min = r.vector(r.member(b, "xzx_min", at), at + ".xzx_min", -kInf);
     bone.xzx_max = r.vector(r.member(b, "xzx_max", at), at + ".xzx_max", kInf);
     bone.xzx = r.vector(r.member(b, "xzx", at), at + ".xzx");
@@ -583,12 +633,12 @@ void document_from_json(const std::string& text, const std::string& path, Docume
                                           doc.rig->clips[clip.source].name + "\" of the rig " + doc.rig->path +
                                           " (was the rig changed?)");
       }
-      clip.tracks = read_tracks(r, r.member(clips[c], "tracks", at), at + ".tracks", clip.length, rig.size());
+      clip.tracks = read_tracks(r, r.member(clips[c], "tracks", at), at + ".tracks", clip.length, s.skeleton.size());
       if (clips[c].contains("translation_tracks"))
         clip.translation_tracks = read_tracks(r, clips[c]["translation_tracks"], at + ".translation_tracks",
-                                              clip.length, rig.size(), "offset");
+                                              clip.length, s.skeleton.size(), "offset");
       read_morph_tracks(r, clips[c], at, doc.rig->morphs, clip);
-      read_retarget_record(r, clips[c], at, fs::path(path).parent_path(), rig, clip);
+      read_retarget_record(r, clips[c], at, fs::path(path).parent_path(), s.skeleton, clip);
       read_timeline(r, clips[c], at, clip);
       s.clips.push_back(std::move(clip));
     }
@@ -604,7 +654,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     const std::string at = "ik_targets[" + std::to_string(i) + "]";
     IkTarget t;
     t.bone = r.integer(r.member(targets[i], "bone", at), at + ".bone");
-    if (t.bone < 0 || t.bone >= static_cast<int>(rig.size())) r.fail(at + ".bone", "no such bone");
+    if (t.bone < 0 || t.bone >= static_cast<int>(s.skeleton.size())) r.fail(at + ".bone", "no such bone");
     for (const IkTarget& other : s.targets)
       if (other.bone == t.bone) r.fail(at + ".bone", "a second target on the same bone");
     t.position = r.vector(r.member(targets[i], "position", at), at + ".position");

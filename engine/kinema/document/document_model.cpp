@@ -6,6 +6,12 @@ Model document_model(const Document& doc) {
   Model model = *doc.rig;
   if (!doc.path.empty()) model.path = doc.path;
   model.skeleton = doc.state.skeleton;
+  const Skeleton& rig = doc.rig->skeleton;
+  model.skeleton_edited = model.skeleton.size() != rig.size();
+  for (std::size_t b = 0; b < rig.size() && !model.skeleton_edited; ++b)
+    model.skeleton_edited = model.skeleton[b].name != rig[b].name ||
+                            model.skeleton[b].rest_T.matrix() != rig[b].rest_T.matrix() ||
+                            model.skeleton[b].length != rig[b].length;
   // The document's weights are what every clip's untouched targets show.
   for (std::size_t s = 0; s < model.morphs.size(); ++s) model.morphs[s].default_weights = doc.state.morph_weights[s];
   model.clips.clear();

@@ -337,7 +337,8 @@ void GltfExportJob::Validate() const {
       for (const Track& track : *tracks)
         if (track.bone < 0 || track.bone >= static_cast<int>(n))
           throw Error(file, place, "a track drives bone " + std::to_string(track.bone) + ", which does not exist");
-    if (clip.transforms && clip.transforms->bone_node.size() != n)
+    // Fewer is fine: bones added in Kinema come after the file's and the animation leaves them be.
+    if (clip.transforms && clip.transforms->bone_node.size() > n)
       throw Error(file, place, "its transform animation drives " + std::to_string(clip.transforms->bone_node.size()) +
                                    " bones, the model has " + std::to_string(n));
     // The estimate is NaN-safe: garbage times fail the comparison.
@@ -621,7 +622,7 @@ GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, dou
 }
 
 std::string gltf_export_source(const Model& model, const std::string& rig) {
-  if (model.format != "gltf") return "";
+  if (model.format != "gltf" || model.skeleton_edited) return "";
   return rig.empty() ? model.path : rig;
 }
 

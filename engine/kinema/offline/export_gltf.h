@@ -181,7 +181,8 @@ GltfExportJob export_gltf(const Model& model, const std::vector<int>& clips, dou
                           const std::string& source, GltfCompression compression = GltfCompression::None);
 
 // The glTF file to export a model from: its own file for a glTF model, else
-// "" (rebuild it). `rig` is a document's rig file, "" for a rig.
+// "" (rebuild it), and "" too when its skeleton was edited (Model::
+// skeleton_edited). `rig` is a document's rig file, "" for a rig.
 std::string gltf_export_source(const Model& model, const std::string& rig);
 
 }  // namespace kinema

@@ -51,6 +51,10 @@ struct Model {
   // compression a glTF file used (decoded on load), the importer and the
   // units and axes of a file Assimp read (load_assimp.h).
   std::vector<std::string> read_notes;
+  // A document's model whose skeleton was edited (bones added, moved or
+  // renamed, document_model.h): the glTF export rebuilds the file rather than
+  // writing into the rig's own, whose nodes are the old skeleton.
+  bool skeleton_edited = false;
 };
 
 }  // namespace kinema

@@ -212,6 +212,11 @@ void sample_bone_motion(const TransformAnimation& animation, const Skeleton& ske
   sample_nodes(animation, t, node_local, node_global);
   motion.resize(skeleton.size());
   for (size_t b = 0; b < skeleton.size(); ++b) {
+    // A bone added in Kinema (after the file's) has no node: the animation does not move it.
+    if (b >= animation.bone_node.size()) {
+      motion[b] = Eigen::Affine3d::Identity();
+      continue;
+    }
     const int node = animation.bone_node[b], parent = skeleton[b].parent;
     if (parent < 0) {
       motion[b] = node_global[node] * animation.inverse_bind[b];

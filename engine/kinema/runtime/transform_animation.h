@@ -102,6 +102,9 @@ void sample_node_locals(const TransformAnimation& animation, double t, std::vect
 //   animation  as for sample_transform_animation
 //   skeleton   #bones bones whose parents are the animation's joint hierarchy
 //   t          seconds
+// Bones past the animation's own (added in Kinema's skeleton editing) get
+// the identity.
+//
 // Outputs:
 //   motion     #bones maps of rest space: how each bone moves as its parent sees it
 void sample_bone_motion(const TransformAnimation& animation, const Skeleton& skeleton, double t, Transforms& motion);

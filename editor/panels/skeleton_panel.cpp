@@ -1,0 +1,41 @@
+// The inspector's Skeleton section: the edit mode, adding a bone at the
+// selected bone's tip, renaming and deleting it (session.h, skeleton editing).
+#include <imgui.h>
+
+#include <cstdio>
+
+#include "editor/panels/panel_parts.h"
+#include "kinema/document/commands.h"
+
+namespace kinema::editor {
+
+void skeleton_panel(Session& s, UiState& ui) {
+  if (ImGui::Checkbox("Edit the rest skeleton", &s.editing_skeleton) && s.editing_skeleton) s.painting = false;
+  note(ui, "skeleton.edit");
+  if (!s.editing_skeleton) {
+    ImGui::TextDisabled("Move joints and tips, add bones (the rest pose)");
+    return;
+  }
+  ImGui::TextWrapped("Drag the selected bone's joint (white) or tip (orange). Shift+click on the mesh adds a bone "
+                     "from its tip to there, inside the mesh.");
+  if (ImGui::Button("Add bone at the tip")) s.extrude_selected();
+  note(ui, "skeleton.extrude");
+  const int b = s.doc.selected_bone;
+  if (b < 0 || b >= static_cast<int>(s.doc.state.skeleton.size())) return;
+  if (ui.bone_name_of != b) {
+    std::snprintf(ui.bone_name, sizeof ui.bone_name, "%s", s.doc.state.skeleton[b].name.c_str());
+    ui.bone_name_of = b;
+  }
+  if (ImGui::InputText("name", ui.bone_name, sizeof ui.bone_name, ImGuiInputTextFlags_EnterReturnsTrue) &&
+      ui.bone_name != s.doc.state.skeleton[b].name && !s.execute(rename_bone(b, ui.bone_name)))
+    ui.bone_name_of = -1;  // refilled from the document
+  note(ui, "skeleton.name");
+  if (b >= static_cast<int>(s.doc.rig->skeleton.size())) {
+    if (ImGui::Button("Delete bone")) s.delete_selected_bone();
+    note(ui, "skeleton.delete");
+  } else {
+    ImGui::TextDisabled("A bone of the rig: its weights and clips need it.");
+  }
+}
+
+}  // namespace kinema::editor

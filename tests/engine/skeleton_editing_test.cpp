@@ -1,0 +1,195 @@
+// Skeleton editing (commands.h, skeleton_commands.cpp): joints and tips move
+// as Blender's Edit Mode moves them and the bind follows, bones are added,
+// renamed and deleted with their keys and targets, every edit undoes
+// exactly, the .kinema file keeps it bit for bit and names a tampered one,
+// and a glTF rig with an added bone still plays its clip and exports.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "kinema/document/commands.h"
+#include "kinema/document/document_file.h"
+#include "kinema/document/document_model.h"
+#include "kinema/document/opened_file.h"
+#include "kinema/offline/export_gltf.h"
+#include "kinema/offline/load_model.h"
+#include "kinema/runtime/error.h"
+#include "kinema/runtime/forward_kinematics.h"
+#include "test_assets.h"
+
+namespace {
+
+using kinema::Bone;
+using kinema::Document;
+using kinema::History;
+
+Document figure() { return kinema::open_document(kinema_test::source_path("assets/default/figure.json")); }
+
+int bone(const Document& doc, const std::string& name) {
+  for (std::size_t b = 0; b < doc.state.skeleton.size(); ++b)
+    if (doc.state.skeleton[b].name == name) return static_cast<int>(b);
+  ADD_FAILURE() << "no bone " << name;
+  return 0;
+}
+
+Eigen::Vector3d joint(const Bone& b) { return b.rest_T.translation(); }
+Eigen::Vector3d tip(const Bone& b) { return b.rest_T * Eigen::Vector3d(b.length, 0, 0); }
+
+TEST(SkeletonEditing, MovingAJointKeepsTheTipMovesTheConnectedParentsTipAndTheBindFollows) {
+  Document doc = figure();
+  History history;
+  const int thigh = bone(doc, "thigh_l"), shin = bone(doc, "shin_l");
+  const Eigen::Vector3d knee = joint(doc.state.skeleton[shin]), ankle = tip(doc.state.skeleton[shin]);
+  ASSERT_LT((tip(doc.state.skeleton[thigh]) - knee).norm(), 1e-12);  // the figure's leg is a connected chain
+  const Eigen::Vector3d moved = knee + Eigen::Vector3d(0, 0.05, 0.03);
+  const kinema::DocumentState before = doc.state;
+  history.execute(doc.state, kinema::move_joint(shin, moved));
+  const Bone& s = doc.state.skeleton[shin];
+  EXPECT_LT((joint(s) - moved).norm(), 1e-15);
+  EXPECT_LT((tip(s) - ankle).norm(), 1e-12);
+  EXPECT_LT((tip(doc.state.skeleton[thigh]) - moved).norm(), 1e-12);
+  EXPECT_LT((s.rest_T.linear().transpose() * s.rest_T.linear() - Eigen::Matrix3d::Identity()).norm(), 1e-12);
+
+  // At rest the mesh stays where it is (T = I); bent, the shin turns about its new joint.
+  const kinema::Model model = kinema::document_model(doc);
+  kinema::Skeleton bent = model.skeleton;
+  bent[shin].xzx = Eigen::Vector3d(0, 40, 0);
+  const kinema::ModelPose pose = kinema::model_pose_of(model, bent);
+  EXPECT_LT((pose.T[shin] * moved - moved).norm(), 1e-12);
+  EXPECT_GT((pose.T[shin] * ankle - ankle).norm(), 0.1);
+  Eigen::MatrixXd U;
+  kinema::posed_mesh(model, kinema::model_pose_of(model, model.skeleton), kinema::SkinningMethod::Lbs, U);
+  EXPECT_LT((U - model.V).cwiseAbs().maxCoeff(), 1e-12);  // the weights are kept
+
+  history.undo(doc.state);
+  EXPECT_TRUE(doc.state == before);
+}
+
+TEST(SkeletonEditing, MovingATipSetsTheLengthAndTurnsTheFrameByTheShortestArc) {
+  Document doc = figure();
+  History history;
+  const int forearm = bone(doc, "forearm_l"), hand = bone(doc, "hand_l");
+  const Bone old = doc.state.skeleton[forearm];
+  const Eigen::Vector3d to = joint(old) + Eigen::Vector3d(0.1, 0.2, -0.05);
+  history.execute(doc.state, kinema::move_tip(forearm, to));
+  const Bone& now = doc.state.skeleton[forearm];
+  EXPECT_NEAR(now.length, (to - joint(old)).norm(), 1e-15);
+  EXPECT_LT((tip(now) - to).norm(), 1e-12);
+  const Eigen::Matrix3d arc = Eigen::Quaterniond::FromTwoVectors(old.rest_T.linear().col(0), to - joint(old)).toRotationMatrix();
+  EXPECT_LT((now.rest_T.linear() - arc * old.rest_T.linear()).norm(), 1e-12);
+  EXPECT_LT((joint(doc.state.skeleton[hand]) - to).norm(), 1e-12);  // the connected hand came along
+  EXPECT_THROW(history.execute(doc.state, kinema::move_tip(forearm, joint(now))), kinema::Error);  // no length
+  EXPECT_THROW(history.execute(doc.state, kinema::move_joint(forearm, Eigen::Vector3d(NAN, 0, 0))), kinema::Error);
+}
+
+TEST(SkeletonEditing, AddedBonesCarryKeysAndTargetsAndOnlyTheyAreDeleted) {
+  Document doc = figure();
+  History history;
+  const kinema::DocumentState before = doc.state;
+  const int hand = bone(doc, "hand_r");
+  const Eigen::Vector3d end = tip(doc.state.skeleton[hand]);
+  history.execute(doc.state, kinema::add_bone(hand, end, end + Eigen::Vector3d(-0.05, 0, 0), "finger"));
+  history.execute(doc.state, kinema::add_bone(16, end + Eigen::Vector3d(-0.05, 0, 0), end + Eigen::Vector3d(-0.08, 0, 0),
+                                              kinema::unused_bone_name(doc.state.skeleton, "finger")));
+  ASSERT_EQ(doc.state.skeleton.size(), 18u);
+  EXPECT_EQ(doc.state.skeleton[17].name, "finger.001");
+  EXPECT_EQ(doc.state.skeleton[17].parent, 16);
+  EXPECT_EQ(doc.state.skeleton[16].weight_index, -1);  // skins nothing until bound
+  history.execute(doc.state, kinema::insert_keys({17}, {Eigen::Vector3d(0, 20, 0)}, 0.5));
+  history.execute(doc.state, kinema::add_ik_target(17, end));
+  EXPECT_THROW(history.execute(doc.state, kinema::add_bone(3, end, end, "zero")), kinema::Error);
+  EXPECT_THROW(history.execute(doc.state, kinema::add_bone(3, end, end + Eigen::Vector3d(0, 1, 0), "head")), kinema::Error);
+  EXPECT_THROW(history.execute(doc.state, kinema::delete_bone(hand, 16)), kinema::Error);  // one of the rig's
+
+  // The first finger goes: the second takes its parent, its index and its keys.
+  history.execute(doc.state, kinema::delete_bone(16, 16));
+  ASSERT_EQ(doc.state.skeleton.size(), 17u);
+  EXPECT_EQ(doc.state.skeleton[16].name, "finger.001");
+  EXPECT_EQ(doc.state.skeleton[16].parent, hand);
+  ASSERT_NE(kinema::find_track(doc.state, 16), nullptr);
+  EXPECT_EQ(doc.state.targets.back().bone, 16);
+  // Rendering and posing a skeleton longer than the rig's skin.
+  const kinema::Model model = kinema::document_model(doc);
+  EXPECT_TRUE(model.skeleton_edited);
+  Eigen::MatrixXd U;
+  EXPECT_NO_THROW(kinema::posed_mesh(model, kinema::model_pose_at(model, 0, 0.5), kinema::SkinningMethod::Lbs, U));
+  while (history.undo(doc.state)) {
+  }
+  EXPECT_TRUE(doc.state == before);
+}
+
+TEST(SkeletonEditing, RenamingKeepsNamesUniqueAndNotEmpty) {
+  Document doc = figure();
+  History history;
+  history.execute(doc.state, kinema::rename_bone(0, "hips"));
+  EXPECT_EQ(doc.state.skeleton[0].name, "hips");
+  EXPECT_THROW(history.execute(doc.state, kinema::rename_bone(1, "hips")), kinema::Error);
+  EXPECT_THROW(history.execute(doc.state, kinema::rename_bone(1, "")), kinema::Error);
+  EXPECT_THROW(history.execute(doc.state, kinema::rename_bone(99, "x")), kinema::Error);
+}
+
+TEST(SkeletonEditing, TheDocumentFileKeepsAnEditedSkeletonBitForBitAndNamesATamperedOne) {
+  const std::string dir = kinema_test::scratch_dir("skeleton_editing_file");
+  for (const char* ext : {".json", ".ply", ".dmat"})
+    std::filesystem::copy_file(kinema_test::source_path(std::string("assets/default/figure") + ext),
+                               dir + "/figure" + ext, std::filesystem::copy_options::overwrite_existing);
+  Document doc = kinema::open_document(dir + "/figure.json");
+  History history;
+  history.execute(doc.state, kinema::move_joint(bone(doc, "forearm_l"), Eigen::Vector3d(0.4, 1.3, 0.02)));
+  history.execute(doc.state, kinema::rename_bone(0, "hips"));
+  history.execute(doc.state, kinema::add_bone(3, Eigen::Vector3d(0, 1.8, 0), Eigen::Vector3d(0, 1.9, 0.05), "hat"));
+  history.execute(doc.state, kinema::insert_keys({16}, {Eigen::Vector3d(10, 0, 0)}, 0.25));
+  kinema::save_document(doc, dir + "/edited.kinema");
+  const Document back = kinema::open_document(dir + "/edited.kinema");
+  EXPECT_TRUE(back.state == doc.state);
+
+  std::ifstream in(dir + "/edited.kinema");
+  const nlohmann::json saved = nlohmann::json::parse(in);
+  EXPECT_EQ(saved["bones"][0]["rig_name"], "pelvis");
+  EXPECT_FALSE(saved["bones"][1].contains("rest"));  // untouched bones stay as they were written
+  const auto fails = [&](const std::function<void(nlohmann::json&)>& tamper, const std::string& words) {
+    nlohmann::json bad = saved;
+    tamper(bad);
+    std::ofstream(dir + "/bad.kinema") << bad.dump();
+    try {
+      kinema::open_document(dir + "/bad.kinema");
+      ADD_FAILURE() << "opened; expected: " << words;
+    } catch (const kinema::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.kinema"), std::string::npos) << e.what();
+    }
+  };
+  fails([](nlohmann::json& j) { j["bones"][16].erase("rest"); }, "needs its \"rest\"");
+  fails([](nlohmann::json& j) { j["bones"][16]["rest"]["parent"] = 16; }, "a bone listed before it");
+  fails([](nlohmann::json& j) { j["bones"][6]["rest"]["parent"] = 2; }, "keeps its parent");
+  fails([](nlohmann::json& j) { j["bones"][16]["rest"]["T"][0] = 2.0; }, "is not a rotation");
+  fails([](nlohmann::json& j) { j["bones"][16]["rest"]["length"] = 0; }, "must be positive");
+  fails([](nlohmann::json& j) { j["bones"][16]["name"] = "spine"; }, "a second bone named \"spine\"");
+  fails([](nlohmann::json& j) { j["bones"][0]["rig_name"] = "root"; }, "does not match bone \"pelvis\"");
+}
+
+TEST(SkeletonEditing, AGltfRigWithAnAddedBonePlaysItsClipAndExportsRebuilt) {
+  Document doc = kinema::open_document(kinema_test::source_path("assets/morph/blob.gltf"));
+  History history;
+  const int head = bone(doc, "head");
+  const Eigen::Vector3d top = tip(doc.state.skeleton[head]);
+  history.execute(doc.state, kinema::add_bone(head, top, top + Eigen::Vector3d(0, 0.2, 0), "antenna"));
+  const kinema::Model model = kinema::document_model(doc);
+  ASSERT_FALSE(model.clips.empty());
+  ASSERT_TRUE(model.clips[0].transforms);
+  const kinema::ModelPose pose = kinema::model_pose_at(model, 0, 0.3);
+  ASSERT_EQ(pose.T.size(), model.skeleton.size());
+  // The antenna follows the head: it has no motion of its own.
+  EXPECT_LT((pose.T.back().matrix() - pose.T[head].matrix()).norm(), 1e-12);
+  EXPECT_EQ(kinema::gltf_export_source(model, doc.rig->path), "");
+  const std::string out = kinema_test::scratch_dir("skeleton_editing_gltf") + "/antenna.glb";
+  std::vector<int> clips(model.clips.size());
+  for (std::size_t k = 0; k < clips.size(); ++k) clips[k] = static_cast<int>(k);
+  kinema::export_gltf(model, clips, 30.0, out, kinema::gltf_export_source(model, doc.rig->path));
+  const kinema::Model back = kinema::load_model(out);
+  ASSERT_EQ(back.skeleton.size(), model.skeleton.size());
+  EXPECT_EQ(back.skeleton.back().name, "antenna");
+}
+
+}  // namespace
