@@ -43,6 +43,7 @@ void skeleton_click(Session& s, UiState& ui, const ViewRect& rect, const ImVec2&
     if (s.inside_point(origin, direction, inside)) s.add_bone_at(inside);
     return;
   }
+  s.pending_joint.reset();
   s.doc.selected_bone = pick_bone(s.shown, s.T, origin, direction);
 }
 

@@ -88,7 +88,8 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
       project_to_pixel(d.camera, rect, h, px);
       handle_pixels.push_back({px.x(), px.y()});
     }
-  root["skeleton_edit"] = {{"on", s.editing_skeleton}, {"handle", s.dragged_handle}, {"handle_pixels", handle_pixels}};
+  root["skeleton_edit"] = {{"on", s.editing_skeleton}, {"handle", s.dragged_handle}, {"handle_pixels", handle_pixels},
+                           {"pending_joint", s.pending_joint ? vec(*s.pending_joint) : json()}};
   if (s.retarget_source.model)
     root["retarget"] = {{"source", s.retarget_source.path}, {"clip", s.retarget_source.clip}, {"map", s.retarget_source.map}};
   root["undo_depth"] = s.history.undo_depth();
@@ -177,7 +178,8 @@ std::string state_dump(const Session& s, const UiState& ui, const DumpExtras& ex
   for (const auto& [set, y] : ui.morph_row_y) morph_rows[std::to_string(set)] = y;
   root["ui"] = {{"rects", rects}, {"ruler_x0", ui.ruler_x0}, {"ruler_x1", ui.ruler_x1},
                 {"timeline_length", timeline_length(d)}, {"rows", rows}, {"morph_rows", morph_rows},
-                {"tip_pixels", tip_pixels}};
+                {"tip_pixels", tip_pixels},
+                {"view_rect", {rect.window_width, rect.window_height, rect.x0, rect.y0, rect.x1, rect.y1}}};
   // The curve view's axes (panels.h: CurveViewState maps time and angle to pixels) and its selected points.
   const CurveViewState& cv = ui.curves;
   json points = json::array();

@@ -550,6 +550,7 @@ void Session::replace_document(Document document, bool saved) {
   doc = std::move(document);
   retarget_source = {};  // its map was made for the old rig's bones
   dragged_handle = -1;
+  pending_joint.reset();
   history.clear();
   if (!saved) history.mark_unsaved();
   evaluate();

@@ -11,6 +11,7 @@
 //                 (resampled only when their inputs changed) and the onion
 //                 skins' times
 #include <Eigen/Core>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -171,17 +172,18 @@ class Session {
   // Skeleton editing (skeleton_edit.cpp), a mode like Blender's Edit Mode:
   // the view shows the rest pose, the selected bone's joint and tip are
   // handles dragged on the view plane (one undo step a drag), and a
-  // Shift+click on the mesh adds a bone from the selected bone's tip (a root
-  // bone with none selected) to the point inside the mesh under the mouse,
-  // the middle of the ray's first two hits on the surface; the new bone is
-  // selected, so clicks draw a chain (skeleton commands, commands.h).
+  // Shift+click on the mesh picks the point inside the mesh under the mouse,
+  // the middle of the ray's first two hits on the surface: with a bone
+  // selected, a bone from its tip to there is added; with none, the first
+  // point is the new root bone's joint and the second its tip. The new bone
+  // is selected, so clicks draw a chain (skeleton commands, commands.h).
   bool editing_skeleton = false;
+  std::optional<Eigen::Vector3d> pending_joint;  // the first point of a root bone
   int dragged_handle = -1;  // while a handle drag: 0 the selected bone's joint, 1 its tip
   // The middle of the first two surface hits of a ray on the rest mesh; false
   // (with a message) when it meets the surface fewer than twice.
   bool inside_point(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d& point);
-  // A bone to `point` from the selected bone's tip, or a root bone with its
-  // joint at `point` a tenth of the model's size long, when none is selected.
+  // A Shift+click's inside point (see above).
   void add_bone_at(const Eigen::Vector3d& point);
   void extrude_selected();  // a bone at the selected bone's tip, along it, half as long
   void delete_selected_bone();

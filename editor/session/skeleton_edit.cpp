@@ -34,14 +34,18 @@ bool Session::inside_point(const Eigen::Vector3d& origin, const Eigen::Vector3d&
 
 void Session::add_bone_at(const Eigen::Vector3d& point) {
   const int parent = doc.selected_bone;
-  const double size = doc.rig->skin.size > 0 ? doc.rig->skin.size : 1.0;
-  Eigen::Vector3d joint = point, tip = point + Eigen::Vector3d(0, 0.1 * size, 0);
+  Eigen::Vector3d joint;
   if (parent >= 0 && parent < static_cast<int>(doc.state.skeleton.size())) {
     const Bone& p = doc.state.skeleton[parent];
     joint = p.rest_T * Eigen::Vector3d(p.length, 0, 0);
-    tip = point;
+  } else if (pending_joint) {
+    joint = *pending_joint;
+  } else {
+    pending_joint = point;
+    return;
   }
-  if (execute(add_bone(parent, joint, tip, unused_bone_name(doc.state.skeleton, "bone"))))
+  pending_joint.reset();
+  if (execute(add_bone(parent, joint, point, unused_bone_name(doc.state.skeleton, "bone"))))
     doc.selected_bone = static_cast<int>(doc.state.skeleton.size()) - 1;
 }
 

@@ -8,11 +8,14 @@
 
 #include "cli_run.h"
 #include "gltf_validator.h"
+#include "kinema/document/commands.h"
 #include "kinema/document/document_file.h"
 #include "kinema/offline/load_course_rig.h"
 #include "kinema/rigging/bone_heat_job.h"
+#include "kinema/offline/load_model.h"
 #include "obj_file.h"
 #include "test_assets.h"
+#include "tube_rig.h"
 
 namespace {
 
@@ -115,6 +118,56 @@ TEST(BindCli, UsageAndInputErrorsNameTheProblemAndWriteNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(dir) || std::filesystem::exists(dir + "/far.obj"));
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     EXPECT_EQ(entry.path().filename(), "far.obj") << "written: " << entry.path();
+}
+
+// The README's loop without a rig: an OBJ opens with one bone, the skeleton
+// is drawn on it in a document (moved, then extruded), and bind weights the
+// mesh to every bone drawn.
+TEST(BindCli, ASkeletonDrawnOnAnObjInADocumentBindsTheObj) {
+  const std::string dir = scratch();
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  kinema::Skeleton unused;
+  kinema_test::tube_rig(4.0, 0.3, 41, 24, 1, V, F, unused);
+  {
+    std::ofstream out(dir + "/tube.obj");
+    out.precision(17);
+    for (Eigen::Index i = 0; i < V.rows(); ++i) out << "v " << V(i, 0) << " " << V(i, 1) << " " << V(i, 2) << "\n";
+    for (Eigen::Index f = 0; f < F.rows(); ++f) out << "f " << F(f, 0) + 1 << " " << F(f, 1) + 1 << " " << F(f, 2) + 1 << "\n";
+  }
+  kinema::Document doc = kinema::open_document(dir + "/tube.obj");
+  ASSERT_EQ(doc.state.skeleton.size(), 1u);
+  kinema::History history;
+  history.execute(doc.state, kinema::move_joint(0, Eigen::Vector3d(0.1, 0, 0)));
+  history.execute(doc.state, kinema::move_tip(0, Eigen::Vector3d(1.0, 0, 0)));
+  for (const double x : {2.0, 3.0, 3.9}) {
+    const int parent = static_cast<int>(doc.state.skeleton.size()) - 1;
+    const kinema::Bone& p = doc.state.skeleton[parent];
+    history.execute(doc.state, kinema::add_bone(parent, p.rest_T * Eigen::Vector3d(p.length, 0, 0), Eigen::Vector3d(x, 0, 0),
+                                                kinema::unused_bone_name(doc.state.skeleton, "bone")));
+  }
+  kinema::save_document(doc, dir + "/drawn.kinema");
+  const auto result = run_kinema(bind_command(dir + "/tube.obj", dir + "/drawn.kinema", dir + "/bound.glb"));
+  ASSERT_EQ(result.status, 0) << result.output;
+  const kinema::Model bound = kinema::load_model(dir + "/bound.glb");
+  ASSERT_EQ(bound.skeleton.size(), 4u);
+  EXPECT_EQ(bound.skeleton[3].name, "bone.002");
+  // Each vertex follows the bone drawn through its part of the tube most.
+  std::vector<int> strongest(4, 0);
+  for (std::size_t v = 0; v < bound.skin.vertex_count(); ++v) {
+    int best = -1;
+    float weight = 0;
+    for (int k = 0; k < bound.skin.influences; ++k) {
+      const std::size_t slot = v * bound.skin.influences + k;
+      if (bound.skin.weights[slot] > weight) {
+        weight = bound.skin.weights[slot];
+        best = bound.skin.bones()[slot];
+      }
+    }
+    ASSERT_GE(best, 0) << "vertex " << v;
+    ++strongest[best];
+  }
+  for (int b = 0; b < 4; ++b) EXPECT_GT(strongest[b], 100) << "bone " << b;
 }
 
 }  // namespace

@@ -1,0 +1,118 @@
+// Skeleton editing in the editor with real input: Shift+clicks on an OBJ tube
+// draw a chain of bones inside it, and dragging the selected bone's joint
+// handle moves its joint under the mouse (its tip stays, the connected
+// parent's tip follows) in one undo step, and undo gives back the exact
+// skeleton.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "editor/viewport/camera.h"
+#include "editor_harness.h"
+#include "test_assets.h"
+#include "tube_rig.h"
+
+namespace {
+
+using kinema_test::Editor;
+
+constexpr double kLength = 4.0, kRadius = 0.3;
+
+std::string write_tube_obj(const std::string& dir) {
+  Eigen::MatrixXd V;
+  Eigen::MatrixXi F;
+  kinema::Skeleton unused;
+  kinema_test::tube_rig(kLength, kRadius, 41, 24, 1, V, F, unused);
+  std::ofstream out(dir + "/tube.obj");
+  out.precision(17);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) out << "v " << V(i, 0) << " " << V(i, 1) << " " << V(i, 2) << "\n";
+  for (Eigen::Index f = 0; f < F.rows(); ++f) out << "f " << F(f, 0) + 1 << " " << F(f, 1) + 1 << " " << F(f, 2) + 1 << "\n";
+  return dir + "/tube.obj";
+}
+
+// Where a rest-space point shows in the window, by the camera the dump's document has.
+Eigen::Vector2d pixel_of(const nlohmann::json& s, const Eigen::Vector3d& p) {
+  const auto& c = s["document"]["camera"];
+  kinema::Camera camera;
+  camera.target = Eigen::Vector3d(c["target"][0].get<double>(), c["target"][1].get<double>(), c["target"][2].get<double>());
+  camera.yaw = c["yaw"].get<double>();
+  camera.pitch = c["pitch"].get<double>();
+  camera.distance = c["distance"].get<double>();
+  camera.fov = c["fov"].get<double>();
+  const auto& r = s["ui"]["view_rect"];
+  const kinema::editor::ViewRect rect{r[0].get<double>(), r[1].get<double>(), r[2].get<double>(),
+                                      r[3].get<double>(), r[4].get<double>(), r[5].get<double>()};
+  Eigen::Vector2d px(-1, -1);
+  EXPECT_TRUE(kinema::editor::project_to_pixel(camera, rect, p, px));
+  return px;
+}
+
+// A bone's rest joint and tip from the dumped document (the rig's rest where the bone was not edited).
+void rest_of(const nlohmann::json& bone, Eigen::Vector3d& joint, Eigen::Vector3d& tip) {
+  const auto& T = bone["rest"]["T"];
+  Eigen::Matrix<double, 3, 4> M;
+  for (int k = 0; k < 12; ++k) M(k / 4, k % 4) = T[k].get<double>();
+  joint = M.col(3);
+  tip = joint + bone["rest"]["length"].get<double>() * M.col(0);
+}
+
+bool inside_tube(const Eigen::Vector3d& p) {
+  return p.x() > 0 && p.x() < kLength && std::hypot(p.y(), p.z()) < kRadius;
+}
+
+TEST(EditorSkeleton, ShiftClicksDrawAChainInsideTheMeshAndAJointDragMovesItUnderTheMouse) {
+  const std::string dir = kinema_test::scratch_dir("editor_skeleton");
+  const std::string obj = write_tube_obj(dir);
+  std::ofstream(dir + "/setup.txt") << "edit-skeleton on\nframe-all\n";
+  START_EDITOR(editor, obj, dir, {"--script", dir + "/setup.txt"});
+  const nlohmann::json before = editor.state();
+  ASSERT_TRUE(before["skeleton_edit"]["on"].get<bool>());
+  const std::size_t rig_bones = before["document"]["bones"].size();
+
+  // Three Shift+clicks along the tube's axis (seen from outside, through its near wall).
+  for (const double x : {0.6, 1.8, 3.0}) {
+    const Eigen::Vector2d px = pixel_of(editor.state(), Eigen::Vector3d(x, 0, 0));
+    editor.xdotool("keydown shift");
+    editor.click(px.x(), px.y());
+    editor.xdotool("keyup shift");
+  }
+  ASSERT_TRUE(editor.wait_until([&](const nlohmann::json& s) { return s["document"]["bones"].size() == rig_bones + 2; }))
+      << editor.log();
+  const nlohmann::json drawn = editor.state();
+  EXPECT_EQ(drawn["undo_depth"], 2);
+  Eigen::Vector3d j0, t0, j1, t1;
+  rest_of(drawn["document"]["bones"][rig_bones], j0, t0);
+  rest_of(drawn["document"]["bones"][rig_bones + 1], j1, t1);
+  EXPECT_EQ(drawn["document"]["bones"][rig_bones + 1]["rest"]["parent"], rig_bones);
+  for (const Eigen::Vector3d& p : {j0, t0, j1, t1}) EXPECT_TRUE(inside_tube(p)) << p.transpose();
+  EXPECT_LT((t0 - j1).norm(), 1e-12);  // a chain
+  EXPECT_NEAR(j0.x(), 0.6, 0.05);
+  EXPECT_NEAR(t1.x(), 3.0, 0.05);
+
+  // The second bone is selected: drag its joint handle 40 pixels down the screen.
+  const auto& handles = drawn["skeleton_edit"]["handle_pixels"];
+  ASSERT_EQ(handles.size(), 2u);
+  const double hx = handles[0][0].get<double>(), hy = handles[0][1].get<double>();
+  editor.drag(hx, hy, hx, hy + 40, 8);
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 3 && s["skeleton_edit"]["handle"] == -1; }))
+      << editor.log();
+  const nlohmann::json moved = editor.state();
+  Eigen::Vector3d mj0, mt0, mj1, mt1;
+  rest_of(moved["document"]["bones"][rig_bones], mj0, mt0);
+  rest_of(moved["document"]["bones"][rig_bones + 1], mj1, mt1);
+  EXPECT_GT((mj1 - j1).norm(), 0.05);       // the joint moved
+  EXPECT_LT((mt1 - t1).norm(), 1e-12);      // its tip stayed
+  EXPECT_LT((mt0 - mj1).norm(), 1e-12);     // the connected parent's tip came with it
+  EXPECT_LT((mj0 - j0).norm(), 1e-12);
+  const Eigen::Vector2d shown = pixel_of(moved, mj1);
+  EXPECT_NEAR(shown.x(), hx, 2.0);
+  EXPECT_NEAR(shown.y(), hy + 40, 2.0);
+
+  // Undo the drag: the skeleton as drawn, bit for bit (the bind following a
+  // moved joint is skeleton_editing_test.cpp's).
+  editor.key("ctrl+z");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 2; })) << editor.log();
+  EXPECT_EQ(editor.state()["document"]["bones"], drawn["document"]["bones"]);
+}
+
+}  // namespace
