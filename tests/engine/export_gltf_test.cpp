@@ -501,11 +501,14 @@ TEST(ExportGltfValidate, RejectsTrackOnAMissingBone) {
   expect_rejected(m, {0});
 }
 
-TEST(ExportGltfValidate, RejectsTransformClipForAnotherBoneCount) {
+// An animation for fewer bones is one of bones added in Kinema after the file's (skeleton editing).
+TEST(ExportGltfValidate, RejectsTransformClipForMoreBonesOrNotPrepared) {
   Model m = strip_model();
   auto animation = std::make_shared<TransformAnimation>();
-  animation->bone_node = {0};
+  animation->bone_node.assign(m.skeleton.size() + 1, 0);
   m.clips[0].transforms = animation;
+  expect_rejected(m, {0});
+  animation->bone_node = {0};
   expect_rejected(m, {0});
 }
 

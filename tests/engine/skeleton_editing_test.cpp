@@ -160,7 +160,7 @@ TEST(SkeletonEditing, TheDocumentFileKeepsAnEditedSkeletonBitForBitAndNamesATamp
       EXPECT_NE(std::string(e.what()).find("bad.kinema"), std::string::npos) << e.what();
     }
   };
-  fails([](nlohmann::json& j) { j["bones"][16].erase("rest"); }, "needs its \"rest\"");
+  fails([](nlohmann::json& j) { j["bones"][16].erase("rest"); }, "lists 17 bones but the rig");
   fails([](nlohmann::json& j) { j["bones"][16]["rest"]["parent"] = 16; }, "a bone listed before it");
   fails([](nlohmann::json& j) { j["bones"][6]["rest"]["parent"] = 2; }, "keeps its parent");
   fails([](nlohmann::json& j) { j["bones"][16]["rest"]["T"][0] = 2.0; }, "is not a rotation");

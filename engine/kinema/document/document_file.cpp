@@ -551,7 +551,9 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   DocumentState& s = out.state;
   s.skeleton = rig;
   const json& bones = r.array(r.member(root, "bones", ""), "bones");
-  if (bones.size() < rig.size())
+  // Bones past the rig's are ones added in Kinema, each with its rest; without
+  // one, the rig lost bones since the document was saved.
+  if (bones.size() < rig.size() || (bones.size() > rig.size() && !bones[rig.size()].contains("rest")))
     r.fail("bones", "lists " + std::to_string(bones.size()) + " bones but the rig " + doc.rig->path + " has " +
                         std::to_string(rig.size()) + " (was the rig changed?)");
   if (bones.size() > rig.size() + kMaxAddedBones)

@@ -341,6 +341,9 @@ void GltfExportJob::Validate() const {
     if (clip.transforms && clip.transforms->bone_node.size() > n)
       throw Error(file, place, "its transform animation drives " + std::to_string(clip.transforms->bone_node.size()) +
                                    " bones, the model has " + std::to_string(n));
+    if (clip.transforms && (clip.transforms->bind.size() != clip.transforms->bone_node.size() ||
+                            (!clip.transforms->bone_node.empty() && clip.transforms->evaluation_order.empty())))
+      throw Error(file, place, "its transform animation was not prepared (prepare_transform_animation)");
     // The estimate is NaN-safe: garbage times fail the comparison.
     const double estimate = grid_steps(clip, fps) + 1.0 + 2.0 * static_cast<double>(clip_key_times(clip).size());
     if (!(estimate <= static_cast<double>(kMaxExportSamples)))
