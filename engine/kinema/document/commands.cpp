@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "kinema/document/command_checks.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema {
@@ -48,17 +49,22 @@ bool History::redo(DocumentState& state) {
   return true;
 }
 
-namespace {
+namespace command_checks {
 
-[[noreturn]] void reject(const std::string& command, const std::string& problem) {
-  throw Error("edit", command, problem);
-}
+void reject(const std::string& command, const std::string& problem) { throw Error("edit", command, problem); }
 
 void check_bone(const DocumentState& s, int bone, const std::string& command) {
   if (bone < 0 || bone >= static_cast<int>(s.skeleton.size()))
-    reject(command, "bone " + std::to_string(bone) + " does not exist (the rig has " +
+    reject(command, "bone " + std::to_string(bone) + " does not exist (the skeleton has " +
                         std::to_string(s.skeleton.size()) + " bones)");
 }
+
+}  // namespace command_checks
+
+namespace {
+
+using command_checks::check_bone;
+using command_checks::reject;
 
 void check_finite(const Eigen::Vector3d& v, const std::string& command, const std::string& what) {
   if (!v.allFinite()) reject(command, what + " must be finite numbers");

@@ -4,21 +4,14 @@
 #include <cstdio>
 #include <string>
 
+#include "kinema/document/command_checks.h"
 #include "kinema/document/commands.h"
-#include "kinema/runtime/error.h"
 
 namespace kinema {
 namespace {
 
-[[noreturn]] void reject(const std::string& command, const std::string& problem) {
-  throw Error("edit", command, problem);
-}
-
-void check_bone(const DocumentState& s, int bone, const std::string& command) {
-  if (bone < 0 || bone >= static_cast<int>(s.skeleton.size()))
-    reject(command, "bone " + std::to_string(bone) + " does not exist (the skeleton has " +
-                        std::to_string(s.skeleton.size()) + " bones)");
-}
+using command_checks::check_bone;
+using command_checks::reject;
 
 void check_point(const Eigen::Vector3d& p, const std::string& command) {
   if (!p.allFinite()) reject(command, "positions must be finite numbers");
