@@ -29,6 +29,7 @@ void retarget_window(Session& s, UiState& ui) {
     ImGui::TextUnformatted("Bone map: each bone of this rig follows");
     ImGui::BeginChild("bones");
     const Skeleton& bones = s.doc.state.skeleton;
+    from.map.resize(bones.size(), -1);  // bones added or deleted since the source was loaded
     for (std::size_t b = 0; b < bones.size(); ++b) {
       const int current = from.map[b];
       const std::string preview = current < 0 ? "(none)" : source.skeleton[current].name;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <limits>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "kinema/document/onion_skins.h"
@@ -560,6 +561,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     r.fail("bones", "more than " + std::to_string(kMaxAddedBones) + " bones added to the rig's");
   s.skeleton.resize(bones.size());
   s.posed.assign(bones.size(), 0);
+  std::set<std::string> names;
   for (std::size_t i = 0; i < bones.size(); ++i) {
     const std::string at = "bones[" + std::to_string(i) + "]";
     const json& b = bones[i];
@@ -575,8 +577,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     }
     Bone& bone = s.skeleton[i];
     bone.name = name.get<std::string>();
-    for (std::size_t j = 0; j < i; ++j)
-      if (s.skeleton[j].name == bone.name) r.fail(at + ".name", "a second bone named \"" + bone.name + "\"");
+    if (!names.insert(bone.name).second) r.fail(at + ".name", "a second bone named \"" + bone.name + "\"");
     if (b.contains("rest")) read_rest(r, b["rest"], at + ".rest", i, rig, bone);
     bone.xzx_min = r.vector(r.member(b, "xzx_min", at), at + ".xzx_min", -kInf);
     bone.xzx_max = r.vector(r.member(b, "xzx_max", at), at + ".xzx_max", kInf);

@@ -21,8 +21,10 @@ using json = nlohmann::json;
 std::vector<double> sample_times(const Clip& clip) {
   const double end = clip.end();
   std::vector<double> times;
-  const auto frames = static_cast<std::size_t>(std::ceil(end * kFrameRate - 1e-9));
-  if (frames > kMaxRetargetSamples) return std::vector<double>(kMaxRetargetSamples + 1, 0.0);  // Validate says so
+  const double grid = std::ceil(end * kFrameRate - 1e-9);
+  if (!(grid <= static_cast<double>(kMaxRetargetSamples)))  // NaN too
+    return std::vector<double>(kMaxRetargetSamples + 1, 0.0);  // RetargetJob::Validate names the limit
+  const auto frames = static_cast<std::size_t>(std::max(grid, 0.0));
   for (std::size_t k = 0; k <= frames; ++k) times.push_back(std::min(end, static_cast<double>(k) / kFrameRate));
   for (const std::vector<Track>* tracks : {&clip.tracks, &clip.translation_tracks})
     for (const Track& track : *tracks)
