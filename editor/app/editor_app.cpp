@@ -398,7 +398,8 @@ class EditorApp {
       if (!mesh_rig_->morphs.empty()) skinner_.update_morph_weights(shown_morph_weights(session_.doc));
       // Bones added in skeleton editing come after the rig's and skin nothing.
       const std::size_t skinned = std::min(session_.T.size(), mesh_rig_->skeleton.size());
-      skinner_.update_palette(Transforms(session_.T.begin(), session_.T.begin() + skinned));
+      skinned_pose_.assign(session_.T.begin(), session_.T.begin() + skinned);  // no allocation once sized
+      skinner_.update_palette(skinned_pose_);
     }
     gpu::SceneView view;
     const Eigen::Matrix4f v = view_matrix(session_.doc.camera).cast<float>();
@@ -517,6 +518,7 @@ class EditorApp {
   bool captured_any_ = false;
   ScriptRunner script_;
   std::shared_ptr<const Model> mesh_rig_;
+  Transforms skinned_pose_;  // the bones the skin has, of the shown pose (skeleton editing adds ones it has not)
   std::shared_ptr<const PaintedWeights> uploaded_weights_;  // the weights the GPU skins with; null: the rig's
   std::unique_ptr<TextureDecoding> textures_;  // while mesh_rig_'s textures decode
   bool has_mesh_ = false;

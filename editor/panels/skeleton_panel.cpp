@@ -29,7 +29,8 @@ void skeleton_panel(Session& s, UiState& ui) {
   if (ImGui::InputText("name", ui.bone_name, sizeof ui.bone_name, ImGuiInputTextFlags_EnterReturnsTrue) &&
       ui.bone_name != s.doc.state.skeleton[b].name && !s.execute(rename_bone(b, ui.bone_name)))
     ui.bone_name_of = -1;  // refilled from the document
-  note(ui, "skeleton.name");
+  // Not noted for the dump: a text field holds the keyboard, and the soak's
+  // random clicks on noted widgets would leave it there.
   if (b >= static_cast<int>(s.doc.rig->skeleton.size())) {
     if (ImGui::Button("Delete bone")) s.delete_selected_bone();
     note(ui, "skeleton.delete");
