@@ -234,6 +234,9 @@ void read_retarget_record(const Reader& r, const json& entry, const std::string&
   const json& bones = r.array(r.member(record, "bones", at), at + ".bones");
   if (bones.size() > rig.size()) r.fail(at + ".bones", "more pairs than the rig has bones");
   RetargetRecord out;
+  // Sets, not scans: a record may pair every one of thousands of bones.
+  std::set<std::string> bone_names, paired;
+  for (const Bone& b : rig) bone_names.insert(b.name);
   out.source = (folder / source.get<std::string>()).lexically_normal().string();
   out.clip = name.get<std::string>();
   for (std::size_t i = 0; i < bones.size(); ++i) {
@@ -242,10 +245,9 @@ void read_retarget_record(const Reader& r, const json& entry, const std::string&
     if (!pair.is_array() || pair.size() != 2 || !pair[0].is_string() || !pair[1].is_string())
       r.fail(pair_at, "must be [target bone, source bone] names");
     const std::string target = pair[0].get<std::string>();
-    if (std::none_of(rig.begin(), rig.end(), [&](const Bone& b) { return b.name == target; }))
+    if (!bone_names.count(target))
       r.fail(pair_at, "the rig has no bone named \"" + target + "\" (was the rig changed?)");
-    for (const auto& [seen, _] : out.bones)
-      if (seen == target) r.fail(pair_at, "bone \"" + target + "\" is paired twice");
+    if (!paired.insert(target).second) r.fail(pair_at, "bone \"" + target + "\" is paired twice");
     out.bones.push_back({target, pair[1].get<std::string>()});
   }
   clip.retargeted = std::move(out);
