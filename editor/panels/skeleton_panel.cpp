@@ -1,8 +1,10 @@
 // The inspector's Skeleton section: the edit mode, adding a bone at the
-// selected bone's tip, renaming and deleting it (session.h, skeleton editing).
+// selected bone's tip, renaming, reparenting, symmetrising and deleting it
+// (session.h, skeleton editing).
 #include <imgui.h>
 
 #include <cstdio>
+#include <string>
 
 #include "editor/panels/panel_parts.h"
 #include "kinema/document/commands.h"
@@ -31,6 +33,27 @@ void skeleton_panel(Session& s, UiState& ui) {
     ui.bone_name_of = -1;  // refilled from the document
   // Not noted for the dump: a text field holds the keyboard, and the soak's
   // random clicks on noted widgets would leave it there.
+  const Skeleton& k = s.doc.state.skeleton;
+  const int parent = k[b].parent;
+  if (ImGui::BeginCombo("parent", parent < 0 ? "(none: a root)" : k[parent].name.c_str())) {
+    for (int p = -1; p < static_cast<int>(k.size()); ++p) {
+      if (p == b) continue;
+      ImGui::PushID(p);
+      const bool chosen = ImGui::Selectable(p < 0 ? "(none: a root)" : k[p].name.c_str(), p == parent);
+      note(ui, "skeleton.parent_item." + std::to_string(p));
+      ImGui::PopID();
+      if (chosen && p != parent) {
+        s.execute(reparent_bone(b, p));
+        break;  // the skeleton changed under the loop
+      }
+    }
+    ImGui::EndCombo();
+  }
+  note(ui, "skeleton.parent");
+  if (ImGui::Button("Symmetrise")) s.symmetrise_selected();
+  note(ui, "skeleton.symmetrise");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Mirror this bone and the bones under it onto the other side (x = 0), by their .L/.R names");
   if (b >= static_cast<int>(s.doc.rig->skeleton.size())) {
     if (ImGui::Button("Delete bone")) s.delete_selected_bone();
     note(ui, "skeleton.delete");

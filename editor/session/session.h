@@ -187,6 +187,8 @@ class Session {
   void add_bone_at(const Eigen::Vector3d& point);
   void extrude_selected();  // a bone at the selected bone's tip, along it, half as long
   void delete_selected_bone();
+  // Blender's Symmetrize on the selected bone and the bones under it (commands.h).
+  void symmetrise_selected();
   // The selected bone's joint and tip (rest space) while the skeleton is edited; false otherwise.
   bool skeleton_handles(Eigen::Vector3d handles[2]) const;
   void begin_handle_drag(int handle);

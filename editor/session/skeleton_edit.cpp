@@ -1,5 +1,5 @@
 // Skeleton editing in the session (session.h): handle drags, bones added by
-// clicks inside the mesh, extrude and delete.
+// clicks inside the mesh, extrude, delete and symmetrise.
 #include <algorithm>
 #include <cmath>
 
@@ -71,6 +71,22 @@ void Session::delete_selected_bone() {
   doc.selected_bone = parent;
   doc.selected_keys.clear();
   doc.selected_curve_keys.clear();
+}
+
+void Session::symmetrise_selected() {
+  const int b = doc.selected_bone;
+  if (b < 0 || b >= static_cast<int>(doc.state.skeleton.size())) {
+    report("Select the bone to symmetrise from (it and the bones under it).");
+    return;
+  }
+  const Skeleton& k = doc.state.skeleton;
+  std::vector<int> chain;
+  for (std::size_t c = 0; c < k.size(); ++c) {
+    int up = static_cast<int>(c);
+    while (up >= 0 && up != b) up = k[up].parent;
+    if (up == b) chain.push_back(static_cast<int>(c));
+  }
+  execute(symmetrise_bones(chain));
 }
 
 bool Session::skeleton_handles(Eigen::Vector3d handles[2]) const {

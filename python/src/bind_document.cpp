@@ -40,6 +40,13 @@ int clip_of(const PyDocument& d, const py::handle& clip) {
   return name_or_index(clip, names, "clip", d.doc.path.empty() ? "the document" : d.doc.path);
 }
 
+// A bone by name or index among the document's bones, the ones added in Kinema too.
+int bone_of(const PyDocument& d, const py::handle& bone) {
+  std::vector<std::string> names;
+  for (const Bone& b : d.doc.state.skeleton) names.push_back(b.name);
+  return name_or_index(bone, names, "bone", d.doc.path.empty() ? d.rig().path : d.doc.path);
+}
+
 py::dict target_dict(const IkTarget& target) {
   py::dict d;
   d["bone"] = target.bone;
@@ -104,29 +111,29 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         return owning_array(std::move(out));
       }, "(#bones, 3) the user's angles, degrees (a keyed bone not posed since shows its track instead)")
       .def("set_angles", [](PyDocument& d, const py::object& bone, const py::object& xzx) {
-        d.execute(set_angles(bone_index(d.rig(), bone), vector3(xzx, "angles")));
+        d.execute(set_angles(bone_of(d, bone), vector3(xzx, "angles")));
       }, py::arg("bone"), py::arg("angles"), "poses one bone (clamped into its limits)")
       .def("limits", [](const PyDocument& d, const py::object& bone) {
-        const Bone& b = d.doc.state.skeleton[bone_index(d.rig(), bone)];
+        const Bone& b = d.doc.state.skeleton[bone_of(d, bone)];
         return py::make_tuple(row(b.xzx_min), row(b.xzx_max));
       }, py::arg("bone"), "(min, max) degrees, ±inf where free")
       .def("set_limits", [](PyDocument& d, const py::object& bone, const py::object& lo, const py::object& hi) {
-        d.execute(set_limits(bone_index(d.rig(), bone), vector3(lo, "min"), vector3(hi, "max")));
+        d.execute(set_limits(bone_of(d, bone), vector3(lo, "min"), vector3(hi, "max")));
       }, py::arg("bone"), py::arg("min"), py::arg("max"))
       .def("keys", [](const PyDocument& d, const py::object& bone) {
         py::list out;
-        if (const Track* track = find_track(d.doc.state, bone_index(d.rig(), bone)))
+        if (const Track* track = find_track(d.doc.state, bone_of(d, bone)))
           for (const Keyframe& key : track->keys) out.append(py::make_tuple(key.first, row(key.second)));
         return out;
       }, py::arg("bone"), "the bone's keys in the current clip: [(time, angles (3,))]")
       .def("insert_key", [](PyDocument& d, const py::object& bone, double time, const py::object& xzx) {
-        const int b = bone_index(d.rig(), bone);
+        const int b = bone_of(d, bone);
         const Eigen::Vector3d angles = xzx.is_none() ? d.doc.state.skeleton[b].xzx : vector3(xzx, "angles");
         d.execute(insert_keys({b}, {angles}, time));
       }, py::arg("bone"), py::arg("time"), py::arg("angles") = py::none(),
          "keys the bone at time (its current angles unless given), replacing a key there")
       .def("delete_key", [](PyDocument& d, const py::object& bone, double time) {
-        d.execute(delete_keys({KeyRef{bone_index(d.rig(), bone), time}}));
+        d.execute(delete_keys({KeyRef{bone_of(d, bone), time}}));
       }, py::arg("bone"), py::arg("time"))
       .def_property_readonly("morph_weights", [](const PyDocument& d) { return d.doc.state.morph_weights; },
                              "the user's morph weights: one list per mesh with targets, one weight per target")
@@ -156,7 +163,7 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         return out;
       }, "IK targets: [{bone, position, pinned}]")
       .def("add_target", [](PyDocument& d, const py::object& bone, const py::object& position) {
-        d.execute(add_ik_target(bone_index(d.rig(), bone), vector3(position, "position")));
+        d.execute(add_ik_target(bone_of(d, bone), vector3(position, "position")));
       }, py::arg("bone"), py::arg("position"))
       .def("move_target", [](PyDocument& d, int index, const py::object& position) {
         d.execute(move_ik_target(index, vector3(position, "position")));
@@ -172,8 +179,8 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
         if (m == std::end(modes)) throw py::value_error("mode is add, subtract, set or smooth, not " + mode);
         if (f == std::end(falloffs)) throw py::value_error("falloff is smooth, linear or constant, not " + falloff);
         WeightStroke stroke;
-        stroke.bone = bone_index(d.rig(), bone);
-        for (const py::handle& b : locked) stroke.locked.push_back(bone_index(d.rig(), b));
+        stroke.bone = bone_of(d, bone);
+        for (const py::handle& b : locked) stroke.locked.push_back(bone_of(d, b));
         stroke.mode = static_cast<BrushMode>(m - std::begin(modes));
         stroke.falloff = static_cast<BrushFalloff>(f - std::begin(falloffs));
         stroke.radius = radius;
@@ -206,7 +213,7 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
           std::vector<std::string> source_names;
           for (const Bone& b : source.skeleton) source_names.push_back(b.name);
           for (const auto& [target, from] : map.cast<py::dict>()) {
-            const int t = bone_index(d.rig(), target);
+            const int t = bone_of(d, target);
             if (from.is_none()) {
               bones[t] = -1;
               continue;
@@ -223,13 +230,54 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
          "Adds a clip of another file played on this rig, as kinema retarget does (bones paired by name; map "
          "overrides pairs, {target bone: source bone or None}); one undo step. Returns the new clip's name.")
       .def("translation_keys", [](const PyDocument& d, const py::object& bone) {
-        const int b = bone_index(d.rig(), bone);
+        const int b = bone_of(d, bone);
         std::vector<std::pair<double, py::array>> out;
         for (const Track& track : d.doc.state.clip().translation_tracks)
           if (track.bone == b)
             for (const Keyframe& key : track.keys) out.emplace_back(key.first, row(key.second));
         return out;
       }, py::arg("bone"), "The current clip's joint offsets of a bone (root motion): (time, offset) pairs.")
+      .def("bone", [](const PyDocument& d, const py::object& bone) {
+        const Bone& b = d.doc.state.skeleton[bone_of(d, bone)];
+        py::dict out;
+        out["name"] = b.name;
+        out["parent"] = b.parent;
+        out["joint"] = row(b.rest_T.translation());
+        out["tip"] = row(b.rest_T * Eigen::Vector3d(b.length, 0, 0));
+        out["length"] = b.length;
+        out["frame"] = owning_array(Eigen::MatrixXd(b.rest_T.linear()));
+        return out;
+      }, py::arg("bone"), "A bone's rest: {name, parent (-1 for a root), joint, tip, length, frame (3×3, its axes "
+         "as columns, the first along the bone)}, in rest space.")
+      .def("move_joint", [](PyDocument& d, const py::object& bone, const py::object& position) {
+        d.execute(move_joint(bone_of(d, bone), vector3(position, "position")));
+      }, py::arg("bone"), py::arg("position"), "Moves a bone's rest joint; its tip stays, a connected parent's tip follows.")
+      .def("move_tip", [](PyDocument& d, const py::object& bone, const py::object& position) {
+        d.execute(move_tip(bone_of(d, bone), vector3(position, "position")));
+      }, py::arg("bone"), py::arg("position"), "Moves a bone's rest tip; its joint stays, connected children's joints follow.")
+      .def("rename_bone", [](PyDocument& d, const py::object& bone, const std::string& name) {
+        d.execute(rename_bone(bone_of(d, bone), name));
+      }, py::arg("bone"), py::arg("name"))
+      .def("add_bone", [](PyDocument& d, const py::object& parent, const py::object& joint, const py::object& tip,
+                          const py::object& name) {
+        const int p = parent.is_none() ? -1 : bone_of(d, parent);
+        const std::string wanted = name.is_none() ? unused_bone_name(d.doc.state.skeleton, "bone") : name.cast<std::string>();
+        d.execute(add_bone(p, vector3(joint, "joint"), vector3(tip, "tip"), wanted));
+        return static_cast<int>(d.doc.state.skeleton.size()) - 1;
+      }, py::arg("parent"), py::arg("joint"), py::arg("tip"), py::arg("name") = py::none(),
+         "Adds a bone from joint to tip under parent (None: a root); it skins nothing until bound. Returns its index.")
+      .def("delete_bone", [](PyDocument& d, const py::object& bone) {
+        d.execute(delete_bone(bone_of(d, bone), static_cast<int>(d.rig().skeleton.size())));
+      }, py::arg("bone"), "Deletes a bone added in Kinema; its children go to its parent.")
+      .def("reparent_bone", [](PyDocument& d, const py::object& bone, const py::object& parent) {
+        d.execute(reparent_bone(bone_of(d, bone), parent.is_none() ? -1 : bone_of(d, parent)));
+      }, py::arg("bone"), py::arg("parent"), "Puts a bone under another (None: a root); it stays where it is.")
+      .def("symmetrise", [](PyDocument& d, const py::object& bones) {
+        std::vector<int> chosen;
+        for (const py::handle& b : bones) chosen.push_back(bone_of(d, b));
+        d.execute(symmetrise_bones(chosen));
+      }, py::arg("bones"), "Mirrors bones across x = 0 onto the other side's by their .L/.R names, adding the "
+         "missing ones, as the editor's Symmetrise.")
       .def("undo", [](PyDocument& d) { return d.history.undo(d.doc.state); }, "undoes the last edit; False when none")
       .def("redo", [](PyDocument& d) { return d.history.redo(d.doc.state); })
       .def_property_readonly("dirty", [](const PyDocument& d) { return d.history.dirty(); }, "unsaved edits")

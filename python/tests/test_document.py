@@ -188,3 +188,42 @@ def test_retarget_adds_a_keyed_clip_with_root_motion_that_undo_takes_back(tmp_pa
         doc.retarget(str(bvh), map={"spine": "Chest"})
     assert doc.undo()
     assert doc.clips == clips
+
+
+def test_skeleton_edits_add_symmetrise_reparent_and_save_and_undo_takes_them_back(tmp_path):
+    doc = kinema.Document.new(FIGURE)
+    hand = doc.bone("hand_l")
+    assert hand["parent"] == doc.bone_names.index("forearm_l")
+    tip = hand["tip"]
+    finger = doc.add_bone("hand_l", tip, tip + [0.06, 0.0, 0.0], name="finger_l")
+    assert doc.bone_names[finger] == "finger_l" and doc.bone("finger_l")["parent"] == doc.bone_names.index("hand_l")
+    doc.set_angles("finger_l", [0.0, 20.0, 0.0])  # an added bone is posed by name like the rig's
+    doc.symmetrise(["finger_l"])
+    mirrored = doc.bone("finger_r")
+    assert mirrored["parent"] == doc.bone_names.index("hand_r")
+    np.testing.assert_allclose(mirrored["joint"], tip * [-1.0, 1.0, 1.0], atol=1e-15)
+    np.testing.assert_allclose(mirrored["tip"], (tip + [0.06, 0.0, 0.0]) * [-1.0, 1.0, 1.0], atol=1e-15)
+    assert abs(np.linalg.det(mirrored["frame"]) - 1.0) < 1e-12
+    doc.reparent_bone("finger_r", "head")
+    assert doc.bone("finger_r")["parent"] == doc.bone_names.index("head")
+    np.testing.assert_array_equal(doc.bone("finger_r")["joint"], mirrored["joint"])  # it stays where it is
+    with pytest.raises(kinema.Error, match="its own ancestor"):
+        doc.reparent_bone("spine", "finger_r")
+    doc.move_tip("finger_l", tip + [0.0, 0.08, 0.0])
+    np.testing.assert_allclose(doc.bone("finger_l")["tip"], tip + [0.0, 0.08, 0.0], atol=1e-15)
+
+    path = tmp_path / "rigged.kinema"
+    doc.save(str(path))
+    back = kinema.Document.open(str(path))
+    assert back.bone_names == doc.bone_names
+    for bone in ("finger_l", "finger_r", "hand_r"):
+        assert back.bone(bone)["parent"] == doc.bone(bone)["parent"]
+        np.testing.assert_array_equal(back.bone(bone)["frame"], doc.bone(bone)["frame"])
+
+    with pytest.raises(kinema.Error, match="one of the rig's"):
+        doc.delete_bone("hand_l")
+    doc.delete_bone("finger_r")
+    assert "finger_r" not in doc.bone_names
+    while doc.undo():
+        pass
+    assert doc.bone_names == kinema.Document.new(FIGURE).bone_names

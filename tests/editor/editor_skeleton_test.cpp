@@ -2,7 +2,8 @@
 // draw a chain of bones inside it, and dragging the selected bone's joint
 // handle moves its joint under the mouse (its tip stays, the connected
 // parent's tip follows) in one undo step, and undo gives back the exact
-// skeleton.
+// skeleton; on the figure, the Skeleton panel's buttons extrude a finger,
+// symmetrise it onto the other hand and reparent it from the parent list.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -113,6 +114,54 @@ TEST(EditorSkeleton, ShiftClicksDrawAChainInsideTheMeshAndAJointDragMovesItUnder
   editor.key("ctrl+z");
   ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 2; })) << editor.log();
   EXPECT_EQ(editor.state()["document"]["bones"], drawn["document"]["bones"]);
+}
+
+// Clicks the named widget once it shows in the dump.
+void click_widget(const Editor& editor, const std::string& name) {
+  ASSERT_TRUE(editor.wait_until([&](const nlohmann::json& s) { return s["ui"]["rects"].contains(name); }))
+      << name << "\n" << editor.log();
+  double x, y;
+  ASSERT_TRUE(editor.centre(name, x, y));
+  editor.click(x, y);
+}
+
+TEST(EditorSkeleton, ThePanelExtrudesSymmetrisesAndReparentsTheSelectedBone) {
+  const std::string dir = kinema_test::scratch_dir("editor_skeleton_panel");
+  std::ofstream(dir + "/setup.txt") << "edit-skeleton on\nselect 7\n";  // hand_l
+  START_EDITOR(editor, kinema_test::source_path("assets/default/figure.json"), dir, {"--script", dir + "/setup.txt"});
+  click_widget(editor, "inspector.skeleton");  // the section starts closed, below the window's fold
+  editor.move(150, 300);
+  for (int wheel = 0; wheel < 10; ++wheel) editor.xdotool("click 5");
+  editor.wait_frames(3);
+  click_widget(editor, "skeleton.extrude");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["document"]["bones"].size() == 17u; }))
+      << editor.log();
+  click_widget(editor, "skeleton.symmetrise");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["document"]["bones"].size() == 18u; }))
+      << editor.log();
+  const nlohmann::json mirrored = editor.state();
+  const auto& bones = mirrored["document"]["bones"];
+  EXPECT_EQ(bones[16]["name"], "hand_l.001");
+  EXPECT_EQ(bones[17]["name"], "hand_r.001");
+  EXPECT_EQ(bones[17]["rest"]["parent"], 11);  // hand_r
+  Eigen::Vector3d left_joint, left_tip, right_joint, right_tip;
+  rest_of(bones[16], left_joint, left_tip);
+  rest_of(bones[17], right_joint, right_tip);
+  const Eigen::Vector3d S(-1, 1, 1);
+  EXPECT_LT((right_joint - left_joint.cwiseProduct(S)).norm(), 1e-12);
+  EXPECT_LT((right_tip - left_tip.cwiseProduct(S)).norm(), 1e-12);
+  EXPECT_EQ(mirrored["undo_depth"], 2);
+
+  // The parent list: the finger goes under the head (bone 3), one undo step.
+  click_widget(editor, "skeleton.parent");
+  click_widget(editor, "skeleton.parent_item.3");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 3; })) << editor.log();
+  const nlohmann::json reparented = editor.state();
+  EXPECT_EQ(reparented["document"]["bones"][16]["rest"]["parent"], 3);
+  EXPECT_EQ(reparented["document"]["bones"][16]["rest"]["T"], bones[16]["rest"]["T"]);  // it stays where it is
+  editor.key("ctrl+z");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 2; })) << editor.log();
+  EXPECT_EQ(editor.state()["document"]["bones"], bones);
 }
 
 }  // namespace

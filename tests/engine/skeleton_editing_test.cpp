@@ -1,13 +1,17 @@
 // Skeleton editing (commands.h, skeleton_commands.cpp): joints and tips move
 // as Blender's Edit Mode moves them and the bind follows, bones are added,
-// renamed and deleted with their keys and targets, every edit undoes
-// exactly, the .kinema file keeps it bit for bit and names a tampered one,
-// and a glTF rig with an added bone still plays its clip and exports.
+// renamed, reparented, symmetrised and deleted with their keys and targets,
+// every edit undoes exactly, the .kinema file keeps it bit for bit and names
+// a tampered one, and a glTF rig with an added or reparented bone still
+// plays its clip and exports.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <tuple>
+#include <utility>
 
+#include "kinema/document/bake_clip.h"
 #include "kinema/document/commands.h"
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
@@ -140,6 +144,7 @@ TEST(SkeletonEditing, TheDocumentFileKeepsAnEditedSkeletonBitForBitAndNamesATamp
   history.execute(doc.state, kinema::rename_bone(0, "hips"));
   history.execute(doc.state, kinema::add_bone(3, Eigen::Vector3d(0, 1.8, 0), Eigen::Vector3d(0, 1.9, 0.05), "hat"));
   history.execute(doc.state, kinema::insert_keys({16}, {Eigen::Vector3d(10, 0, 0)}, 0.25));
+  history.execute(doc.state, kinema::reparent_bone(bone(doc, "hand_r"), 16));  // a rig bone under an added one
   kinema::save_document(doc, dir + "/edited.kinema");
   const Document back = kinema::open_document(dir + "/edited.kinema");
   EXPECT_TRUE(back.state == doc.state);
@@ -161,12 +166,123 @@ TEST(SkeletonEditing, TheDocumentFileKeepsAnEditedSkeletonBitForBitAndNamesATamp
     }
   };
   fails([](nlohmann::json& j) { j["bones"][16].erase("rest"); }, "lists 17 bones but the rig");
-  fails([](nlohmann::json& j) { j["bones"][16]["rest"]["parent"] = 16; }, "a bone listed before it");
-  fails([](nlohmann::json& j) { j["bones"][6]["rest"]["parent"] = 2; }, "keeps its parent");
+  fails([](nlohmann::json& j) { j["bones"][16]["rest"]["parent"] = 16; }, "must be -1 or another of the 17 bones");
+  fails([](nlohmann::json& j) { j["bones"][16]["rest"]["parent"] = 17; }, "must be -1 or another of the 17 bones");
+  fails([](nlohmann::json& j) { j["bones"][6]["rest"]["parent"] = 7; }, "parent cycle");  // hand_l hangs under it
   fails([](nlohmann::json& j) { j["bones"][16]["rest"]["T"][0] = 2.0; }, "is not a rotation");
   fails([](nlohmann::json& j) { j["bones"][16]["rest"]["length"] = 0; }, "must be positive");
   fails([](nlohmann::json& j) { j["bones"][16]["name"] = "spine"; }, "a second bone named \"spine\"");
   fails([](nlohmann::json& j) { j["bones"][0]["rig_name"] = "root"; }, "does not match bone \"pelvis\"");
+}
+
+TEST(SkeletonEditing, ReparentingKeepsTheRestChangesWhatTheBoneFollowsAndRefusesACycle) {
+  Document doc = figure();
+  History history;
+  const kinema::DocumentState before = doc.state;
+  const int hand = bone(doc, "hand_l"), forearm = bone(doc, "forearm_l"), neck = bone(doc, "neck"),
+            head = bone(doc, "head"), spine = bone(doc, "spine");
+  history.execute(doc.state, kinema::reparent_bone(hand, head));
+  EXPECT_EQ(doc.state.skeleton[hand].parent, head);
+  EXPECT_TRUE(doc.state.skeleton[hand].rest_T.matrix() == before.skeleton[hand].rest_T.matrix());
+  const kinema::Model model = kinema::document_model(doc);
+  EXPECT_TRUE(model.skeleton_edited);
+  // The hand no longer follows the forearm but the head, which follows the neck.
+  kinema::Skeleton bent = model.skeleton;
+  bent[forearm].xzx = Eigen::Vector3d(0, 40, 0);
+  EXPECT_LT((kinema::model_pose_of(model, bent).T[hand].matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-12);
+  bent = model.skeleton;
+  bent[neck].xzx = Eigen::Vector3d(10, 30, 0);
+  const kinema::ModelPose pose = kinema::model_pose_of(model, bent);
+  EXPECT_GT((pose.T[hand].matrix() - Eigen::Matrix4d::Identity()).norm(), 0.1);
+  EXPECT_LT((pose.T[hand].matrix() - pose.T[head].matrix()).norm(), 1e-12);
+
+  EXPECT_THROW(history.execute(doc.state, kinema::reparent_bone(spine, hand)), kinema::Error);  // hand hangs under spine
+  EXPECT_THROW(history.execute(doc.state, kinema::reparent_bone(hand, hand)), kinema::Error);
+  EXPECT_THROW(history.execute(doc.state, kinema::reparent_bone(hand, 16)), kinema::Error);
+  history.execute(doc.state, kinema::reparent_bone(hand, -1));
+  EXPECT_EQ(doc.state.skeleton[hand].parent, -1);
+  while (history.undo(doc.state)) {
+  }
+  EXPECT_TRUE(doc.state == before);
+}
+
+TEST(SkeletonEditing, SymmetrisingMirrorsJointsTipsParentsAndLimitsAndAddsTheMissingBones) {
+  Document doc = figure();
+  History history;
+  const int forearm = bone(doc, "forearm_l"), hand = bone(doc, "hand_l"), forearm_r = bone(doc, "forearm_r"),
+            hand_r = bone(doc, "hand_r");
+  // Make the left arm unlike the right: a moved elbow, limits, and a finger.
+  history.execute(doc.state, kinema::move_joint(forearm, joint(doc.state.skeleton[forearm]) + Eigen::Vector3d(0.02, -0.05, 0.04)));
+  history.execute(doc.state, kinema::set_limits(forearm, Eigen::Vector3d(-10, -20, -30), Eigen::Vector3d(40, 50, 60)));
+  const Eigen::Vector3d end = tip(doc.state.skeleton[hand]);
+  history.execute(doc.state, kinema::add_bone(hand, end, end + Eigen::Vector3d(0.06, -0.02, 0.03),
+                                              kinema::unused_bone_name(doc.state.skeleton, "hand_l")));
+  const int finger = static_cast<int>(doc.state.skeleton.size()) - 1;
+  ASSERT_EQ(doc.state.skeleton[finger].name, "hand_l.001");
+  const kinema::DocumentState before = doc.state;
+
+  history.execute(doc.state, kinema::symmetrise_bones({forearm, hand, finger}));
+  const kinema::Skeleton& k = doc.state.skeleton;
+  ASSERT_EQ(k.size(), before.skeleton.size() + 1);
+  const int finger_r = finger + 1;
+  EXPECT_EQ(k[finger_r].name, "hand_r.001");
+  EXPECT_EQ(k[finger_r].parent, hand_r);
+  EXPECT_EQ(k[finger_r].weight_index, -1);
+  const Eigen::Vector3d S(-1, 1, 1);
+  for (const auto& [left, right] : {std::pair{forearm, forearm_r}, {hand, hand_r}, {finger, finger_r}}) {
+    EXPECT_LT((joint(k[right]) - joint(k[left]).cwiseProduct(S)).norm(), 1e-15) << k[right].name;
+    EXPECT_LT((tip(k[right]) - tip(k[left]).cwiseProduct(S)).norm(), 1e-15) << k[right].name;
+    EXPECT_NEAR(k[right].rest_T.linear().determinant(), 1.0, 1e-12);
+  }
+  EXPECT_EQ(k[forearm_r].parent, bone(doc, "upper_arm_r"));  // the rig's parent, itself mirrored by name
+  EXPECT_EQ(k[forearm_r].weight_index, before.skeleton[forearm_r].weight_index);  // the rig's weights stay
+  EXPECT_EQ(k[forearm_r].xzx_min, Eigen::Vector3d(-40, -20, -60));
+  EXPECT_EQ(k[forearm_r].xzx_max, Eigen::Vector3d(10, 50, 30));
+
+  // Angles (a, b, c) on the left and (-a, b, -c) on the right pose mirror images.
+  const kinema::Model model = kinema::document_model(doc);
+  kinema::Skeleton posed = model.skeleton;
+  for (const auto& [left, right, xzx] : {std::tuple{forearm, forearm_r, Eigen::Vector3d(25, 35, -15)},
+                                         {hand, hand_r, Eigen::Vector3d(-30, 20, 10)},
+                                         {finger, finger_r, Eigen::Vector3d(15, -40, 5)}}) {
+    posed[left].xzx = xzx;
+    posed[right].xzx = xzx.cwiseProduct(Eigen::Vector3d(-1, 1, -1));
+  }
+  const kinema::ModelPose pose = kinema::model_pose_of(model, posed);
+  const Eigen::Vector3d left_tip = pose.T[finger] * tip(k[finger]), right_tip = pose.T[finger_r] * tip(k[finger_r]);
+  EXPECT_GT((left_tip - tip(k[finger])).norm(), 0.05);
+  EXPECT_LT((right_tip - left_tip.cwiseProduct(S)).norm(), 1e-12);
+
+  // Symmetrising again changes nothing; both sides at once, or only bones on the plane, are refused.
+  kinema::DocumentState once = doc.state;
+  history.execute(doc.state, kinema::symmetrise_bones({forearm, hand, finger}));
+  EXPECT_TRUE(doc.state == once);
+  EXPECT_THROW(history.execute(doc.state, kinema::symmetrise_bones({forearm, forearm_r})), kinema::Error);
+  EXPECT_THROW(history.execute(doc.state, kinema::symmetrise_bones({bone(doc, "spine")})), kinema::Error);
+  history.undo(doc.state);
+  history.undo(doc.state);
+  EXPECT_TRUE(doc.state == before);
+}
+
+TEST(SkeletonEditing, AGltfRigWhoseBonesHangUnderAnAddedOneOrARootPlaysItsClipAsBefore) {
+  Document doc = kinema::open_document(kinema_test::source_path("assets/morph/blob.gltf"));
+  History history;
+  const int neck = bone(doc, "neck"), head = bone(doc, "head");
+  const kinema::ModelPose was = kinema::model_pose_at(kinema::document_model(doc), 0, 0.3);
+  const std::vector<kinema::Track> baked = kinema::bake_clip(doc, 0);
+  const Eigen::Vector3d base = joint(doc.state.skeleton[neck]);
+  history.execute(doc.state, kinema::add_bone(-1, base - Eigen::Vector3d(0, 0.2, 0), base, "collar"));
+  history.execute(doc.state, kinema::reparent_bone(neck, 2));
+  history.execute(doc.state, kinema::reparent_bone(head, -1));  // its parent's node is no longer its parent
+  const kinema::ModelPose now = kinema::model_pose_at(kinema::document_model(doc), 0, 0.3);
+  for (const int b : {neck, head}) EXPECT_LT((now.T[b].matrix() - was.T[b].matrix()).norm(), 1e-12) << b;
+  EXPECT_LT((now.T[2].matrix() - Eigen::Matrix4d::Identity()).norm(), 1e-15);  // collar: no motion of its own
+  const std::vector<kinema::Track> rebaked = kinema::bake_clip(doc, 0);
+  ASSERT_EQ(rebaked.size(), baked.size());
+  for (std::size_t t = 0; t < baked.size(); ++t) {
+    EXPECT_EQ(rebaked[t].bone, baked[t].bone);
+    EXPECT_GE(rebaked[t].keys.size(), baked[t].keys.size());  // the head's times now include the neck's
+  }
 }
 
 TEST(SkeletonEditing, AGltfRigWithAnAddedBonePlaysItsClipAndExportsRebuilt) {

@@ -372,6 +372,9 @@ TEST(MirrorNames, SidesSwapAsBlenderPairsThemAndCentreBonesKeepTheirNames) {
   EXPECT_EQ(kinema::mirrored_name("LeftArm"), "RightArm");
   EXPECT_EQ(kinema::mirrored_name("b_Right_Leg"), "b_Left_Leg");
   EXPECT_EQ(kinema::mirrored_name("RIGHT_FOOT"), "LEFT_FOOT");
+  EXPECT_EQ(kinema::mirrored_name("hand.L.001"), "hand.R.001");  // a copy's number stays at the end
+  EXPECT_EQ(kinema::mirrored_name("hand_l.002"), "hand_r.002");
+  EXPECT_EQ(kinema::mirrored_name("spine.001"), "spine.001");
   EXPECT_EQ(kinema::mirrored_name("spine"), "spine");
   EXPECT_EQ(kinema::mirrored_name("Ball"), "Ball");  // no separator before the L: not a side
 }

@@ -156,6 +156,18 @@ Command rename_bone(int bone, const std::string& name);
 Command add_bone(int parent, const Eigen::Vector3d& joint, const Eigen::Vector3d& tip, const std::string& name);
 // rig_bones: how many bones the rig has (the ones that cannot be deleted).
 Command delete_bone(int bone, int rig_bones);
+// Reparenting keeps the bone where it is (Blender's Keep Offset) and changes
+// only the chain it follows when posed; a bone cannot go under itself or one
+// of its descendants. Any bone, the rig's too: its weights and keys stay.
+Command reparent_bone(int bone, int parent);
+// Blender's Symmetrize: each of `bones` with a side in its name
+// (mirror_names.h) gives the bone of the other side its mirror image across
+// the plane x = 0 of rest space, adding that bone when there is none: joint,
+// tip, roll, a parent on the other side where the parent has one, and
+// limits, the bend's kept and the twists' turned round, so that angles
+// (a, b, c) on one side mirror as (−a, b, −c) on the other. Bones on the
+// plane are left; both sides of a pair cannot be chosen at once.
+Command symmetrise_bones(const std::vector<int>& bones);
 // A name for a new bone: "bone", "bone.001", ... the first none has (Blender's scheme).
 std::string unused_bone_name(const Skeleton& skeleton, const std::string& wanted);
 

@@ -12,6 +12,7 @@
 #include "kinema/offline/json_limits.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
+#include "kinema/runtime/parents_first_order.h"
 
 namespace kinema {
 
@@ -185,16 +186,15 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
 }
 
 // A bone's rest when the skeleton was edited: {"parent", "length", "T": the
-// top three rows of rest_T}. A rig bone keeps its parent (its clip channels
-// and weights hang on it); an added bone's parent comes before it. rest_T
+// top three rows of rest_T}. The parent is -1 or any bone (reparenting leaves
+// the order as it was); cycles are checked once every bone is read. rest_T
 // must be rigid (a rotation within 1e-9, finite) and the length finite, and
 // above zero for an added bone.
-void read_rest(const Reader& r, const json& rest, const std::string& at, std::size_t i, const Skeleton& rig, Bone& bone) {
+void read_rest(const Reader& r, const json& rest, const std::string& at, std::size_t i, std::size_t bones,
+               const Skeleton& rig, Bone& bone) {
   const int parent = r.integer(r.member(rest, "parent", at), at + ".parent");
-  if (i < rig.size() && parent != rig[i].parent)
-    r.fail(at + ".parent", "a bone of the rig keeps its parent, " + std::to_string(rig[i].parent));
-  if (i >= rig.size() && (parent < -1 || parent >= static_cast<int>(i)))
-    r.fail(at + ".parent", "must be -1 or a bone listed before it");
+  if (parent < -1 || parent >= static_cast<int>(bones) || parent == static_cast<int>(i))
+    r.fail(at + ".parent", "must be -1 or another of the " + std::to_string(bones) + " bones");
   const double length = r.number(r.member(rest, "length", at), at + ".length");
   if (length < 0 || (i >= rig.size() && length == 0)) r.fail(at + ".length", "must be positive");
   const json& T = r.array(r.member(rest, "T", at), at + ".T");
@@ -479,9 +479,10 @@ std::string document_to_json(const Document& doc, const std::string& path) {
     const Bone& b = doc.state.skeleton[i];
     json entry = {{"name", b.name}, {"xzx", vec(b.xzx)}, {"xzx_min", vec(b.xzx_min)},
                   {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}};
-    // Skeleton edits: a bone added here, or one of the rig's moved or renamed.
+    // Skeleton edits: a bone added here, or one of the rig's moved, reparented or renamed.
     const bool added = i >= rig_bones.size();
-    if (added || b.rest_T.matrix() != rig_bones[i].rest_T.matrix() || b.length != rig_bones[i].length) {
+    if (added || b.parent != rig_bones[i].parent || b.rest_T.matrix() != rig_bones[i].rest_T.matrix() ||
+        b.length != rig_bones[i].length) {
       json rest = json::array();
       for (int row = 0; row < 3; ++row)
         for (int col = 0; col < 4; ++col) rest.push_back(b.rest_T.matrix()(row, col));
@@ -580,7 +581,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     Bone& bone = s.skeleton[i];
     bone.name = name.get<std::string>();
     if (!names.insert(bone.name).second) r.fail(at + ".name", "a second bone named \"" + bone.name + "\"");
-    if (b.contains("rest")) read_rest(r, b["rest"], at + ".rest", i, rig, bone);
+    if (b.contains("rest")) read_rest(r, b["rest"], at + ".rest", i, bones.size(), rig, bone);
     bone.xzx_min = r.vector(r.member(b, "xzx_min", at), at + ".xzx_min", -kInf);
     bone.xzx_max = r.vector(r.member(b, "xzx_max", at), at + ".xzx_max", kInf);
     bone.xzx = r.vector(r.member(b, "xzx", at), at + ".xzx");
@@ -590,6 +591,11 @@ void document_from_json(const std::string& text, const std::string& path, Docume
         r.fail(at + ".xzx", "angle " + std::to_string(a + 1) + " lies outside its limits");
     }
     s.posed[i] = r.boolean(r.member(b, "posed", at), at + ".posed");
+  }
+  try {
+    parents_first_order(s.skeleton);
+  } catch (const Error& e) {
+    r.fail("bones", e.place() + ": " + e.problem());
   }
   read_morph_state(r, root, doc, s);
   s.clips.clear();

@@ -9,7 +9,7 @@ Model document_model(const Document& doc) {
   const Skeleton& rig = doc.rig->skeleton;
   model.skeleton_edited = model.skeleton.size() != rig.size();
   for (std::size_t b = 0; b < rig.size() && !model.skeleton_edited; ++b)
-    model.skeleton_edited = model.skeleton[b].name != rig[b].name ||
+    model.skeleton_edited = model.skeleton[b].name != rig[b].name || model.skeleton[b].parent != rig[b].parent ||
                             model.skeleton[b].rest_T.matrix() != rig[b].rest_T.matrix() ||
                             model.skeleton[b].length != rig[b].length;
   // The document's weights are what every clip's untouched targets show.

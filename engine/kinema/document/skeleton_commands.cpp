@@ -6,6 +6,9 @@
 
 #include "kinema/document/command_checks.h"
 #include "kinema/document/commands.h"
+#include "kinema/rigging/mirror_names.h"
+#include "kinema/runtime/error.h"
+#include "kinema/runtime/parents_first_order.h"
 
 namespace kinema {
 namespace {
@@ -146,6 +149,95 @@ Command delete_bone(int bone, int rig_bones) {
             for (IkTarget& t : s.targets) t.bone = moved(t.bone);
             s.skeleton = std::move(bones);
             s.posed = std::move(posed);
+          }};
+}
+
+Command reparent_bone(int bone, int parent) {
+  const std::string label = "Reparent bone " + std::to_string(bone);
+  return {label, "", [=](DocumentState& s) {
+            check_bone(s, bone, label);
+            if (parent != -1) check_bone(s, parent, label);
+            for (int p = parent; p >= 0; p = s.skeleton[p].parent)
+              if (p == bone)
+                reject(label, "bone \"" + s.skeleton[parent].name + "\" hangs under \"" + s.skeleton[bone].name +
+                                  "\": a bone cannot be its own ancestor");
+            s.skeleton[bone].parent = parent;
+          }};
+}
+
+namespace {
+
+// Across the plane x = 0 of rest space. A frame's columns become (S·x, S·y,
+// −S·z) with S = diag(−1, 1, 1), a rotation again, so that the bone's axis
+// mirrors and the angles (a, b, c) of one side pose the other as (−a, b, −c):
+// the bend keeps its limits and the twists' limits turn round.
+Eigen::Affine3d mirrored_rest(const Eigen::Affine3d& rest) {
+  const Eigen::Matrix3d S = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+  Eigen::Affine3d out = Eigen::Affine3d::Identity();
+  out.linear() = S * rest.linear() * Eigen::Vector3d(1, 1, -1).asDiagonal();
+  out.translation() = S * rest.translation();
+  return out;
+}
+
+int bone_named(const Skeleton& skeleton, const std::string& name) {
+  for (std::size_t b = 0; b < skeleton.size(); ++b)
+    if (skeleton[b].name == name) return static_cast<int>(b);
+  return -1;
+}
+
+}  // namespace
+
+Command symmetrise_bones(const std::vector<int>& bones) {
+  const std::string label = "Symmetrise " + std::to_string(bones.size()) + " bone" + (bones.size() == 1 ? "" : "s");
+  return {label, "", [=](DocumentState& s) {
+            std::vector<char> chosen(s.skeleton.size(), 0);
+            for (const int b : bones) {
+              check_bone(s, b, label);
+              chosen[b] = 1;
+            }
+            for (const int b : bones) {
+              const int other = bone_named(s.skeleton, mirrored_name(s.skeleton[b].name));
+              if (other >= 0 && other != b && chosen[other])
+                reject(label, "both \"" + s.skeleton[b].name + "\" and \"" + s.skeleton[other].name +
+                                  "\" are chosen: symmetrise one side onto the other");
+            }
+            // Parents first, so that a chain's mirrored parent exists before its children.
+            bool any = false;
+            for (const int b : parents_first_order(s.skeleton)) {
+              if (b >= static_cast<int>(chosen.size()) || !chosen[b]) continue;
+              const Bone source = s.skeleton[b];
+              const std::string name = mirrored_name(source.name);
+              if (name == source.name) continue;  // on the plane: nothing to mirror onto
+              any = true;
+              int other = bone_named(s.skeleton, name);
+              if (other < 0) {
+                Bone added;
+                added.name = name;
+                s.skeleton.push_back(added);
+                s.posed.push_back(0);
+                other = static_cast<int>(s.skeleton.size()) - 1;
+              }
+              Bone& target = s.skeleton[other];
+              target.rest_T = mirrored_rest(source.rest_T);
+              target.length = source.length;
+              if (source.parent >= 0) {
+                const int mirrored_parent = bone_named(s.skeleton, mirrored_name(s.skeleton[source.parent].name));
+                target.parent = mirrored_parent >= 0 ? mirrored_parent : source.parent;
+              } else {
+                target.parent = -1;
+              }
+              const Eigen::Vector3d flip(-1, 1, -1);
+              Eigen::Vector3d lo = source.xzx_max.cwiseProduct(flip), hi = source.xzx_min.cwiseProduct(flip);
+              lo[1] = source.xzx_min[1];
+              hi[1] = source.xzx_max[1];
+              set_limits(other, lo, hi).apply(s);
+            }
+            if (!any) reject(label, "no chosen bone has a side in its name (.L, _R, Left, Right...)");
+            try {
+              parents_first_order(s.skeleton);
+            } catch (const Error&) {
+              reject(label, "the mirrored parents would make a bone its own ancestor");
+            }
           }};
 }
 

@@ -30,9 +30,7 @@ std::string swapped_word(const std::string& word) {
   return out;
 }
 
-}  // namespace
-
-std::string mirrored_name(const std::string& name) {
+std::string mirrored_unnumbered(const std::string& name) {
   const std::size_t n = name.size();
   if (n >= 3 && separator(name[n - 2]) && swapped_side(name[n - 1])) {
     std::string out = name;
@@ -53,6 +51,18 @@ std::string mirrored_name(const std::string& name) {
     return name.substr(0, at) + swapped_word(name.substr(at, length)) + name.substr(at + length);
   }
   return name;
+}
+
+}  // namespace
+
+std::string mirrored_name(const std::string& full_name) {
+  // A number Blender adds to a copy ("hand.L.001") stays after the side.
+  std::size_t end = full_name.size();
+  while (end > 0 && std::isdigit(static_cast<unsigned char>(full_name[end - 1]))) --end;
+  const bool numbered = end < full_name.size() && end > 1 && full_name[end - 1] == '.';
+  const std::string name = numbered ? full_name.substr(0, end - 1) : full_name;
+  const std::string number = numbered ? full_name.substr(end - 1) : "";
+  return mirrored_unnumbered(name) + number;
 }
 
 int mirrored_bone(const Skeleton& skeleton, int bone) {

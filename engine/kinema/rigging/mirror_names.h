@@ -3,7 +3,8 @@
 // them for X-mirror and symmetrise: a side marker L/R (any case) after or
 // before a separator (. _ - or space) at either end of the name ("arm.L",
 // "arm_r", "L_arm"), or the words Left/Right (any case) anywhere ("LeftArm",
-// "b_Right_Leg"), swapped.
+// "b_Right_Leg"), swapped; a copy's number after a dot ("hand.L.001")
+// stays at the end.
 //
 // mirrored_name  the name with its side swapped; the name itself when it has
 //                no side (a bone on the symmetry plane: a spine, a head)

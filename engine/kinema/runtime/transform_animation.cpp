@@ -217,7 +217,11 @@ void sample_bone_motion(const TransformAnimation& animation, const Skeleton& ske
       motion[b] = Eigen::Affine3d::Identity();
       continue;
     }
-    const int node = animation.bone_node[b], parent = skeleton[b].parent;
+    // Bones added in between have no motion, so the motion is the one from
+    // the nearest ancestor the file has (a reparented bone may hang under an added one).
+    int parent = skeleton[b].parent;
+    while (parent >= static_cast<int>(animation.bone_node.size())) parent = skeleton[parent].parent;
+    const int node = animation.bone_node[b];
     if (parent < 0) {
       motion[b] = node_global[node] * animation.inverse_bind[b];
       continue;
