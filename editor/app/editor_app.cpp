@@ -309,6 +309,7 @@ class EditorApp {
     skinner_.upload(skin, rig.V, rig.N, rig.skeleton.size());
     if (!rig.morphs.empty()) skinner_.upload_morphs(rig.morphs);
     renderer_.set_mesh(skinner_, rig.F, skin);
+    onion_.set_skin(skin);  // the ghosts pose with the painted weights too
     std::vector<Material> materials = rig.materials;
     if (textures_)  // still decoding: drawn in their colours until upload_textures
       for (Material& m : materials) m.base_colour_texture = -1;

@@ -14,6 +14,15 @@ void OnionSkinPass::set_mesh(std::shared_ptr<const Model> rig) {
   skinners_.clear();
   recorded_ = prepared_ = 0;
   rig_ = std::move(rig);
+  skin_ = rig_ ? &rig_->skin : nullptr;
+}
+
+void OnionSkinPass::set_skin(const CompactSkin& skin) {
+  skin_ = &skin;
+  for (const auto& skinner : skinners_) {
+    skinner->upload(skin, rig_->V, rig_->N, rig_->skeleton.size());
+    if (!rig_->morphs.empty()) skinner->upload_morphs(rig_->morphs);
+  }
 }
 
 void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
@@ -23,7 +32,7 @@ void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
   ghost_poses(s.doc, s.ghosts, poses_, morphs_);
   while (skinners_.size() < s.ghosts.size()) {
     auto skinner = std::make_unique<gpu::GpuSkinner>(context_);
-    skinner->upload(rig_->skin, rig_->V, rig_->N, rig_->skeleton.size());
+    skinner->upload(*skin_, rig_->V, rig_->N, rig_->skeleton.size());
     if (!rig_->morphs.empty()) skinner->upload_morphs(rig_->morphs);
     skinners_.push_back(std::move(skinner));
   }

@@ -28,6 +28,10 @@ class OnionSkinPass {
   // A new rig (or none, for a rig without a skinned mesh): the old skinners go.
   // The device must be idle.
   void set_mesh(std::shared_ptr<const Model> rig);
+  // The skin the ghosts pose with, the mesh's (Session::skin: the rig's or
+  // the painted weights'), which must outlive its use: ghosts made already
+  // take it at once, new ones when made. The device must be idle.
+  void set_skin(const CompactSkin& skin);
   void prepare(const Session& s, gpu::SceneView& view);
   void record(VkCommandBuffer cmd);
   // GPU time of the last completed frame's ghost dispatches, summed; -1 when it had none.
@@ -36,6 +40,7 @@ class OnionSkinPass {
  private:
   const gpu::Context& context_;
   std::shared_ptr<const Model> rig_;
+  const CompactSkin* skin_ = nullptr;  // rig_->skin until set_skin
   std::vector<std::unique_ptr<gpu::GpuSkinner>> skinners_;
   std::vector<Transforms> poses_;
   std::vector<MorphWeights> morphs_;
