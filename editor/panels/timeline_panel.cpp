@@ -23,18 +23,11 @@ void clip_controls(Session& s, UiState& ui) {
     ImGui::EndCombo();
   }
   note(ui, "clip.combo");
-  auto unused_name = [&](const std::string& stem) {
-    for (int n = 1;; ++n) {
-      const std::string name = stem + " " + std::to_string(n);
-      if (std::none_of(state.clips.begin(), state.clips.end(), [&](const DocumentClip& c) { return c.name == name; }))
-        return name;
-    }
-  };
   ImGui::SameLine();
-  if (ImGui::Button("+##clip") && s.execute(add_clip(unused_name("clip"), clip_length))) s.after_clip_change();
+  if (ImGui::Button("+##clip") && s.execute(add_clip(unused_clip_name(state, "clip"), clip_length))) s.after_clip_change();
   note(ui, "clip.add");
   ImGui::SameLine();
-  if (ImGui::Button("dup##clip") && s.execute(duplicate_clip(state.current, unused_name(clip_name)))) s.after_clip_change();
+  if (ImGui::Button("dup##clip") && s.execute(duplicate_clip(state.current, unused_clip_name(state, clip_name)))) s.after_clip_change();
   note(ui, "clip.duplicate");
   ImGui::SameLine();
   if (ImGui::Button("del##clip") && s.execute(delete_clip(state.current))) s.after_clip_change();

@@ -259,8 +259,10 @@ TEST(EditorWindow, TheIkClipAndInterpolationWidgetsEditTheDocumentAndUndo) {
   const std::size_t clips = opened["document"]["clips"].size();
   click("clip.add");
   EXPECT_EQ(editor.state()["document"]["clips"].size(), clips + 1);
+  EXPECT_EQ(editor.state()["document"]["clips"][clips]["name"], "clip");
   click("clip.duplicate");
   EXPECT_EQ(editor.state()["document"]["clips"].size(), clips + 2);
+  EXPECT_EQ(editor.state()["document"]["clips"][clips + 1]["name"], "clip 2");  // the copy of "clip"
   click("clip.delete");
   EXPECT_EQ(editor.state()["document"]["clips"].size(), clips + 1);
 

@@ -442,6 +442,16 @@ Command replace_tracks(const std::vector<Track>& tracks, const std::string& labe
           }};
 }
 
+std::string unused_clip_name(const DocumentState& state, const std::string& wanted) {
+  const auto taken = [&](const std::string& name) {
+    return std::any_of(state.clips.begin(), state.clips.end(), [&](const DocumentClip& c) { return c.name == name; });
+  };
+  const std::string base = wanted.empty() ? "clip" : wanted;
+  std::string name = base;
+  for (int k = 2; taken(name); ++k) name = base + " " + std::to_string(k);
+  return name;
+}
+
 Command add_clip(const std::string& name, double length) {
   const std::string label = "Add clip \"" + name + "\"";
   return {label, "", [=](DocumentState& s) {

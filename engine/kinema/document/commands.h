@@ -184,6 +184,9 @@ Command rename_clip(int clip, const std::string& name);
 Command duplicate_clip(int clip, const std::string& name);  // the copy follows the original
 Command delete_clip(int clip);
 Command choose_clip(int clip);
+// A name for a new clip: `wanted` ("clip" when empty), or `wanted 2`,
+// `wanted 3`... the first no clip of the document has.
+std::string unused_clip_name(const DocumentState& state, const std::string& wanted);
 
 // The current clip's timeline: its preview range and markers, times in
 // [0, its length]. A range starts before it ends; marker names are unique

@@ -8,6 +8,7 @@
 #include "kinema/offline/json_limits.h"
 #include "kinema/retargeting/bone_map.h"
 #include "kinema/retargeting/retarget_job.h"
+#include "kinema/runtime/bone_named.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/pose_at.h"
 
@@ -36,12 +37,6 @@ std::vector<double> sample_times(const Clip& clip) {
   std::sort(times.begin(), times.end());
   times.erase(std::unique(times.begin(), times.end()), times.end());
   return times;
-}
-
-int bone_named(const Skeleton& skeleton, const std::string& name) {
-  for (std::size_t b = 0; b < skeleton.size(); ++b)
-    if (skeleton[b].name == name) return static_cast<int>(b);
-  return -1;
 }
 
 }  // namespace
@@ -129,16 +124,6 @@ void read_bone_map_file(const std::string& path, const Skeleton& target, const S
     std::replace(map.begin(), map.end(), s, -1);
     map[t] = s;
   }
-}
-
-std::string unused_clip_name(const DocumentState& state, const std::string& wanted) {
-  const auto taken = [&](const std::string& name) {
-    return std::any_of(state.clips.begin(), state.clips.end(), [&](const DocumentClip& c) { return c.name == name; });
-  };
-  const std::string base = wanted.empty() ? "retargeted" : wanted;
-  std::string name = base;
-  for (int k = 2; taken(name); ++k) name = base + " " + std::to_string(k);
-  return name;
 }
 
 }  // namespace kinema

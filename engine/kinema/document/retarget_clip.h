@@ -43,8 +43,4 @@ std::vector<int> recorded_bone_map(const RetargetRecord& record, const Skeleton&
 void read_bone_map_file(const std::string& path, const Skeleton& target, const Skeleton& source,
                         std::vector<int>& map);
 
-// A name for a new clip: `wanted`, or `wanted 2`, `wanted 3`... the first no
-// clip of the document has.
-std::string unused_clip_name(const DocumentState& state, const std::string& wanted);
-
 }  // namespace kinema

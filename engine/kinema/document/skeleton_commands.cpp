@@ -7,6 +7,7 @@
 #include "kinema/document/command_checks.h"
 #include "kinema/document/commands.h"
 #include "kinema/rigging/mirror_names.h"
+#include "kinema/runtime/bone_named.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/parents_first_order.h"
 
@@ -177,12 +178,6 @@ Eigen::Affine3d mirrored_rest(const Eigen::Affine3d& rest) {
   out.linear() = S * rest.linear() * Eigen::Vector3d(1, 1, -1).asDiagonal();
   out.translation() = S * rest.translation();
   return out;
-}
-
-int bone_named(const Skeleton& skeleton, const std::string& name) {
-  for (std::size_t b = 0; b < skeleton.size(); ++b)
-    if (skeleton[b].name == name) return static_cast<int>(b);
-  return -1;
 }
 
 }  // namespace

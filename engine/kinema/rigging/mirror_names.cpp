@@ -2,6 +2,8 @@
 
 #include <cctype>
 
+#include "kinema/runtime/bone_named.h"
+
 namespace kinema {
 namespace {
 
@@ -67,10 +69,8 @@ std::string mirrored_name(const std::string& full_name) {
 
 int mirrored_bone(const Skeleton& skeleton, int bone) {
   const std::string other = mirrored_name(skeleton[bone].name);
-  if (other == skeleton[bone].name) return bone;
-  for (std::size_t i = 0; i < skeleton.size(); ++i)
-    if (skeleton[i].name == other) return static_cast<int>(i);
-  return bone;
+  const int found = other == skeleton[bone].name ? -1 : bone_named(skeleton, other);
+  return found >= 0 ? found : bone;
 }
 
 }  // namespace kinema
