@@ -6,6 +6,7 @@
 
 #include "kinema/offline/export_gltf.h"
 #include "kinema/offline/gltf_meshopt_encode.h"
+#include "kinema/runtime/bounding_box_diagonal.h"
 #include "kinema/runtime/pose_at.h"
 
 namespace kinema::gltf_export {
@@ -158,7 +159,7 @@ std::vector<LocalTRS> interpolate(const std::vector<LocalTRS>& a, const std::vec
 }
 
 double model_size(const Eigen::MatrixXd& V) {
-  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const double diagonal = bounding_box_diagonal(V);
   return diagonal > 0.0 ? diagonal : 1.0;
 }
 

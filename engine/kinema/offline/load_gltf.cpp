@@ -16,6 +16,7 @@
 #include "kinema/offline/gltf_document.h"
 #include "kinema/offline/gltf_rig_nodes.h"
 #include "kinema/offline/gltf_unkept.h"
+#include "kinema/runtime/bounding_box_diagonal.h"
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/per_vertex_normals.h"
@@ -658,7 +659,7 @@ Eigen::Matrix3d frame_along(const Eigen::Vector3d& x, const Eigen::Matrix3d& bin
 // mesh's bounding-box diagonal.
 void rest_frames(const Bones& bones, const Hierarchy& h, const Eigen::MatrixXd& V, Skeleton& skeleton) {
   const int count = static_cast<int>(skeleton.size());
-  const double diagonal = (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+  const double diagonal = bounding_box_diagonal(V);
   const double apart = 1e-9 * std::max(diagonal, 1.0);
   std::vector<int> order(count);
   for (int b = 0; b < count; ++b) order[b] = b;

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "kinema/rigging/triangle_bvh.h"
+#include "kinema/runtime/bounding_box_diagonal.h"
 #include "kinema/runtime/compact_skin.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/thread_pool.h"
@@ -46,8 +47,6 @@ Eigen::Vector3d closest_on_segment(const Segment& s, const Eigen::Vector3d& p, b
   if (behind) *behind = along < -1e-9;
   return s.a + std::clamp(along, 0.0, 1.0) * d;
 }
-
-double mesh_size(const Eigen::MatrixXd& V) { return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm(); }
 
 // One index per distinct position: seams split vertices that the solve must join.
 std::vector<int> weld_by_position(const Eigen::MatrixXd& V, int& welded_count) {
@@ -101,7 +100,7 @@ void BoneHeatJob::Validate() const {
       reject("bones " + (*skeleton)[place->second].name + " and " + (*skeleton)[s.bone].name +
              " share weight column " + std::to_string(s.column));
   }
-  const double size = mesh_size(*V);
+  const double size = bounding_box_diagonal(*V);
   double nearest = INFINITY;
   for (Eigen::Index j = 0; j < V->rows() && nearest > size; ++j) {
     const Eigen::Vector3d p = V->row(j).transpose();
@@ -119,7 +118,7 @@ void BoneHeatJob::Run() {
   const std::vector<Segment> sources = heat_sources(bones);
   int columns = 0;
   for (const Segment& s : sources) columns = std::max(columns, s.column + 1);
-  const double size = mesh_size(*V);
+  const double size = bounding_box_diagonal(*V);
 
   int count = 0;
   const std::vector<int> welded = weld_by_position(*V, count);

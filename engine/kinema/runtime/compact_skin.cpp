@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "kinema/runtime/bounding_box_diagonal.h"
+
 namespace kinema {
 
 namespace {
@@ -45,10 +47,6 @@ class PathBound {
   std::vector<int> depth_;
 };
 
-double diagonal(const Eigen::MatrixXd& V) {
-  return V.rows() ? (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm() : 0.0;
-}
-
 // Everything per vertex: statistics, renormalising, the bound-checked drop.
 class Compactor {
  public:
@@ -57,7 +55,7 @@ class Compactor {
         skin_(skin) {
     assert(max_influences >= 1 && max_influences <= kMaxInfluences);
     skin_ = CompactSkin();
-    skin_.size = diagonal(V);
+    skin_.size = bounding_box_diagonal(V);
     tolerance_ = kDropTolerance * skin_.size;
     per_vertex_.resize(V.rows());
   }
