@@ -196,6 +196,14 @@ TEST(SkeletonEditing, ReparentingKeepsTheRestChangesWhatTheBoneFollowsAndRefuses
   EXPECT_GT((pose.T[hand].matrix() - Eigen::Matrix4d::Identity()).norm(), 0.1);
   EXPECT_LT((pose.T[hand].matrix() - pose.T[head].matrix()).norm(), 1e-12);
 
+  // Exported, the hand hangs under the head and poses as here.
+  const std::string out = kinema_test::scratch_dir("skeleton_reparent_gltf") + "/reparented.glb";
+  kinema::export_gltf(model, {0}, 30.0, out, kinema::gltf_export_source(model, doc.rig->path));
+  const kinema::Model back = kinema::load_model(out);
+  ASSERT_EQ(back.skeleton.size(), model.skeleton.size());
+  ASSERT_GE(back.skeleton[hand].parent, 0);
+  EXPECT_EQ(back.skeleton[back.skeleton[hand].parent].name, "head");
+
   EXPECT_THROW(history.execute(doc.state, kinema::reparent_bone(spine, hand)), kinema::Error);  // hand hangs under spine
   EXPECT_THROW(history.execute(doc.state, kinema::reparent_bone(hand, hand)), kinema::Error);
   EXPECT_THROW(history.execute(doc.state, kinema::reparent_bone(hand, 16)), kinema::Error);
