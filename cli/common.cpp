@@ -6,7 +6,7 @@
 
 #include "kinema/document/morph_names.h"
 #include "kinema/offline/file_io.h"
-#include "kinema/offline/json_limits.h"
+#include "kinema/offline/parse_json.h"
 #include "kinema/runtime/error.h"
 
 namespace kinema::cli {
@@ -28,16 +28,7 @@ int chosen_clip(const OpenedFile& input, const Arguments& arguments) {
 }
 
 Skeleton read_angles(const std::string& path, const Skeleton& skeleton) {
-  nlohmann::json document;
-  try {
-    const std::string text = read_file(path, 64u << 20);
-    check_json_limits(path, text);
-    document = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw Error(path, "byte " + std::to_string(e.byte), "not valid JSON");
-  } catch (const nlohmann::json::exception& e) {  // a number too large for a double ("1e999")
-    throw Error(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  const nlohmann::json document = parse_json(path, read_file(path, 64u << 20));
   if (!document.is_object() || !document.contains("angles") || !document["angles"].is_array())
     throw Error(path, "", "expected an object with an \"angles\" array");
   const auto& angles = document["angles"];

@@ -277,7 +277,7 @@ TEST(CourseLoader, RejectsAnOverflowingNumberInRestT) {
   Rig rig;
   rig.bones = bones_with_second(
       "{\"parent_id\":0,\"weight_id\":1,\"length\":1,\n\"rest_T\":[[1,0,0,1e999],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}");
-  EXPECT_NE(error_of(write_rig("overflow", rig)).find("rig.json: line 2: number overflow"), std::string::npos);
+  EXPECT_NE(error_of(write_rig("overflow", rig)).find("rig.json: line 2: not valid JSON: number overflow"), std::string::npos);
 }
 
 TEST(CourseLoader, RejectsANonRigidRestT) {
@@ -397,7 +397,7 @@ TEST(CourseLoader, RejectsANegativeLength) {
 TEST(CourseLoader, RejectsBadJsonWithItsPosition) {
   const std::string dir = kinema_test::scratch_dir("course_loader_bad_json");
   write(dir + "/rig.json", "{\"bones\": [\n  {\"parent_id\": -1,,}\n]}");
-  EXPECT_NE(error_of(dir + "/rig.json").find("rig.json: byte 32: parse error at line 2, column 20"),
+  EXPECT_NE(error_of(dir + "/rig.json").find("rig.json: byte 32: not valid JSON: parse error at line 2, column 20"),
             std::string::npos);
 }
 

@@ -9,7 +9,7 @@
 
 #include "kinema/document/onion_skins.h"
 #include "kinema/offline/file_io.h"
-#include "kinema/offline/json_limits.h"
+#include "kinema/offline/parse_json.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/parents_first_order.h"
@@ -137,18 +137,6 @@ std::string rig_reference(const json& root, const Reader& r) {
   if (fs::path(reference).is_absolute()) r.fail("rig", "must be relative to the document, not \"" + reference + "\"");
   return reference;
 }
-
-json parse(const std::string& text, const std::string& path) {
-  check_json_limits(path, text);
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(path, "byte " + std::to_string(e.byte), "not valid JSON");
-  } catch (const json::exception& e) {  // a number too large for a double ("1e999")
-    throw Error(path, "", std::string("not valid JSON: ") + e.what());
-  }
-}
-
 
 // A clip's tracks: keys in [0, length], one track per bone, sorted by bone;
 // each key's value is the member `value` ("xzx" angles, "offset" for a
@@ -544,7 +532,7 @@ std::string document_to_json(const Document& doc, const std::string& path) {
 
 void document_from_json(const std::string& text, const std::string& path, Document& doc) {
   const Reader r(path);
-  const json root = parse(text, path);
+  const json root = parse_json(path, text);
   if (!root.is_object() || !root.contains("format") || root["format"] != "kinema-document")
     r.fail("format", "not a Kinema document (expected \"format\": \"kinema-document\")");
   const int version = r.integer(r.member(root, "version", ""), "version");
@@ -728,7 +716,7 @@ Document open_document(const std::string& path) {
   if (!is_document_path(path)) return make_document(std::make_shared<const Model>(load_model(path)));
   const std::string text = read_file(path, kMaxDocumentBytes);
   const Reader r(path);
-  const json root = parse(text, path);
+  const json root = parse_json(path, text);
   const std::string reference = rig_reference(root, r);
   const fs::path folder = fs::path(path).parent_path();
   const std::string rig_path = (folder / reference).lexically_normal().string();

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinema/offline/file_io.h"
-#include "kinema/offline/json_limits.h"
+#include "kinema/offline/parse_json.h"
 #include "kinema/retargeting/bone_map.h"
 #include "kinema/retargeting/retarget_job.h"
 #include "kinema/runtime/bone_named.h"
@@ -99,13 +99,7 @@ std::vector<int> recorded_bone_map(const RetargetRecord& record, const Skeleton&
 void read_bone_map_file(const std::string& path, const Skeleton& target, const Skeleton& source,
                         std::vector<int>& map) {
   const std::string text = read_file(path);
-  check_json_limits(path, text);
-  json root;
-  try {
-    root = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(path, "", std::string("not valid JSON: ") + e.what());
-  }
+  const json root = parse_json(path, text);
   if (!root.is_object() || !root.contains("bones") || !root["bones"].is_object())
     throw Error(path, "bones", "expected {\"bones\": {\"TARGET\": \"SOURCE\" or null, ...}}");
   map.resize(target.size(), -1);

@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kinema/offline/file_io.h"
-#include "kinema/offline/json_limits.h"
+#include "kinema/offline/parse_json.h"
 #include "kinema/offline/read_dmat.h"
 #include "kinema/offline/read_ply.h"
 #include "kinema/runtime/error.h"
@@ -31,36 +31,6 @@ constexpr std::size_t kMaxJsonBytes = std::size_t(256) << 20;
 // Tolerance for rest_T's rotation: the course files store rotations rounded
 // to ~16 digits, so anything further from orthonormal is not a rotation.
 constexpr double kRigidTolerance = 1e-6;
-
-std::string line_of(const std::string& text, std::size_t byte) {
-  const std::size_t end = std::min(byte, text.size());
-  return std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(end), '\n'));
-}
-
-json parse_json(const std::string& path, const std::string& text) {
-  check_json_limits(path, text);
-  try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
-    // e.what() is "[json.exception.parse_error.N] parse error at line L, column C: ..."
-    const std::string what = e.what();
-    const std::size_t start = what.find("] ");
-    throw Error(path, "byte " + std::to_string(e.byte),
-                start == std::string::npos ? what : what.substr(start + 2));
-  } catch (const json::exception& e) {
-    // Number overflow ("1e999") carries no position: find the literal it quotes.
-    const std::string what = e.what();
-    const std::size_t open = what.find('\'');
-    const std::size_t close = what.rfind('\'');
-    std::string place;
-    if (open != std::string::npos && close > open) {
-      const std::size_t at = text.find(what.substr(open + 1, close - open - 1));
-      if (at != std::string::npos) place = "line " + line_of(text, at);
-    }
-    const std::size_t start = what.find("] ");
-    throw Error(path, place, start == std::string::npos ? what : what.substr(start + 2));
-  }
-}
 
 // Field access that names the file and the field in every complaint.
 class Reader {
