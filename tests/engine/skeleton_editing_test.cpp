@@ -261,14 +261,17 @@ TEST(SkeletonEditing, SymmetrisingMirrorsJointsTipsParentsAndLimitsAndAddsTheMis
   EXPECT_GT((left_tip - tip(k[finger])).norm(), 0.05);
   EXPECT_LT((right_tip - left_tip.cwiseProduct(S)).norm(), 1e-12);
 
-  // Symmetrising again changes nothing; both sides at once, or only bones on the plane, are refused.
+  // Symmetrising again changes nothing; only bones on the plane are refused.
   kinema::DocumentState once = doc.state;
   history.execute(doc.state, kinema::symmetrise_bones({forearm, hand, finger}));
   EXPECT_TRUE(doc.state == once);
-  EXPECT_THROW(history.execute(doc.state, kinema::symmetrise_bones({forearm, forearm_r})), kinema::Error);
   EXPECT_THROW(history.execute(doc.state, kinema::symmetrise_bones({bone(doc, "spine")})), kinema::Error);
-  history.undo(doc.state);
-  history.undo(doc.state);
+  // Both sides of a pair chosen: the right goes onto the left, as in Blender.
+  history.execute(doc.state, kinema::move_tip(forearm_r, tip(k[forearm_r]) + Eigen::Vector3d(0, 0.03, 0)));
+  history.execute(doc.state, kinema::symmetrise_bones({forearm, forearm_r}));
+  EXPECT_LT((tip(k[forearm]) - tip(k[forearm_r]).cwiseProduct(S)).norm(), 1e-15);
+  EXPECT_LT((tip(k[forearm_r]) - tip(once.skeleton[forearm_r]) - Eigen::Vector3d(0, 0.03, 0)).norm(), 1e-15);
+  for (int step = 0; step < 4; ++step) history.undo(doc.state);
   EXPECT_TRUE(doc.state == before);
 }
 

@@ -376,6 +376,11 @@ TEST(MirrorNames, SidesSwapAsBlenderPairsThemAndCentreBonesKeepTheirNames) {
   EXPECT_EQ(kinema::mirrored_name("hand_l.002"), "hand_r.002");
   EXPECT_EQ(kinema::mirrored_name("spine.001"), "spine.001");
   EXPECT_EQ(kinema::mirrored_name("spine"), "spine");
+  EXPECT_EQ(kinema::side_of("arm.L"), kinema::Side::Left);
+  EXPECT_EQ(kinema::side_of("R_hand"), kinema::Side::Right);
+  EXPECT_EQ(kinema::side_of("b_Right_Leg"), kinema::Side::Right);
+  EXPECT_EQ(kinema::side_of("LeftArm.001"), kinema::Side::Left);
+  EXPECT_EQ(kinema::side_of("spine"), kinema::Side::None);
   EXPECT_EQ(kinema::mirrored_name("Ball"), "Ball");  // no separator before the L: not a side
 }
 

@@ -166,7 +166,8 @@ Command reparent_bone(int bone, int parent);
 // tip, roll, a parent on the other side where the parent has one, and
 // limits, the bend's kept and the twists' turned round, so that angles
 // (a, b, c) on one side mirror as (−a, b, −c) on the other. Bones on the
-// plane are left; both sides of a pair cannot be chosen at once.
+// plane are left; where both bones of a pair are chosen, the right one is
+// mirrored onto the left (Blender's rule).
 Command symmetrise_bones(const std::vector<int>& bones);
 // A name for a new bone: "bone", "bone.001", ... the first none has (Blender's scheme).
 std::string unused_bone_name(const Skeleton& skeleton, const std::string& wanted);

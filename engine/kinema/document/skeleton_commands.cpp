@@ -190,11 +190,10 @@ Command symmetrise_bones(const std::vector<int>& bones) {
               check_bone(s, b, label);
               chosen[b] = 1;
             }
+            // Both bones of a pair chosen: the right one is mirrored onto the left, as Blender does.
             for (const int b : bones) {
               const int other = bone_named(s.skeleton, mirrored_name(s.skeleton[b].name));
-              if (other >= 0 && other != b && chosen[other])
-                reject(label, "both \"" + s.skeleton[b].name + "\" and \"" + s.skeleton[other].name +
-                                  "\" are chosen: symmetrise one side onto the other");
+              if (other >= 0 && other != b && chosen[other] && side_of(s.skeleton[b].name) == Side::Left) chosen[b] = 0;
             }
             // Parents first, so that a chain's mirrored parent exists before its children.
             bool any = false;

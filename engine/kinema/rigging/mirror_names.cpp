@@ -67,6 +67,14 @@ std::string mirrored_name(const std::string& full_name) {
   return mirrored_unnumbered(name) + number;
 }
 
+Side side_of(const std::string& name) {
+  const std::string other = mirrored_name(name);
+  // The first letter that changed is the side's: L/R or Left/Right.
+  for (std::size_t i = 0; i < name.size(); ++i)
+    if (name[i] != other[i]) return std::tolower(static_cast<unsigned char>(name[i])) == 'l' ? Side::Left : Side::Right;
+  return Side::None;
+}
+
 int mirrored_bone(const Skeleton& skeleton, int bone) {
   const std::string other = mirrored_name(skeleton[bone].name);
   const int found = other == skeleton[bone].name ? -1 : bone_named(skeleton, other);

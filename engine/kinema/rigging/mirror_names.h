@@ -10,13 +10,17 @@
 //                no side (a bone on the symmetry plane: a spine, a head)
 // mirrored_bone  the index of the bone so named in the skeleton, or `bone`
 //                itself when the name has no side or no bone has the other
+// side_of        the side the name has, Side::None on the plane
 #include <string>
 
 #include "kinema/runtime/bone.h"
 
 namespace kinema {
 
+enum class Side { None, Left, Right };
+
 std::string mirrored_name(const std::string& name);
+Side side_of(const std::string& name);
 int mirrored_bone(const Skeleton& skeleton, int bone);
 
 }  // namespace kinema
