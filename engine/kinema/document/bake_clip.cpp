@@ -16,9 +16,7 @@ std::vector<Track> bake_clip(const Document& doc, int clip) {
   const int file_bones = static_cast<int>(animation.bone_node.size());
   for (int b = 0; b < file_bones; ++b) {  // bones added in Kinema have no motion to bake
     if (find_track(doc.state, b)) continue;
-    // The motion is relative to the nearest ancestor the file has (sample_bone_motion).
-    int parent = skeleton[b].parent;
-    while (parent >= file_bones) parent = skeleton[parent].parent;
+    const int parent = animated_parent(animation, skeleton, b);
     const int stop = parent < 0 ? -1 : animation.bone_node[parent];
     std::vector<double> times;
     const auto add_times_up_from = [&](int node, int until) {

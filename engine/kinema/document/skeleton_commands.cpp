@@ -198,7 +198,7 @@ Command symmetrise_bones(const std::vector<int>& bones) {
             // Parents first, so that a chain's mirrored parent exists before its children.
             bool any = false;
             for (const int b : parents_first_order(s.skeleton)) {
-              if (b >= static_cast<int>(chosen.size()) || !chosen[b]) continue;
+              if (!chosen[b]) continue;  // the order is of the bones before any was added
               const Bone source = s.skeleton[b];
               const std::string name = mirrored_name(source.name);
               if (name == source.name) continue;  // on the plane: nothing to mirror onto

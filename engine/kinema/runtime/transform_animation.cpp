@@ -208,6 +208,12 @@ void sample_node_locals(const TransformAnimation& animation, double t, std::vect
   for (std::size_t i = 0; i < local.size(); ++i) local[i] = node_local_at(animation, static_cast<int>(i), t);
 }
 
+int animated_parent(const TransformAnimation& animation, const Skeleton& skeleton, int bone) {
+  int parent = skeleton[bone].parent;
+  while (parent >= static_cast<int>(animation.bone_node.size())) parent = skeleton[parent].parent;
+  return parent;
+}
+
 void sample_bone_motion(const TransformAnimation& animation, const Skeleton& skeleton, double t, Transforms& motion) {
   sample_nodes(animation, t, node_local, node_global);
   motion.resize(skeleton.size());
@@ -217,11 +223,7 @@ void sample_bone_motion(const TransformAnimation& animation, const Skeleton& ske
       motion[b] = Eigen::Affine3d::Identity();
       continue;
     }
-    // Bones added in between have no motion, so the motion is the one from
-    // the nearest ancestor the file has (a reparented bone may hang under an added one).
-    int parent = skeleton[b].parent;
-    while (parent >= static_cast<int>(animation.bone_node.size())) parent = skeleton[parent].parent;
-    const int node = animation.bone_node[b];
+    const int node = animation.bone_node[b], parent = animated_parent(animation, skeleton, static_cast<int>(b));
     if (parent < 0) {
       motion[b] = node_global[node] * animation.inverse_bind[b];
       continue;

@@ -109,4 +109,9 @@ void sample_node_locals(const TransformAnimation& animation, double t, std::vect
 //   motion     #bones maps of rest space: how each bone moves as its parent sees it
 void sample_bone_motion(const TransformAnimation& animation, const Skeleton& skeleton, double t, Transforms& motion);
 
+// The bone a bone's motion (sample_bone_motion) is relative to: its nearest
+// ancestor among the animation's own bones, since bones added in Kinema
+// between them have no motion; -1 for none.
+int animated_parent(const TransformAnimation& animation, const Skeleton& skeleton, int bone);
+
 }  // namespace kinema
