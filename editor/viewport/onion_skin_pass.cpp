@@ -17,12 +17,14 @@ void OnionSkinPass::set_mesh(std::shared_ptr<const Model> rig) {
   skin_ = rig_ ? &rig_->skin : nullptr;
 }
 
+void OnionSkinPass::upload_mesh(gpu::GpuSkinner& skinner) const {
+  skinner.upload(*skin_, rig_->V, rig_->N, rig_->skeleton.size());
+  if (!rig_->morphs.empty()) skinner.upload_morphs(rig_->morphs);
+}
+
 void OnionSkinPass::set_skin(const CompactSkin& skin) {
   skin_ = &skin;
-  for (const auto& skinner : skinners_) {
-    skinner->upload(skin, rig_->V, rig_->N, rig_->skeleton.size());
-    if (!rig_->morphs.empty()) skinner->upload_morphs(rig_->morphs);
-  }
+  for (const auto& skinner : skinners_) upload_mesh(*skinner);
 }
 
 void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
@@ -32,8 +34,7 @@ void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
   ghost_poses(s.doc, s.ghosts, poses_, morphs_);
   while (skinners_.size() < s.ghosts.size()) {
     auto skinner = std::make_unique<gpu::GpuSkinner>(context_);
-    skinner->upload(*skin_, rig_->V, rig_->N, rig_->skeleton.size());
-    if (!rig_->morphs.empty()) skinner->upload_morphs(rig_->morphs);
+    upload_mesh(*skinner);
     skinners_.push_back(std::move(skinner));
   }
   for (std::size_t g = 0; g < s.ghosts.size(); ++g) {

@@ -38,6 +38,8 @@ class OnionSkinPass {
   double last_dispatch_ms() const;
 
  private:
+  void upload_mesh(gpu::GpuSkinner& skinner) const;  // the rest mesh, skin_ and the morph targets
+
   const gpu::Context& context_;
   std::shared_ptr<const Model> rig_;
   const CompactSkin* skin_ = nullptr;  // rig_->skin until set_skin
