@@ -4,6 +4,10 @@
 //     kinematics of the file's own channels puts it (a reference computed
 //     here from the same numbers), within 1e-6 of the size, and the clip
 //     keeps the frame time
+//   - FBX blend shapes are morph targets and their keys the mesh's weights
+//     channel (fuzz/seeds/assimp/blend_shapes.fbx, written by hand): each
+//     channel's full shape, its deltas in rest space, and the keyed weights
+//     between keys, also for a take that moves no node
 //   - a file Assimp cannot read, and an OBJ whose material library lies
 //     outside its folder (which is not read), are handled with errors or
 //     defaults that name the file
@@ -24,6 +28,7 @@
 #include "kinema/document/opened_file.h"
 #include "kinema/offline/load_model.h"
 #include "kinema/runtime/error.h"
+#include "kinema/runtime/morph_targets.h"
 #include "kinema/runtime/pose_at.h"
 #include "test_assets.h"
 
@@ -106,6 +111,78 @@ TEST(AssimpImport, BvhPlaysAsTheFileSays) {
   }
   std::cout << "BVH joints from the file's forward kinematics: " << worst << " (" << worst / size << " of the size)\n";
   EXPECT_LE(worst, 1e-6 * size);
+}
+
+namespace {
+
+// The quad's vertex at (x, y) of its rest plane z = 0.
+int vertex_at(const kinema::Model& model, double x, double y) {
+  for (Eigen::Index v = 0; v < model.V.rows(); ++v)
+    if (model.V(v, 0) == x && model.V(v, 1) == y && model.V(v, 2) == 0) return static_cast<int>(v);
+  return -1;
+}
+
+// The morphed heights (z) of the quad's corners (0, 1), (1, 0) and (1, 1) at time t of clip 0.
+Eigen::Vector3d morphed_heights(const kinema::Model& model, double t) {
+  kinema::MorphWeights weights = kinema::default_morph_weights(model.morphs);
+  kinema::apply_clip_morphs(model.clips[0], t, weights);
+  Eigen::MatrixXd MV, MN;
+  kinema::morph_mesh(model.morphs, weights, model.V, model.N, MV, MN);
+  return {MV(vertex_at(model, 0, 1), 2), MV(vertex_at(model, 1, 0), 2), MV(vertex_at(model, 1, 1), 2)};
+}
+
+std::string blend_shapes_fbx() {
+  std::ifstream in(kinema_test::source_path("fuzz/seeds/assimp/blend_shapes.fbx"), std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+TEST(AssimpImport, FbxBlendShapesAreMorphTargetsAndTheirKeysTheWeights) {
+  const kinema::Model model = kinema::load_model(kinema_test::source_path("fuzz/seeds/assimp/blend_shapes.fbx"));
+  ASSERT_EQ(model.morphs.size(), 1u);
+  const kinema::MorphSet& set = model.morphs[0];
+  ASSERT_EQ(set.targets.size(), 2u);
+  EXPECT_EQ(set.targets[0].name, "smile");
+  EXPECT_EQ(set.targets[1].name, "frown");
+  // Assimp gives no channel's own weight without in-betweens; "frown" has one, so its 40 % is known.
+  EXPECT_EQ(set.default_weights, (std::vector<double>{0.0, 0.4f}));
+  ASSERT_EQ(model.V.rows(), 4);
+  for (const auto& [x, y] : {std::pair{0.0, 0.0}, {1.0, 0.0}, {0.0, 1.0}, {1.0, 1.0}})
+    ASSERT_GE(vertex_at(model, x, y), 0) << x << ", " << y;
+  // The frown's full shape (z = 1 at (0, 1)) and not its in-between (0.2); the in-between is named as left out.
+  EXPECT_EQ(set.targets[1].vertices, std::vector<int>{vertex_at(model, 0, 1)});
+  EXPECT_EQ(set.targets[1].position_deltas, Eigen::RowVector3d(0, 0, 1));
+  EXPECT_TRUE(std::any_of(model.unkept.begin(), model.unkept.end(),
+                          [](const std::string& line) { return line.find("in-between") != std::string::npos; }));
+  // Smile keyed 0, 1, 0.5 at 0, 0.5, 1 s, linear between: 0.5 at 0.25 s and 0.75 at 0.75 s; the frown keeps 0.4.
+  ASSERT_EQ(model.clips.size(), 1u);
+  EXPECT_EQ(model.clips[0].name, "Take 001");
+  const double tolerance = 1e-6;  // weights and times pass through glTF's single precision
+  EXPECT_TRUE(morphed_heights(model, 0.0).isApprox(Eigen::Vector3d(0.4, 0, 0), tolerance));
+  EXPECT_TRUE(morphed_heights(model, 0.25).isApprox(Eigen::Vector3d(0.4, 0.25, 0.5), tolerance));
+  EXPECT_TRUE(morphed_heights(model, 0.75).isApprox(Eigen::Vector3d(0.4, 0.375, 0.75), tolerance));
+  EXPECT_TRUE(morphed_heights(model, 1.0).isApprox(Eigen::Vector3d(0.4, 0.25, 0.5), tolerance));
+}
+
+// Assimp 5.2 offsets blend shape keys by its start-time sentinel (1e10) when
+// the take states no span (LocalStart, LocalStop) and moves no node; the
+// import takes it off again.
+TEST(AssimpImport, BlendShapeKeysOfATakeThatMovesNoNodeKeepTheirTimes) {
+  std::string text = blend_shapes_fbx();
+  for (const std::string line : {"\tC: \"OP\",8100,2000, \"Lcl Translation\"\n",
+                                 "\t\t\tP: \"LocalStart\", \"KTime\", \"Time\", \"\",0\n",
+                                 "\t\t\tP: \"LocalStop\", \"KTime\", \"Time\", \"\",46186158000\n"}) {
+    ASSERT_NE(text.find(line), std::string::npos) << line;
+    text.erase(text.find(line), line.size());
+  }
+  const kinema::Model model = kinema::load_model(write(kinema_test::scratch_dir("assimp_shapes_only"), "face.fbx", text));
+  ASSERT_EQ(model.clips.size(), 1u);
+  EXPECT_NEAR(model.clips[0].start(), 0.0, 1e-5);
+  EXPECT_NEAR(model.clips[0].end(), 1.0, 1e-5);
+  EXPECT_TRUE(morphed_heights(model, 0.5).isApprox(Eigen::Vector3d(0.4, 0.5, 1.0), 1e-5));
 }
 
 TEST(AssimpImport, AFileAssimpCannotReadIsAnErrorNamingIt) {

@@ -210,6 +210,45 @@ class SceneToGltf {
     return influences;
   }
 
+  // A mesh's blend shapes as Assimp 5.2 gives an FBX's: one aiAnimMesh per
+  // shape, with the shape's positions (and normals, when it has them) in
+  // full. A channel with in-between shapes gives several in a row under the
+  // channel's name, without their full weights, so only its full shape (the
+  // last) can be kept; the channels are then the targets, in order, which is
+  // how the file's blend shape keys count them. Assimp also gives no
+  // channel's own weight (DeformPercent) but where it has in-betweens (and
+  // 1 elsewhere, whatever the file says), so other targets start at 0.
+  struct BlendShapes {
+    std::vector<const aiAnimMesh*> shapes;  // a target's shape
+    std::vector<std::string> names;
+    std::vector<float> weights;  // a target's default weight
+  };
+
+  BlendShapes blend_shapes_of(const aiMesh& mesh, const std::string& place) {
+    BlendShapes out;
+    unsigned dropped = 0;
+    for (unsigned a = 0; a < mesh.mNumAnimMeshes; ++a) {
+      const aiAnimMesh& shape = *mesh.mAnimMeshes[a];
+      if (!shape.mVertices || shape.mNumVertices != mesh.mNumVertices)
+        throw Error(file_, place, "blend shape " + std::to_string(a) + " (" + shape.mName.C_Str() + ") has " +
+                                      std::to_string(shape.mVertices ? shape.mNumVertices : 0) + " positions for the mesh's " +
+                                      std::to_string(mesh.mNumVertices) + " vertices");
+      const std::string name = shape.mName.C_Str();
+      const auto named = [&](unsigned other) { return other < mesh.mNumAnimMeshes && name == mesh.mAnimMeshes[other]->mName.C_Str(); };
+      if (named(a + 1)) {  // an in-between
+        ++dropped;
+        continue;
+      }
+      out.shapes.push_back(&shape);
+      out.names.push_back(name.empty() ? "target" + std::to_string(out.names.size()) : name);
+      out.weights.push_back(a > 0 && named(a - 1) ? shape.mWeight : 0.0f);
+    }
+    if (dropped)
+      unkept_.add("in-between blend shapes (Assimp 5.2 gives no weights for them; each channel's full shape is kept)",
+                  place + ": " + std::to_string(dropped));
+    return out;
+  }
+
   // A mesh of the scene on a new child of `node`: skinned when it has bones.
   // Assimp gives FBX meshes one vertex per face corner; corners equal in
   // every attribute and influence are joined here, exactly and in one pass
@@ -224,7 +263,11 @@ class SceneToGltf {
     aiMatrix3x3 to_rest_normal = aiMatrix3x3(to_rest);
     to_rest_normal.Inverse().Transpose();
     const std::vector<std::vector<std::pair<int, float>>> corner_influences = influences_of(mesh, place);
+    const BlendShapes blend = blend_shapes_of(mesh, place);
+    const bool shape_normals = mesh.mNormals && std::all_of(blend.shapes.begin(), blend.shapes.end(),
+                                                            [](const aiAnimMesh* shape) { return shape->mNormals != nullptr; });
     std::vector<float> positions, normals, uv;
+    std::vector<std::vector<float>> position_deltas(blend.shapes.size()), normal_deltas(shape_normals ? blend.shapes.size() : 0);
     std::vector<std::vector<std::pair<int, float>>> influences;
     std::vector<std::uint32_t> vertex_of(mesh.mNumVertices);
     std::unordered_map<std::string, std::uint32_t> joined;
@@ -244,9 +287,28 @@ class SceneToGltf {
         key.append(reinterpret_cast<const char*>(&bone), sizeof bone);
         key.append(reinterpret_cast<const char*>(&weight), sizeof weight);
       }
+      // Corners that a blend shape moves apart stay apart.
+      std::vector<float> deltas;
+      for (std::size_t s = 0; s < blend.shapes.size(); ++s) {
+        const aiVector3D d = to_rest * blend.shapes[s]->mVertices[v] - p;
+        deltas.insert(deltas.end(), {d.x, d.y, d.z});
+        if (shape_normals) {
+          aiVector3D shape_normal = to_rest_normal * blend.shapes[s]->mNormals[v];
+          shape_normal.NormalizeSafe();
+          const aiVector3D dn = shape_normal - n;
+          deltas.insert(deltas.end(), {dn.x, dn.y, dn.z});
+        }
+      }
+      key.append(reinterpret_cast<const char*>(deltas.data()), deltas.size() * sizeof(float));
       const auto [it, added] = joined.emplace(key, static_cast<std::uint32_t>(positions.size() / 3));
       vertex_of[v] = it->second;
       if (!added) continue;
+      const std::size_t stride = shape_normals ? 6 : 3;
+      for (std::size_t s = 0; s < blend.shapes.size(); ++s) {
+        position_deltas[s].insert(position_deltas[s].end(), deltas.begin() + s * stride, deltas.begin() + s * stride + 3);
+        if (shape_normals)
+          normal_deltas[s].insert(normal_deltas[s].end(), deltas.begin() + s * stride + 3, deltas.begin() + s * stride + 6);
+      }
       positions.insert(positions.end(), {p.x, p.y, p.z});
       if (mesh.mNormals) normals.insert(normals.end(), {n.x, n.y, n.z});
       if (mesh.mTextureCoords[0]) uv.insert(uv.end(), {t.x, t.y});
@@ -272,7 +334,6 @@ class SceneToGltf {
     }
     if (mesh.mColors[0]) unkept_.add("vertex colours", place);
     if (mesh.mTextureCoords[1]) unkept_.add("UV sets past the first", place);
-    if (mesh.mNumAnimMeshes) unkept_.add("blend shapes (not imported yet)", place + ": " + std::to_string(mesh.mNumAnimMeshes));
 
     json attributes = {{"POSITION", add_accessor(positions, 5126, "VEC3", 3, 34962)}};
     if (!normals.empty()) attributes["NORMAL"] = add_accessor(normals, 5126, "VEC3", 3, 34962);
@@ -282,10 +343,24 @@ class SceneToGltf {
     json primitive = {{"attributes", attributes}, {"indices", add_accessor(indices, 5125, "SCALAR", 1, 34963)}, {"mode", 4}};
     if (mesh.mMaterialIndex < material_of_.size() && material_of_[mesh.mMaterialIndex] >= 0)
       primitive["material"] = material_of_[mesh.mMaterialIndex];
+    json out_mesh = {{"name", mesh.mName.C_Str()}};
+    if (!blend.shapes.empty()) {
+      primitive["targets"] = json::array();
+      for (std::size_t s = 0; s < blend.shapes.size(); ++s) {
+        json target = {{"POSITION", add_accessor(position_deltas[s], 5126, "VEC3", 3, 34962)}};
+        if (shape_normals) target["NORMAL"] = add_accessor(normal_deltas[s], 5126, "VEC3", 3, 34962);
+        primitive["targets"].push_back(target);
+      }
+      out_mesh["weights"] = blend.weights;
+      out_mesh["extras"] = {{"targetNames", blend.names}};
+    }
+    out_mesh["primitives"] = json::array({primitive});
     if (!doc_.contains("meshes")) doc_["meshes"] = json::array();
-    doc_["meshes"].push_back({{"name", mesh.mName.C_Str()}, {"primitives", json::array({primitive})}});
+    doc_["meshes"].push_back(out_mesh);
     out_node["mesh"] = doc_["meshes"].size() - 1;
     child_node(node, out_node);
+    if (!blend.shapes.empty())
+      shaped_meshes_[nodes_[node]->mName.C_Str()].push_back({static_cast<int>(doc_["nodes"].size()) - 1, blend.weights});
   }
 
   // A skin with one joint per bone, and the JOINTS_n / WEIGHTS_n sets.
@@ -493,15 +568,79 @@ class SceneToGltf {
               return std::vector<float>{v.x, v.y, v.z};
             }, 3);
       }
-      if (animation.mNumMorphMeshChannels || animation.mNumMeshChannels)
-        unkept_.add("blend shape and mesh animation (not imported yet)", place);
+      for (unsigned c = 0; c < animation.mNumMorphMeshChannels; ++c)
+        blend_shape_channel(*animation.mMorphMeshChannels[c], ticks, animation.mDuration < 0, place, channels, samplers);
+      if (animation.mNumMeshChannels) unkept_.add("mesh (vertex cache) animation", place);
       if (channels.empty()) continue;
       doc_["animations"].push_back({{"name", animation.mName.C_Str()}, {"channels", channels}, {"samplers", samplers}});
     }
   }
 
+  // An FBX blend shape animation as a "weights" channel on each mesh it
+  // drives. Assimp 5.2 names it "<node>*<geometry of the node>" and keys the
+  // channels that have a key at each time with their weights; a target is
+  // linear between its own keys (as the node channels are) and held beyond
+  // them, and one no key names keeps its default weight. Its times are
+  // offset by the stack's start, which is Assimp's sentinel 1e10 when the
+  // stack moves no node (its duration then comes out negative).
+  void blend_shape_channel(const aiMeshMorphAnim& channel, double ticks, bool sentinel_start, const std::string& place,
+                           json& channels, json& samplers) {
+    const std::string name = channel.mName.C_Str();
+    const std::size_t star = name.rfind('*');
+    const auto meshes = shaped_meshes_.find(name.substr(0, star));
+    if (star == std::string::npos || meshes == shaped_meshes_.end() || name.substr(star + 1) != "0") {
+      unkept_.add("blend shape animation of meshes without blend shapes", place + ": " + name);
+      return;
+    }
+    const double offset = sentinel_start ? 1e10 : 0.0;
+    std::vector<float> times;
+    std::map<unsigned, std::vector<std::pair<double, double>>> keys;  // target -> (time, weight)
+    for (unsigned k = 0; k < channel.mNumKeys; ++k) {
+      const aiMeshMorphKey& key = channel.mKeys[k];
+      const double t = (key.mTime + offset) / ticks;
+      if (!std::isfinite(t) || (!times.empty() && !(t > times.back()))) continue;  // glTF wants times strictly increasing
+      times.push_back(static_cast<float>(t));
+      for (unsigned j = 0; j < key.mNumValuesAndWeights; ++j) keys[key.mValues[j]].push_back({t, key.mWeights[j]});
+    }
+    if (times.empty()) return;
+    for (const ShapedMesh& mesh : meshes->second) {
+      const unsigned targets = static_cast<unsigned>(mesh.weights.size());
+      if (!keys.empty() && keys.rbegin()->first >= targets)
+        unkept_.add("blend shape keys of channels the mesh does not have", place + ": " + name);
+      std::vector<float> values;
+      for (const float t : times)
+        for (unsigned target = 0; target < targets; ++target) {
+          const auto own = keys.find(target);
+          values.push_back(own == keys.end() ? mesh.weights[target] : static_cast<float>(linear_at(own->second, t)));
+        }
+      samplers.push_back({{"input", add_accessor(times, 5126, "SCALAR", 1)},
+                          {"output", add_accessor(values, 5126, "SCALAR", 1)},
+                          {"interpolation", "LINEAR"}});
+      doc_["accessors"][samplers.back()["input"].get<int>()]["min"] = {times.front()};
+      doc_["accessors"][samplers.back()["input"].get<int>()]["max"] = {times.back()};
+      channels.push_back({{"sampler", samplers.size() - 1}, {"target", {{"node", mesh.node}, {"path", "weights"}}}});
+    }
+  }
+
+  // Piecewise linear through (time, value) keys in increasing time, held before and after them.
+  static double linear_at(const std::vector<std::pair<double, double>>& keys, double t) {
+    if (t <= keys.front().first) return keys.front().second;
+    if (t >= keys.back().first) return keys.back().second;
+    const auto after = std::upper_bound(keys.begin(), keys.end(), t, [](double x, const auto& key) { return x < key.first; });
+    const auto before = after - 1;
+    const double u = (t - before->first) / (after->first - before->first);
+    return before->second + u * (after->second - before->second);
+  }
+
+  // A glTF node holding a mesh with blend shapes, and the targets' default weights.
+  struct ShapedMesh {
+    int node = -1;
+    std::vector<float> weights;
+  };
+
   const std::string& file_;
   const aiScene& scene_;
+  std::map<std::string, std::vector<ShapedMesh>> shaped_meshes_;  // by the Assimp node that holds the meshes
   json doc_;
   std::string bin_;
   std::vector<const aiNode*> nodes_;  // by glTF node; the first is the units node

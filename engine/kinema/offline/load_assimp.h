@@ -10,6 +10,12 @@
 //     part of its node, ready to be rigged)
 //   - every animation (an FBX take or stack) is a clip of the same name, its
 //     keys LINEAR at ticks / ticks-per-second (25 when the file says none)
+//   - FBX blend shapes are morph targets, one per channel, named as the
+//     channels, and their animation the mesh's "weights" channel (Assimp 5.2
+//     gives an in-between shape without its weight, so a channel keeps only
+//     its full shape, and a channel's own weight only where it has
+//     in-betweens: other targets start at 0). Collada morph controllers are
+//     no help: Assimp 5.2 refuses every file that has one.
 //   - a file with a skeleton and no mesh (BVH) gets one drawn: each bone an
 //     octahedron from its joint to each child joint, weighted to it, so that
 //     posing it shows the file's motion
@@ -19,7 +25,7 @@
 //     off), so no $AssimpFbx$ helper nodes appear as bones
 //   - Model::read_notes names the importer and the file's unit scale and up
 //     axis (kept as the file has them); Model::unkept names what is not read:
-//     blend shapes, vertex colours, extra UV sets, cameras, lights, textures
+//     in-between shapes, vertex colours, extra UV sets, cameras, lights, textures
 //     not found, faces that are not triangles
 //
 // Untrusted input: Assimp has crashed on malformed files before, so it runs
