@@ -306,10 +306,10 @@ class EditorApp {
     const Model& rig = *mesh_rig_;
     const CompactSkin& skin = session_.skin();
     vkDeviceWaitIdle(context_.device());
-    skinner_.upload(skin, rig.V, rig.N, rig.skeleton.size());
+    skinner_.upload(skin, rig.V, rig.N, session_.skin_bones());
     if (!rig.morphs.empty()) skinner_.upload_morphs(rig.morphs);
     renderer_.set_mesh(skinner_, rig.F, skin);
-    onion_.set_skin(skin);  // the ghosts pose with the painted weights too
+    onion_.set_skin(skin, session_.skin_bones());  // the ghosts pose with the painted weights too
     std::vector<Material> materials = rig.materials;
     if (textures_)  // still decoding: drawn in their colours until upload_textures
       for (Material& m : materials) m.base_colour_texture = -1;
@@ -397,9 +397,7 @@ class EditorApp {
     if (has_mesh_) {
       skinner_.set_method(session_.doc.display.skinning);
       if (!mesh_rig_->morphs.empty()) skinner_.update_morph_weights(shown_morph_weights(session_.doc));
-      // Bones added in skeleton editing come after the rig's and skin nothing.
-      const std::size_t skinned = std::min(session_.T.size(), mesh_rig_->skeleton.size());
-      skinned_pose_.assign(session_.T.begin(), session_.T.begin() + skinned);  // no allocation once sized
+      pose_for_skin(session_.T, skinner_.bone_count(), skinned_pose_);
       skinner_.update_palette(skinned_pose_);
     }
     gpu::SceneView view;
@@ -519,7 +517,7 @@ class EditorApp {
   bool captured_any_ = false;
   ScriptRunner script_;
   std::shared_ptr<const Model> mesh_rig_;
-  Transforms skinned_pose_;  // the bones the skin has, of the shown pose (skeleton editing adds ones it has not)
+  Transforms skinned_pose_;  // the shown pose as the skin reads it (pose_for_skin)
   std::shared_ptr<const PaintedWeights> uploaded_weights_;  // the weights the GPU skins with; null: the rig's
   std::unique_ptr<TextureDecoding> textures_;  // while mesh_rig_'s textures decode
   bool has_mesh_ = false;

@@ -54,12 +54,10 @@ void skeleton_panel(Session& s, UiState& ui) {
   note(ui, "skeleton.symmetrise");
   if (ImGui::IsItemHovered())
     ImGui::SetTooltip("Mirror this bone and the bones under it onto the other side (x = 0), by their .L/.R names");
-  if (b >= static_cast<int>(s.doc.rig->skeleton.size())) {
-    if (ImGui::Button("Delete bone")) s.delete_selected_bone();
-    note(ui, "skeleton.delete");
-  } else {
-    ImGui::TextDisabled("A bone of the rig: its weights and clips need it.");
-  }
+  if (ImGui::Button("Delete bone")) s.delete_selected_bone();
+  note(ui, "skeleton.delete");
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("Its children go to its parent, and so do its weights (a root's to its first child); its keys go with it");
 }
 
 }  // namespace kinema::editor

@@ -161,6 +161,8 @@ class Session {
   WeightStroke last_stroke;  // the last one drawn, for the state dump
   // The skin the document poses with: the rig's, or its painted weights' (built once per change).
   const CompactSkin& skin();
+  // The bones skin() was built for; the palette's trailing identity follows them.
+  std::size_t skin_bones();
   // Where the ray meets the mesh as shown (the nearest hit), as the point of
   // the rest mesh at the same place on its triangle; false when it misses.
   bool surface_point(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d& rest_point);
@@ -239,6 +241,12 @@ class Session {
   std::shared_ptr<const PaintSurface> paint_surface_;     // for doc.rig, built at the first stroke
   std::shared_ptr<const PaintedWeights> skin_weights_;    // the weights painted_skin_ was built from
   CompactSkin painted_skin_;
+  std::size_t painted_bones_ = 0;  // the bones painted_skin_ was built for
 };
+
+// The pose a skin built for `bones` bones reads: T cut to them (bones added
+// since skin nothing), or filled out with the identity. Allocates nothing
+// once `out` has the size.
+void pose_for_skin(const Transforms& T, std::size_t bones, Transforms& out);
 
 }  // namespace kinema::editor

@@ -66,9 +66,9 @@ void Session::delete_selected_bone() {
   const int b = doc.selected_bone;
   if (b < 0) return;
   const int parent = doc.state.skeleton[b].parent;
-  if (!execute(delete_bone(b, static_cast<int>(doc.rig->skeleton.size())))) return;
+  if (!execute(delete_bone(b, doc.rig))) return;
   // Bone indices after it shifted down: selections by index start again.
-  doc.selected_bone = parent;
+  doc.selected_bone = parent > b ? parent - 1 : parent;
   doc.selected_keys.clear();
   doc.selected_curve_keys.clear();
 }

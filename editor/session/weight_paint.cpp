@@ -1,5 +1,6 @@
 // Weight painting in the session (session.h): strokes from the viewport's
 // drags, the skin they give, and picking the mesh as shown.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -12,17 +13,31 @@ namespace kinema::editor {
 const CompactSkin& Session::skin() {
   if (!doc.state.weights) return doc.rig->skin;
   if (skin_weights_ != doc.state.weights) {
-    painted_skin_ = doc.state.weights->compact_skin(doc.rig->skeleton);
+    // Painted weights name the document's bones, the rig's that remain and the ones added.
+    painted_skin_ = doc.state.weights->compact_skin(doc.state.skeleton);
+    painted_bones_ = doc.state.skeleton.size();
     skin_weights_ = doc.state.weights;
   }
   return painted_skin_;
+}
+
+std::size_t Session::skin_bones() {
+  skin();
+  return doc.state.weights ? painted_bones_ : doc.rig->skeleton.size();
+}
+
+void pose_for_skin(const Transforms& T, std::size_t bones, Transforms& out) {
+  out.assign(T.begin(), T.begin() + std::min(T.size(), bones));
+  out.resize(bones, Eigen::Affine3d::Identity());
 }
 
 bool Session::surface_point(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, Eigen::Vector3d& rest_point) {
   const Model& rig = *doc.rig;
   if (rig.F.rows() == 0 || skin().vertex_count() != static_cast<std::size_t>(rig.V.rows())) return false;
   Eigen::MatrixXd U, unused;
-  skin_reference(SkinningMethod::Lbs, skin(), rig.V, Eigen::MatrixXd(0, 3), T, U, unused);
+  Transforms pose;
+  pose_for_skin(T, skin_bones(), pose);
+  skin_reference(SkinningMethod::Lbs, skin(), rig.V, Eigen::MatrixXd(0, 3), pose, U, unused);
   double nearest = std::numeric_limits<double>::infinity();
   for (Eigen::Index f = 0; f < rig.F.rows(); ++f) {
     double t, u, v;

@@ -15,15 +15,17 @@ void OnionSkinPass::set_mesh(std::shared_ptr<const Model> rig) {
   recorded_ = prepared_ = 0;
   rig_ = std::move(rig);
   skin_ = rig_ ? &rig_->skin : nullptr;
+  skin_bones_ = rig_ ? rig_->skeleton.size() : 0;
 }
 
 void OnionSkinPass::upload_mesh(gpu::GpuSkinner& skinner) const {
-  skinner.upload(*skin_, rig_->V, rig_->N, rig_->skeleton.size());
+  skinner.upload(*skin_, rig_->V, rig_->N, skin_bones_);
   if (!rig_->morphs.empty()) skinner.upload_morphs(rig_->morphs);
 }
 
-void OnionSkinPass::set_skin(const CompactSkin& skin) {
+void OnionSkinPass::set_skin(const CompactSkin& skin, std::size_t bones) {
   skin_ = &skin;
+  skin_bones_ = bones;
   for (const auto& skinner : skinners_) upload_mesh(*skinner);
 }
 
@@ -40,9 +42,8 @@ void OnionSkinPass::prepare(const Session& s, gpu::SceneView& view) {
   for (std::size_t g = 0; g < s.ghosts.size(); ++g) {
     skinners_[g]->set_method(s.doc.display.skinning);
     if (!rig_->morphs.empty()) skinners_[g]->update_morph_weights(morphs_[g]);
-    // Bones added in skeleton editing come after the rig's and skin nothing.
-    poses_[g].resize(std::min(poses_[g].size(), rig_->skeleton.size()));
-    skinners_[g]->update_palette(poses_[g]);
+    pose_for_skin(poses_[g], skin_bones_, skin_pose_);
+    skinners_[g]->update_palette(skin_pose_);
     view.ghosts.push_back({skinners_[g].get(), ghost_colour(s.doc.display.onion, s.ghosts[g])});
   }
   prepared_ = s.ghosts.size();

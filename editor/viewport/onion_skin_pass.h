@@ -29,9 +29,10 @@ class OnionSkinPass {
   // The device must be idle.
   void set_mesh(std::shared_ptr<const Model> rig);
   // The skin the ghosts pose with, the mesh's (Session::skin: the rig's or
-  // the painted weights'), which must outlive its use: ghosts made already
-  // take it at once, new ones when made. The device must be idle.
-  void set_skin(const CompactSkin& skin);
+  // the painted weights', built for `bones` bones), which must outlive its
+  // use: ghosts made already take it at once, new ones when made. The device
+  // must be idle.
+  void set_skin(const CompactSkin& skin, std::size_t bones);
   void prepare(const Session& s, gpu::SceneView& view);
   void record(VkCommandBuffer cmd);
   // GPU time of the last completed frame's ghost dispatches, summed; -1 when it had none.
@@ -43,8 +44,10 @@ class OnionSkinPass {
   const gpu::Context& context_;
   std::shared_ptr<const Model> rig_;
   const CompactSkin* skin_ = nullptr;  // rig_->skin until set_skin
+  std::size_t skin_bones_ = 0;
   std::vector<std::unique_ptr<gpu::GpuSkinner>> skinners_;
   std::vector<Transforms> poses_;
+  Transforms skin_pose_;  // a ghost's pose as the skin reads it (pose_for_skin)
   std::vector<MorphWeights> morphs_;
   std::size_t recorded_ = 0, prepared_ = 0;
 };

@@ -267,7 +267,7 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
       }, py::arg("parent"), py::arg("joint"), py::arg("tip"), py::arg("name") = py::none(),
          "Adds a bone from joint to tip under parent (None: a root); it skins nothing until bound. Returns its index.")
       .def("delete_bone", [](PyDocument& d, const py::object& bone) {
-        d.execute(delete_bone(bone_of(d, bone), static_cast<int>(d.rig().skeleton.size())));
+        d.execute(delete_bone(bone_of(d, bone), d.doc.rig));
       }, py::arg("bone"), "Deletes a bone added in Kinema; its children go to its parent.")
       .def("reparent_bone", [](PyDocument& d, const py::object& bone, const py::object& parent) {
         d.execute(reparent_bone(bone_of(d, bone), parent.is_none() ? -1 : bone_of(d, parent)));

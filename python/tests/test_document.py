@@ -220,8 +220,10 @@ def test_skeleton_edits_add_symmetrise_reparent_and_save_and_undo_takes_them_bac
         assert back.bone(bone)["parent"] == doc.bone(bone)["parent"]
         np.testing.assert_array_equal(back.bone(bone)["frame"], doc.bone(bone)["frame"])
 
-    with pytest.raises(kinema.Error, match="one of the rig's"):
-        doc.delete_bone("hand_l")
+    # A rig bone goes too: its child and its weights go to its parent.
+    doc.delete_bone("hand_l")
+    assert "hand_l" not in doc.bone_names
+    assert doc.bone("finger_l")["parent"] == doc.bone_names.index("forearm_l")
     doc.delete_bone("finger_r")
     assert "finger_r" not in doc.bone_names
     while doc.undo():

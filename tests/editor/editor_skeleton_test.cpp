@@ -3,7 +3,9 @@
 // handle moves its joint under the mouse (its tip stays, the connected
 // parent's tip follows) in one undo step, and undo gives back the exact
 // skeleton; on the figure, the Skeleton panel's buttons extrude a finger,
-// symmetrise it onto the other hand and reparent it from the parent list.
+// symmetrise it onto the other hand and reparent it from the parent list,
+// and its Delete takes a bone of the rig, whose child and weights go to its
+// parent, in one undo step.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -162,6 +164,34 @@ TEST(EditorSkeleton, ThePanelExtrudesSymmetrisesAndReparentsTheSelectedBone) {
   editor.key("ctrl+z");
   ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 2; })) << editor.log();
   EXPECT_EQ(editor.state()["document"]["bones"], bones);
+}
+
+TEST(EditorSkeleton, ThePanelDeletesABoneOfTheRigAndItsChildAndWeightsGoToItsParent) {
+  const std::string dir = kinema_test::scratch_dir("editor_skeleton_delete");
+  std::ofstream(dir + "/setup.txt") << "edit-skeleton on\nselect 6\n";  // forearm_l
+  START_EDITOR(editor, kinema_test::source_path("assets/default/figure.json"), dir, {"--script", dir + "/setup.txt"});
+  click_widget(editor, "inspector.skeleton");
+  editor.move(150, 300);
+  for (int wheel = 0; wheel < 10; ++wheel) editor.xdotool("click 5");
+  editor.wait_frames(3);
+  const nlohmann::json before = editor.state();
+  click_widget(editor, "skeleton.delete");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["document"]["bones"].size() == 15u; }))
+      << editor.log();
+  editor.wait_frames(3);  // drawn with the weights it gave the upper arm
+  const nlohmann::json deleted = editor.state();
+  const auto& bones = deleted["document"]["bones"];
+  EXPECT_EQ(bones[6]["name"], "hand_l");
+  EXPECT_EQ(bones[6]["rest"]["parent"], 5);  // upper_arm_l
+  ASSERT_EQ(deleted["document"]["deleted_rig_bones"].size(), 1u);
+  EXPECT_EQ(deleted["document"]["deleted_rig_bones"][0]["name"], "forearm_l");
+  EXPECT_EQ(deleted["document"]["deleted_rig_bones"][0]["heir"], "upper_arm_l");
+  EXPECT_EQ(deleted["selected_bone"], 5);
+  EXPECT_EQ(deleted["undo_depth"], 1);
+  editor.key("ctrl+z");
+  ASSERT_TRUE(editor.wait_until([](const nlohmann::json& s) { return s["undo_depth"] == 0; })) << editor.log();
+  EXPECT_EQ(editor.state()["document"]["bones"], before["document"]["bones"]);
+  EXPECT_FALSE(editor.state()["document"].contains("deleted_rig_bones"));
 }
 
 }  // namespace

@@ -71,7 +71,7 @@ TEST_F(OnionSkinPassTest, GhostsPoseWithThePaintedWeightsOnceAStrokeChangesThem)
       if (b.name == name) stroke.dabs.push_back(b.rest_T * Eigen::Vector3d(0.5 * b.length, 0, 0));
   ASSERT_TRUE(s.execute(paint_weights(paint_surface(s.doc.rig), stroke)));
   const CompactSkin& painted = s.skin();
-  pass.set_skin(painted);  // as the editor does once the device is idle
+  pass.set_skin(painted, s.skin_bones());  // as the editor does once the device is idle
   s.doc.display.onion.count = 2;  // two more ghosts, made after the stroke
   s.forward();
   ASSERT_EQ(s.ghosts.size(), 4u);

@@ -1,13 +1,15 @@
 // Skeleton editing (commands.h, skeleton_commands.cpp): joints and tips move
 // as Blender's Edit Mode moves them and the bind follows, bones are added,
-// renamed, reparented, symmetrised and deleted with their keys and targets,
-// every edit undoes exactly, the .kinema file keeps it bit for bit and names
-// a tampered one, and a glTF rig with an added or reparented bone still
-// plays its clip and exports.
+// renamed, reparented, symmetrised and deleted with their keys and targets
+// (a rig's own bone giving its weights to its parent, and the others' kept
+// exactly), every edit undoes exactly, the .kinema file keeps it bit for bit
+// and names a tampered one, and a glTF rig with an added, reparented or
+// deleted bone still plays its clip and exports.
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <tuple>
 #include <utility>
 
@@ -18,8 +20,10 @@
 #include "kinema/document/opened_file.h"
 #include "kinema/offline/export_gltf.h"
 #include "kinema/offline/load_model.h"
+#include "kinema/runtime/bounding_box_diagonal.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/forward_kinematics.h"
+#include "kinema/runtime/morph_targets.h"
 #include "test_assets.h"
 
 namespace {
@@ -87,7 +91,7 @@ TEST(SkeletonEditing, MovingATipSetsTheLengthAndTurnsTheFrameByTheShortestArc) {
   EXPECT_THROW(history.execute(doc.state, kinema::move_joint(forearm, Eigen::Vector3d(NAN, 0, 0))), kinema::Error);
 }
 
-TEST(SkeletonEditing, AddedBonesCarryKeysAndTargetsAndOnlyTheyAreDeleted) {
+TEST(SkeletonEditing, AddedBonesCarryKeysAndTargetsAndDeletedTakeThemAlong) {
   Document doc = figure();
   History history;
   const kinema::DocumentState before = doc.state;
@@ -104,10 +108,11 @@ TEST(SkeletonEditing, AddedBonesCarryKeysAndTargetsAndOnlyTheyAreDeleted) {
   history.execute(doc.state, kinema::add_ik_target(17, end));
   EXPECT_THROW(history.execute(doc.state, kinema::add_bone(3, end, end, "zero")), kinema::Error);
   EXPECT_THROW(history.execute(doc.state, kinema::add_bone(3, end, end + Eigen::Vector3d(0, 1, 0), "head")), kinema::Error);
-  EXPECT_THROW(history.execute(doc.state, kinema::delete_bone(hand, 16)), kinema::Error);  // one of the rig's
 
   // The first finger goes: the second takes its parent, its index and its keys.
-  history.execute(doc.state, kinema::delete_bone(16, 16));
+  history.execute(doc.state, kinema::delete_bone(16, doc.rig));
+  EXPECT_FALSE(doc.state.rig_bones);  // the rig's bones are all there
+  EXPECT_FALSE(doc.state.weights);
   ASSERT_EQ(doc.state.skeleton.size(), 17u);
   EXPECT_EQ(doc.state.skeleton[16].name, "finger.001");
   EXPECT_EQ(doc.state.skeleton[16].parent, hand);
@@ -121,6 +126,138 @@ TEST(SkeletonEditing, AddedBonesCarryKeysAndTargetsAndOnlyTheyAreDeleted) {
   while (history.undo(doc.state)) {
   }
   EXPECT_TRUE(doc.state == before);
+}
+
+// The figure's dense weights with one bone's column given to another's.
+Eigen::MatrixXd weights_given(const kinema::Model& rig, int from, int to) {
+  Eigen::MatrixXd W = rig.W;
+  W.col(rig.skeleton[to].weight_index) += W.col(rig.skeleton[from].weight_index);
+  W.col(rig.skeleton[from].weight_index).setZero();
+  return W;
+}
+
+TEST(SkeletonEditing, DeletingARigBoneGivesItsChildrenAndItsWeightsToItsParentAndKeepsTheOthersWeightsExactly) {
+  Document doc = figure();
+  History history;
+  const kinema::DocumentState before = doc.state;
+  const kinema::Model& rig = *doc.rig;
+  const int upper = bone(doc, "upper_arm_l"), forearm = bone(doc, "forearm_l"), hand = bone(doc, "hand_l");
+  history.execute(doc.state, kinema::insert_keys({forearm, hand}, {Eigen::Vector3d(0, 30, 0), Eigen::Vector3d(0, 10, 0)}, 0.5));
+  history.execute(doc.state, kinema::add_ik_target(forearm, tip(doc.state.skeleton[forearm])));
+  const std::size_t targets = doc.state.targets.size();
+  history.execute(doc.state, kinema::delete_bone(forearm, doc.rig));
+
+  ASSERT_EQ(doc.state.skeleton.size(), rig.skeleton.size() - 1);
+  const int hand_now = hand - 1;  // the bones after the forearm shift down
+  EXPECT_EQ(doc.state.skeleton[hand_now].name, "hand_l");
+  EXPECT_EQ(doc.state.skeleton[hand_now].parent, upper);
+  EXPECT_TRUE(doc.state.skeleton[hand_now].rest_T.matrix() == rig.skeleton[hand].rest_T.matrix());
+  ASSERT_TRUE(doc.state.rig_bones);
+  EXPECT_EQ(doc.state.rig_bones->document_bone[forearm], upper);
+  EXPECT_EQ(doc.state.targets.size(), targets - 1);
+  ASSERT_NE(kinema::find_track(doc.state, hand_now), nullptr);  // the hand's keys stay, the forearm's went
+  for (const kinema::Track& t : doc.state.clip().tracks) EXPECT_NE(doc.state.skeleton[t.bone].name, "forearm_l");
+
+  // The forearm's weights are the upper arm's: posed, the edited rig is the
+  // rig with those weights and the forearm kept straight.
+  const kinema::Model model = kinema::document_model(doc);
+  EXPECT_TRUE(model.skeleton_edited);
+  const Eigen::MatrixXd given = weights_given(rig, forearm, upper);
+  for (Eigen::Index j = 0; j < rig.V.rows(); ++j) {
+    if (rig.W(j, rig.skeleton[forearm].weight_index) == 0.0) {
+      ASSERT_TRUE(model.W.row(j) == rig.W.row(j)) << "vertex " << j << " lost its exact weights";
+    } else {
+      ASSERT_LT((model.W.row(j) - given.row(j)).cwiseAbs().maxCoeff(), 1e-7) << j;  // painted rows are floats
+    }
+  }
+  kinema::Skeleton posed = model.skeleton;
+  posed[upper].xzx = Eigen::Vector3d(10, 35, -5);
+  posed[hand_now].xzx = Eigen::Vector3d(0, 20, 0);
+  kinema::Model reference = rig;
+  reference.W = given;
+  kinema::Skeleton reference_pose = rig.skeleton;
+  reference_pose[upper].xzx = posed[upper].xzx;
+  reference_pose[hand].xzx = posed[hand_now].xzx;
+  Eigen::MatrixXd U, expected;
+  kinema::posed_mesh(model, kinema::model_pose_of(model, posed), kinema::SkinningMethod::Lbs, U);
+  kinema::posed_mesh(reference, kinema::model_pose_of(reference, reference_pose), kinema::SkinningMethod::Lbs, expected);
+  EXPECT_LT((U - expected).cwiseAbs().maxCoeff(), 1e-6 * kinema::bounding_box_diagonal(rig.V));
+  const Eigen::RowVectorXd sums = model.W.rowwise().sum().transpose();
+  EXPECT_LT((sums.array() - 1.0).abs().maxCoeff(), 1e-6);
+
+  // A root's weights and children go to its first child.
+  const int root = 0;
+  ASSERT_EQ(doc.state.skeleton[root].parent, -1);
+  int first_child = -1;
+  for (std::size_t c = 0; c < doc.state.skeleton.size() && first_child < 0; ++c)
+    if (doc.state.skeleton[c].parent == root) first_child = static_cast<int>(c);
+  const std::string heir = doc.state.skeleton[first_child].name;
+  history.execute(doc.state, kinema::delete_bone(root, doc.rig));
+  EXPECT_EQ(doc.state.skeleton[bone(doc, heir)].parent, -1);
+  EXPECT_EQ(doc.state.rig_bones->document_bone[0], bone(doc, heir));
+  EXPECT_EQ(doc.state.rig_bones->document_bone[forearm], upper - 1);
+  const kinema::Model rootless = kinema::document_model(doc);
+  EXPECT_LT((rootless.W.rowwise().sum().array() - 1.0).abs().maxCoeff(), 1e-6);
+
+  // A weighted bone with neither parent nor child has no bone to give its weights to.
+  history.execute(doc.state, kinema::delete_bone(bone(doc, "shin_r"), doc.rig));
+  EXPECT_THROW(history.execute(doc.state, kinema::delete_bone(bone(doc, "thigh_r"), doc.rig)), kinema::Error);
+
+  // Down to one bone, which stays.
+  while (history.undo(doc.state)) {
+  }
+  while (doc.state.skeleton.size() > 1) history.execute(doc.state, kinema::delete_bone(static_cast<int>(doc.state.skeleton.size()) - 1, doc.rig));
+  EXPECT_THROW(history.execute(doc.state, kinema::delete_bone(0, doc.rig)), kinema::Error);
+  const kinema::Model one = kinema::document_model(doc);
+  EXPECT_LT((one.W.rowwise().sum().array() - 1.0).abs().maxCoeff(), 1e-6);
+  while (history.undo(doc.state)) {
+  }
+  EXPECT_TRUE(doc.state == before);
+}
+
+TEST(SkeletonEditing, TheDocumentFileKeepsDeletedRigBones) {
+  const std::string dir = kinema_test::scratch_dir("skeleton_deleted_file");
+  for (const char* ext : {".json", ".ply", ".dmat"})
+    std::filesystem::copy_file(kinema_test::source_path(std::string("assets/default/figure") + ext),
+                               dir + "/figure" + ext, std::filesystem::copy_options::overwrite_existing);
+  Document doc = kinema::open_document(dir + "/figure.json");
+  History history;
+  history.execute(doc.state, kinema::delete_bone(bone(doc, "forearm_l"), doc.rig));
+  history.execute(doc.state, kinema::add_bone(bone(doc, "hand_l"), Eigen::Vector3d(0.5, 1, 0), Eigen::Vector3d(0.6, 1, 0), "finger"));
+  history.execute(doc.state, kinema::delete_bone(bone(doc, "spine"), doc.rig));
+  const std::string path = dir + "/deleted.kinema";
+  kinema::save_document(doc, path);
+  const Document back = kinema::open_document(path);
+  // The tables are the same rows over two loads of the rig (PaintedWeights::same_as also asks for one rig).
+  kinema::DocumentState weights_aside = back.state;
+  weights_aside.weights = doc.state.weights;
+  EXPECT_TRUE(weights_aside == doc.state);
+  ASSERT_TRUE(back.state.weights);
+  for (int j = 0; j < doc.state.weights->vertex_count(); ++j) {
+    const kinema::InfluenceSpan a = doc.state.weights->row(j), b = back.state.weights->row(j);
+    ASSERT_EQ(a.size(), b.size()) << j;
+    ASSERT_EQ(doc.state.weights->painted(j), back.state.weights->painted(j)) << j;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ASSERT_TRUE(a.first[k].bone == b.first[k].bone && a.first[k].weight == b.first[k].weight) << j;
+  }
+  EXPECT_TRUE(kinema::document_model(back).W == kinema::document_model(doc).W);
+
+  // A file whose deleted bone is not the rig's, or whose heir is no bone, is named.
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& [from, to] : {std::pair<std::string, std::string>{"\"name\": \"forearm_l\"", "\"name\": \"wing\""},
+                                 {"\"heir\": \"upper_arm_l\"", "\"heir\": \"tail\""}}) {
+    std::string tampered = text;
+    ASSERT_NE(tampered.find(from), std::string::npos) << from;
+    tampered.replace(tampered.find(from), from.size(), to);
+    std::ofstream(dir + "/tampered.kinema") << tampered;
+    try {
+      kinema::open_document(dir + "/tampered.kinema");
+      ADD_FAILURE() << "opened with " << to;
+    } catch (const kinema::Error& e) {
+      EXPECT_NE(e.place().find("deleted_rig_bones"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(SkeletonEditing, RenamingKeepsNamesUniqueAndNotEmpty) {
@@ -293,6 +430,44 @@ TEST(SkeletonEditing, AGltfRigWhoseBonesHangUnderAnAddedOneOrARootPlaysItsClipAs
   for (std::size_t t = 0; t < baked.size(); ++t) {
     EXPECT_EQ(rebaked[t].bone, baked[t].bone);
     EXPECT_GE(rebaked[t].keys.size(), baked[t].keys.size());  // the head's times now include the neck's
+  }
+}
+
+TEST(SkeletonEditing, AGltfRigWithADeletedBonePlaysItsClipAsTheFileMovesTheRestAndExportsRebuilt) {
+  for (const std::string deleted : {"neck", "head"}) {
+    Document doc = kinema::open_document(kinema_test::source_path("assets/morph/blob.gltf"));
+    History history;
+    const kinema::Model was_model = kinema::document_model(doc);
+    const int gone = bone(doc, deleted), kept = 1 - gone;
+    const std::string kept_name = doc.state.skeleton[kept].name;
+    history.execute(doc.state, kinema::delete_bone(gone, doc.rig));
+    ASSERT_EQ(doc.state.skeleton.size(), 1u);
+    EXPECT_EQ(doc.state.skeleton[0].name, kept_name);
+    const kinema::Model model = kinema::document_model(doc);
+    ASSERT_TRUE(model.clips[0].transforms);
+    ASSERT_EQ(model.clips[0].transforms->bone_node.size(), 1u);
+    for (const double t : {0.0, 0.3, 0.7}) {
+      // The bone that stays moves as the file moves it; every vertex follows it rigidly.
+      const kinema::ModelPose was = kinema::model_pose_at(was_model, 0, t), now = kinema::model_pose_at(model, 0, t);
+      EXPECT_LT((now.T[0].matrix() - was.T[kept].matrix()).norm(), 1e-12) << deleted << " " << t;
+      Eigen::MatrixXd U, morphed, normals;
+      kinema::posed_mesh(model, now, kinema::SkinningMethod::Lbs, U);
+      kinema::morph_mesh(model.morphs, now.morphs, model.V, model.N, morphed, normals);
+      const Eigen::MatrixXd rigid = (morphed * now.T[0].linear().transpose()).rowwise() + now.T[0].translation().transpose();
+      EXPECT_LT((U - rigid).cwiseAbs().maxCoeff(), 1e-6 * kinema::bounding_box_diagonal(model.V)) << deleted << " " << t;
+    }
+    const std::vector<kinema::Track> baked = kinema::bake_clip(doc, 0);
+    for (const kinema::Track& t : baked) EXPECT_EQ(t.bone, 0);
+    const std::string out = kinema_test::scratch_dir("skeleton_deleted_gltf") + "/" + deleted + ".glb";
+    kinema::export_gltf(model, {0}, 30.0, out, kinema::gltf_export_source(model, doc.rig->path));
+    const kinema::Model back = kinema::load_model(out);
+    ASSERT_EQ(back.skeleton.size(), 1u);
+    EXPECT_EQ(back.skeleton[0].name, kept_name);
+    const kinema::ModelPose exported = kinema::model_pose_at(back, 0, 0.3), here = kinema::model_pose_at(model, 0, 0.3);
+    Eigen::MatrixXd U_back, U_here;
+    kinema::posed_mesh(back, exported, kinema::SkinningMethod::Lbs, U_back);
+    kinema::posed_mesh(model, here, kinema::SkinningMethod::Lbs, U_here);
+    EXPECT_LT((U_back - U_here).cwiseAbs().maxCoeff(), 1e-5 * kinema::bounding_box_diagonal(model.V)) << deleted;
   }
 }
 

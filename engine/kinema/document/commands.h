@@ -145,17 +145,18 @@ Command autokeyed_morph(const Command& weight_edit, int set, int target, double 
 // the joint, and a bone's tip and its children's joints that lie at the same
 // point (within 1e-6 of its length) move together. A bone keeps a length
 // above zero. Names are unique and not empty. Bones added come after the
-// rig's (whose weights and clip channels refer to them by index) and skin
-// nothing until bound; only they can be deleted (their children go to the
-// parent, their keys and IK targets with them). Drags pass a merge key, so
-// that one drag is one undo step.
+// rig's and skin nothing until bound. Any bone can be deleted but the last:
+// its children go to its parent and keep where they are (a glTF clip moves
+// them as the file does), its weights go to its parent (a root's to its
+// first child; a bone with neither that holds weights is refused), and its
+// keys and IK targets go with it (rig_bones.h keeps which of the rig's bones
+// remain). Drags pass a merge key, so that one drag is one undo step.
 Command move_joint(int bone, const Eigen::Vector3d& position, const std::string& merge_key = "");
 Command move_tip(int bone, const Eigen::Vector3d& position, const std::string& merge_key = "");
 Command rename_bone(int bone, const std::string& name);
 // A bone from `joint` to `tip` under `parent` (-1 for a root), named `name`.
 Command add_bone(int parent, const Eigen::Vector3d& joint, const Eigen::Vector3d& tip, const std::string& name);
-// rig_bones: how many bones the rig has (the ones that cannot be deleted).
-Command delete_bone(int bone, int rig_bones);
+Command delete_bone(int bone, std::shared_ptr<const Model> rig);
 // Reparenting keeps the bone where it is (Blender's Keep Offset) and changes
 // only the chain it follows when posed; a bone cannot go under itself or one
 // of its descendants. Any bone, the rig's too: its weights and keys stay.

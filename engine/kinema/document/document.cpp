@@ -93,6 +93,9 @@ bool operator==(const DocumentState& a, const DocumentState& b) {
     if (!same_clip(a.clips[i], b.clips[i])) return false;
   for (std::size_t i = 0; i < a.targets.size(); ++i)
     if (!same_target(a.targets[i], b.targets[i])) return false;
+  if (!a.rig_bones != !b.rig_bones) return false;
+  if (a.rig_bones && (a.rig_bones->deleted != b.rig_bones->deleted || a.rig_bones->document_bone != b.rig_bones->document_bone))
+    return false;
   if (!a.weights || !b.weights) return a.weights == b.weights;
   return a.weights->same_as(*b.weights);
 }
@@ -157,7 +160,7 @@ Clip engine_clip(const Document& doc, int k) {
   clip.length = authored.length;
   if (authored.source >= 0) {
     const Clip& source = doc.rig->clips.at(authored.source);
-    clip.transforms = source.transforms;
+    clip.transforms = doc.state.rig_bones ? doc.state.rig_bones->transforms.at(authored.source) : source.transforms;
     clip.morph_channels = source.morph_channels;
   }
   return clip;

@@ -8,8 +8,9 @@
 //   DocumentState  what edits change and undo restores exactly: pose angles
 //                  and joint limits per bone, morph weights, the named clips
 //                  with their tracks (bone and morph) and lengths, which clip
-//                  is being edited, IK targets, pose overrides, and the skin
-//                  weights once painted (painted_weights.h)
+//                  is being edited, IK targets, pose overrides, the skin
+//                  weights once painted (painted_weights.h), and which of the
+//                  rig's bones were deleted (rig_bones.h)
 //   the rest       view settings that are not edits: playhead, playback,
 //                  camera, display toggles, selection, IK solver settings
 //
@@ -33,6 +34,7 @@
 #include <vector>
 
 #include "kinema/document/painted_weights.h"
+#include "kinema/document/rig_bones.h"
 #include "kinema/runtime/ik_target.h"
 #include "kinema/runtime/keyframes.h"
 #include "kinema/runtime/model.h"
@@ -92,6 +94,7 @@ struct DocumentState {
   int current = 0;                 // the clip being edited and played
   std::vector<IkTarget> targets;
   std::shared_ptr<const PaintedWeights> weights;  // null: the rig's own weights, never painted
+  std::shared_ptr<const RigBones> rig_bones;       // null: none of the rig's bones deleted (rig_bones.h)
 
   DocumentClip& clip() { return clips[current]; }
   const DocumentClip& clip() const { return clips[current]; }

@@ -11,6 +11,7 @@
 #include "kinema/offline/file_io.h"
 #include "kinema/offline/parse_json.h"
 #include "kinema/offline/load_model.h"
+#include "kinema/runtime/bone_named.h"
 #include "kinema/runtime/error.h"
 #include "kinema/runtime/parents_first_order.h"
 
@@ -178,13 +179,13 @@ std::vector<Track> read_tracks(const Reader& r, const json& list, const std::str
 // the order as it was); cycles are checked once every bone is read. rest_T
 // must be rigid (a rotation within 1e-9, finite) and the length finite, and
 // above zero for an added bone.
-void read_rest(const Reader& r, const json& rest, const std::string& at, std::size_t i, std::size_t bones,
-               const Skeleton& rig, Bone& bone) {
+void read_rest(const Reader& r, const json& rest, const std::string& at, std::size_t i, std::size_t bones, bool added,
+               Bone& bone) {
   const int parent = r.integer(r.member(rest, "parent", at), at + ".parent");
   if (parent < -1 || parent >= static_cast<int>(bones) || parent == static_cast<int>(i))
     r.fail(at + ".parent", "must be -1 or another of the " + std::to_string(bones) + " bones");
   const double length = r.number(r.member(rest, "length", at), at + ".length");
-  if (length < 0 || (i >= rig.size() && length == 0)) r.fail(at + ".length", "must be positive");
+  if (length < 0 || (added && length == 0)) r.fail(at + ".length", "must be positive");
   const json& T = r.array(r.member(rest, "T", at), at + ".T");
   if (T.size() != 12) r.fail(at + ".T", "must hold 12 numbers, the top three rows of a 4×4 matrix");
   Eigen::Affine3d rest_T = Eigen::Affine3d::Identity();
@@ -328,11 +329,13 @@ void write_weights(const Document& doc, json& root) {
 }
 
 void read_weights(const Reader& r, const json& root, const Document& doc, DocumentState& s) {
-  s.weights = nullptr;
+  const std::vector<int> document_bone = s.rig_bones ? s.rig_bones->document_bone : std::vector<int>();
+  // Deleted rig bones leave the rig's weights read through the bones that took them.
+  s.weights = s.rig_bones ? PaintedWeights::from_rig(doc.rig, document_bone) : nullptr;
   if (!root.contains("painted_weights")) return;
   const json& rows = r.array(root["painted_weights"], "painted_weights");
   const int vertices = static_cast<int>(doc.rig->V.rows());
-  const int bones = static_cast<int>(doc.rig->skeleton.size());
+  const int bones = static_cast<int>(s.skeleton.size());
   std::vector<std::pair<int, InfluenceRow>> changed;
   std::vector<char> seen(vertices, 0);
   for (std::size_t k = 0; k < rows.size(); ++k) {
@@ -358,7 +361,7 @@ void read_weights(const Reader& r, const json& root, const Document& doc, Docume
     }
     changed.emplace_back(vertex, std::move(out));
   }
-  s.weights = PaintedWeights::from_rig(doc.rig)->with_rows(changed);
+  s.weights = PaintedWeights::from_rig(doc.rig, document_bone)->with_rows(changed);
 }
 
 void read_morph_state(const Reader& r, const json& root, const Document& doc, DocumentState& s) {
@@ -463,20 +466,36 @@ std::string document_to_json(const Document& doc, const std::string& path) {
   root["rig"] = fs::absolute(doc.rig->path).lexically_normal().lexically_relative(folder.lexically_normal()).generic_string();
   json bones = json::array();
   const Skeleton& rig_bones = doc.rig->skeleton;
+  const RigBones* kept = doc.state.rig_bones.get();
+  // Each rig bone's parent as the document numbers it: -2 for one deleted, which no bone's parent equals.
+  const auto rig_parent = [&](int rig_bone) {
+    const int p = rig_bones[rig_bone].parent;
+    return p < 0 || !kept ? p : kept->deleted[p] ? -2 : kept->document_bone[p];
+  };
+  if (kept) {
+    json deleted = json::array();
+    for (std::size_t r = 0; r < rig_bones.size(); ++r)
+      if (kept->deleted[r]) {
+        const int heir = kept->document_bone[r];
+        deleted.push_back({{"name", rig_bones[r].name}, {"heir", heir < 0 ? json(nullptr) : json(doc.state.skeleton[heir].name)}});
+      }
+    root["deleted_rig_bones"] = deleted;
+  }
   for (std::size_t i = 0; i < doc.state.skeleton.size(); ++i) {
     const Bone& b = doc.state.skeleton[i];
     json entry = {{"name", b.name}, {"xzx", vec(b.xzx)}, {"xzx_min", vec(b.xzx_min)},
                   {"xzx_max", vec(b.xzx_max)}, {"posed", doc.state.posed[i] != 0}};
     // Skeleton edits: a bone added here, or one of the rig's moved, reparented or renamed.
-    const bool added = i >= rig_bones.size();
-    if (added || b.parent != rig_bones[i].parent || b.rest_T.matrix() != rig_bones[i].rest_T.matrix() ||
-        b.length != rig_bones[i].length) {
+    const int rig_bone = rig_bone_of(doc.state, *doc.rig, static_cast<int>(i));
+    const bool added = rig_bone < 0;
+    if (added || b.parent != rig_parent(rig_bone) || b.rest_T.matrix() != rig_bones[rig_bone].rest_T.matrix() ||
+        b.length != rig_bones[rig_bone].length) {
       json rest = json::array();
       for (int row = 0; row < 3; ++row)
         for (int col = 0; col < 4; ++col) rest.push_back(b.rest_T.matrix()(row, col));
       entry["rest"] = {{"parent", b.parent}, {"length", b.length}, {"T", rest}};
     }
-    if (!added && b.name != rig_bones[i].name) entry["rig_name"] = rig_bones[i].name;
+    if (!added && b.name != rig_bones[rig_bone].name) entry["rig_name"] = rig_bones[rig_bone].name;
     bones.push_back(std::move(entry));
   }
   root["bones"] = bones;
@@ -541,16 +560,48 @@ void document_from_json(const std::string& text, const std::string& path, Docume
   Document out = doc;  // filled completely, then swapped in
   const Skeleton& rig = doc.rig->skeleton;
   DocumentState& s = out.state;
-  s.skeleton = rig;
+  // Rig bones the user deleted: [{"name": the rig's name, "heir": the bone that took its weights, or null}].
+  std::vector<char> deleted(rig.size(), 0);
+  std::vector<std::string> heirs(rig.size());
+  std::vector<char> heir_given(rig.size(), 0);
+  if (root.contains("deleted_rig_bones")) {
+    const json& list = r.array(root["deleted_rig_bones"], "deleted_rig_bones");
+    if (list.size() > rig.size()) r.fail("deleted_rig_bones", "more bones than the rig has");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string at = "deleted_rig_bones[" + std::to_string(k) + "]";
+      const json& name = r.member(list[k], "name", at);
+      const int bone = name.is_string() ? bone_named(rig, name.get<std::string>()) : -1;
+      if (bone < 0) r.fail(at + ".name", "must name a bone of the rig " + doc.rig->path + " (was the rig changed?)");
+      if (deleted[bone]++) r.fail(at + ".name", "names a bone twice");
+      const json& heir = r.member(list[k], "heir", at);
+      if (!heir.is_null() && !heir.is_string()) r.fail(at + ".heir", "must be a bone's name or null");
+      heir_given[bone] = heir.is_string();
+      if (heir.is_string()) heirs[bone] = heir.get<std::string>();
+    }
+  }
+  std::vector<int> surviving, position(rig.size(), -1);  // document bone -> rig bone, and back
+  for (std::size_t k = 0; k < rig.size(); ++k)
+    if (!deleted[k]) {
+      position[k] = static_cast<int>(surviving.size());
+      surviving.push_back(static_cast<int>(k));
+    }
   const json& bones = r.array(r.member(root, "bones", ""), "bones");
   // Bones past the rig's are ones added in Kinema, each with its rest; without
   // one, the rig lost bones since the document was saved.
-  if (bones.size() < rig.size() || (bones.size() > rig.size() && !bones[rig.size()].contains("rest")))
+  const std::size_t from_rig = surviving.size();
+  if (bones.size() < from_rig || (bones.size() > from_rig && !bones[from_rig].contains("rest")))
     r.fail("bones", "lists " + std::to_string(bones.size()) + " bones but the rig " + doc.rig->path + " has " +
-                        std::to_string(rig.size()) + " (was the rig changed?)");
-  if (bones.size() > rig.size() + kMaxAddedBones)
+                        std::to_string(from_rig) + (from_rig == rig.size() ? "" : " that were not deleted") +
+                        " (was the rig changed?)");
+  if (bones.size() > from_rig + kMaxAddedBones)
     r.fail("bones", "more than " + std::to_string(kMaxAddedBones) + " bones added to the rig's");
-  s.skeleton.resize(bones.size());
+  if (bones.empty()) r.fail("bones", "a document keeps at least one bone");
+  s.skeleton.assign(bones.size(), Bone());
+  for (std::size_t i = 0; i < from_rig; ++i) {
+    s.skeleton[i] = rig[surviving[i]];
+    const int p = rig[surviving[i]].parent;
+    s.skeleton[i].parent = p < 0 ? -1 : position[p];
+  }
   s.posed.assign(bones.size(), 0);
   std::set<std::string> names;
   for (std::size_t i = 0; i < bones.size(); ++i) {
@@ -558,18 +609,21 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     const json& b = bones[i];
     const json& name = r.member(b, "name", at);
     if (!name.is_string() || name.get<std::string>().empty()) r.fail(at + ".name", "must be a bone's name");
-    if (i < rig.size()) {
+    if (i < from_rig) {
+      const Bone& of_rig = rig[surviving[i]];
       const json& rig_name = b.contains("rig_name") ? b["rig_name"] : name;
-      if (rig_name != rig[i].name)
+      if (rig_name != of_rig.name)
         r.fail(at + (b.contains("rig_name") ? ".rig_name" : ".name"),
-               "does not match bone \"" + rig[i].name + "\" of the rig " + doc.rig->path + " (was the rig changed?)");
+               "does not match bone \"" + of_rig.name + "\" of the rig " + doc.rig->path + " (was the rig changed?)");
+      if (of_rig.parent >= 0 && deleted[of_rig.parent] && !b.contains("rest"))
+        r.fail(at, "its parent in the rig, \"" + rig[of_rig.parent].name + "\", was deleted: it needs its \"rest\"");
     } else if (!b.contains("rest")) {
       r.fail(at, "a bone added to the rig's needs its \"rest\"");
     }
     Bone& bone = s.skeleton[i];
     bone.name = name.get<std::string>();
     if (!names.insert(bone.name).second) r.fail(at + ".name", "a second bone named \"" + bone.name + "\"");
-    if (b.contains("rest")) read_rest(r, b["rest"], at + ".rest", i, bones.size(), rig, bone);
+    if (b.contains("rest")) read_rest(r, b["rest"], at + ".rest", i, bones.size(), i >= from_rig, bone);
     bone.xzx_min = r.vector(r.member(b, "xzx_min", at), at + ".xzx_min", -kInf);
     bone.xzx_max = r.vector(r.member(b, "xzx_max", at), at + ".xzx_max", kInf);
     bone.xzx = r.vector(r.member(b, "xzx", at), at + ".xzx");
@@ -584,6 +638,16 @@ void document_from_json(const std::string& text, const std::string& path, Docume
     parents_first_order(s.skeleton);
   } catch (const Error& e) {
     r.fail("bones", e.place() + ": " + e.problem());
+  }
+  s.rig_bones = nullptr;
+  if (from_rig < rig.size()) {
+    std::vector<int> document_bone(position);
+    for (std::size_t k = 0; k < rig.size(); ++k)
+      if (deleted[k] && heir_given[k]) {
+        document_bone[k] = bone_named(s.skeleton, heirs[k]);
+        if (document_bone[k] < 0) r.fail("deleted_rig_bones", "the heir of \"" + rig[k].name + "\", \"" + heirs[k] + "\", is none of the bones");
+      }
+    s.rig_bones = rig_bones_from(*doc.rig, deleted, document_bone);
   }
   read_morph_state(r, root, doc, s);
   s.clips.clear();
@@ -658,7 +722,7 @@ void document_from_json(const std::string& text, const std::string& path, Docume
       if (other.bone == t.bone) r.fail(at + ".bone", "a second target on the same bone");
     t.position = r.vector(r.member(targets[i], "position", at), at + ".position");
     t.pinned = r.boolean(r.member(targets[i], "pinned", at), at + ".pinned");
-    read_target_goals(targets[i], at, rig, r, t);
+    read_target_goals(targets[i], at, s.skeleton, r, t);
     s.targets.push_back(t);
   }
 

@@ -1,6 +1,7 @@
 #include "kinema/document/painted_weights.h"
 
 #include <algorithm>
+#include <functional>
 #include <map>
 
 #include "kinema/runtime/compact_skin.h"
@@ -24,51 +25,67 @@ void PaintedWeights::rig_row(int vertex, std::vector<int>& bones, std::vector<do
   bones.clear();
   weights.clear();
   const Model& rig = *rig_;
+  std::map<int, double> sum;  // by document bone, so that two rig bones one bone took sum
   if (rig.W.rows() == rig.V.rows() && rig.W.cols() > 0) {
     for (Eigen::Index c = 0; c < rig.W.cols(); ++c)
-      if (rig.W(vertex, c) != 0.0 && column_bone_[c] >= 0) {
-        bones.push_back(column_bone_[c]);
-        weights.push_back(rig.W(vertex, c));
-      }
+      if (rig.W(vertex, c) != 0.0 && column_bone_[c] >= 0 && document_bone_[column_bone_[c]] >= 0)
+        sum[document_bone_[column_bone_[c]]] += rig.W(vertex, c);
   } else if (rig.skin.influences > 0) {
-    std::map<int, double> sum;
     const int count = static_cast<int>(rig.skeleton.size());
     for (int k = 0; k < rig.skin.influences; ++k) {
       const std::size_t slot = static_cast<std::size_t>(vertex) * rig.skin.influences + k;
-      if (rig.skin.bones()[slot] < count && rig.skin.weights[slot] != 0.0f) sum[rig.skin.bones()[slot]] += rig.skin.weights[slot];
+      const int bone = rig.skin.bones()[slot];
+      if (bone < count && rig.skin.weights[slot] != 0.0f && document_bone_[bone] >= 0)
+        sum[document_bone_[bone]] += rig.skin.weights[slot];
     }
-    for (const auto& [bone, weight] : sum) {
-      bones.push_back(bone);
-      weights.push_back(weight);
-    }
+  }
+  for (const auto& [bone, weight] : sum) {
+    bones.push_back(bone);
+    weights.push_back(weight);
   }
 }
 
-std::shared_ptr<const PaintedWeights> PaintedWeights::from_rig(std::shared_ptr<const Model> rig) {
+std::shared_ptr<const PaintedWeights> PaintedWeights::from_rig(std::shared_ptr<const Model> rig,
+                                                               const std::vector<int>& document_bone) {
   auto table = std::make_shared<PaintedWeights>();
   table->vertices_ = static_cast<int>(rig->V.rows());
+  table->document_bone_ = document_bone;
+  if (document_bone.empty())
+    for (std::size_t i = 0; i < rig->skeleton.size(); ++i) table->document_bone_.push_back(static_cast<int>(i));
+  if (table->document_bone_.size() != rig->skeleton.size())
+    throw Error(rig->path, "weights", std::to_string(document_bone.size()) + " document bones for the rig's " +
+                                          std::to_string(rig->skeleton.size()));
   table->column_bone_.assign(std::max<Eigen::Index>(rig->W.cols(), 0), -1);
   for (size_t i = 0; i < rig->skeleton.size(); ++i)
     if (rig->skeleton[i].weight_index >= 0 && rig->skeleton[i].weight_index < rig->W.cols())
       table->column_bone_[rig->skeleton[i].weight_index] = static_cast<int>(i);
   table->rig_ = std::move(rig);
+  table->fill([&](int vertex, std::vector<int>& bones, std::vector<double>& weights) {
+    table->rig_row(vertex, bones, weights);
+    return false;
+  });
+  return table;
+}
+
+void PaintedWeights::fill(const std::function<bool(int, std::vector<int>&, std::vector<double>&)>& row_of) {
+  sections_.clear();
   std::vector<int> bones;
   std::vector<double> weights;
-  for (int section_start = 0; section_start < table->vertices_; section_start += kSectionVertices) {
+  for (int section_start = 0; section_start < vertices_; section_start += kSectionVertices) {
     auto section = std::make_shared<Section>();
-    for (int g = 0; g < kWeightFanout && section_start + g * kGroupVertices < table->vertices_; ++g) {
+    for (int g = 0; g < kWeightFanout && section_start + g * kGroupVertices < vertices_; ++g) {
       auto group = std::make_shared<Group>();
       for (int c = 0; c < kWeightFanout; ++c) {
         const int chunk_start = section_start + g * kGroupVertices + c * kWeightChunk;
-        if (chunk_start >= table->vertices_) break;
+        if (chunk_start >= vertices_) break;
         auto chunk = std::make_shared<Chunk>();
         for (int k = 0; k < kWeightChunk; ++k) {
           chunk->offsets[k] = static_cast<std::uint8_t>(chunk->influences.size());
-          if (chunk_start + k >= table->vertices_) continue;
-          table->rig_row(chunk_start + k, bones, weights);
+          if (chunk_start + k >= vertices_) continue;
+          if (row_of(chunk_start + k, bones, weights)) chunk->painted |= static_cast<std::uint8_t>(1u << k);
           if (chunk->influences.size() + bones.size() > kMaxChunkInfluences)
-            throw Error(table->rig_->path, "weights", "vertex " + std::to_string(chunk_start + k) + " has too many weights to paint (" +
-                                                          std::to_string(bones.size()) + ")");
+            throw Error(rig_->path, "weights", "vertex " + std::to_string(chunk_start + k) + " has too many weights to paint (" +
+                                                   std::to_string(bones.size()) + ")");
           for (size_t i = 0; i < bones.size(); ++i)
             chunk->influences.push_back({static_cast<std::uint16_t>(bones[i]), static_cast<float>(weights[i])});
         }
@@ -78,9 +95,8 @@ std::shared_ptr<const PaintedWeights> PaintedWeights::from_rig(std::shared_ptr<c
       }
       section->groups[g] = std::move(group);
     }
-    table->sections_.push_back(std::move(section));
+    sections_.push_back(std::move(section));
   }
-  return table;
 }
 
 const PaintedWeights::Chunk& PaintedWeights::chunk_of(int vertex) const {
@@ -146,6 +162,49 @@ std::shared_ptr<const PaintedWeights> PaintedWeights::with_rows(
   return table;
 }
 
+std::shared_ptr<const PaintedWeights> PaintedWeights::with_bone_deleted(int bone, int heir) const {
+  const auto moved = [&](int b) {
+    if (b == bone) b = heir;
+    return b > bone ? b - 1 : b;
+  };
+  auto table = std::make_shared<PaintedWeights>(*this);
+  for (int& d : table->document_bone_) d = d < 0 ? d : moved(d);
+  // Every row is made again, since a row never painted stores the rig's
+  // under the old bone numbers: a painted one and one the bone weighted get
+  // their bones moved (and painted), the others the rig's through the new map.
+  table->fill([&](int j, std::vector<int>& bones, std::vector<double>& weights) {
+    bones.clear();
+    weights.clear();
+    const bool was_painted = painted(j);
+    if (was_painted) {
+      for (const Influence& influence : row(j)) {
+        bones.push_back(influence.bone);
+        weights.push_back(influence.weight);
+      }
+    } else {
+      rig_row(j, bones, weights);
+      if (std::find(bones.begin(), bones.end(), bone) == bones.end()) {
+        table->rig_row(j, bones, weights);
+        return false;
+      }
+    }
+    std::map<int, double> sum;
+    for (std::size_t k = 0; k < bones.size(); ++k) {
+      if (bones[k] == bone && heir < 0 && weights[k] != 0.0)
+        throw Error("weights", "", "vertex " + std::to_string(j) + " is weighted to the bone, which has neither parent nor child to take its weights");
+      if (moved(bones[k]) >= 0) sum[moved(bones[k])] += weights[k];
+    }
+    bones.clear();
+    weights.clear();
+    for (const auto& [b, w] : sum) {
+      bones.push_back(b);
+      weights.push_back(w);
+    }
+    return true;
+  });
+  return table;
+}
+
 CompactSkin PaintedWeights::compact_skin(const Skeleton& skeleton) const {
   std::vector<std::vector<int>> bones(vertices_);
   std::vector<std::vector<double>> weights(vertices_);
@@ -178,7 +237,7 @@ Eigen::MatrixXd PaintedWeights::dense(const Skeleton& skeleton) const {
 }
 
 bool PaintedWeights::same_as(const PaintedWeights& other) const {
-  if (vertices_ != other.vertices_ || rig_ != other.rig_) return false;
+  if (vertices_ != other.vertices_ || rig_ != other.rig_ || document_bone_ != other.document_bone_) return false;
   for (size_t s = 0; s < sections_.size(); ++s) {
     if (sections_[s] == other.sections_[s]) continue;
     for (int g = 0; g < kWeightFanout; ++g) {

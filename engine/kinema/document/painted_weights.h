@@ -18,7 +18,14 @@
 //
 // from_rig      the rig's weights as rows: a course rig's dense W through each
 //               bone's weight column, a glTF rig's compact skin (a vertex with
-//               no weight has no influences); zero weights are left out
+//               no weight has no influences); zero weights are left out. With
+//               document_bone (#rig bones, RigBones::document_bone), rig bone
+//               r's weights are document bone document_bone[r]'s (none for -1)
+// with_bone_deleted  a new table without document bone `bone`: `heir` takes
+//               its weights (no bone for -1, refused where it held any) and
+//               the bones after it shift down by one; the vertices it weighted
+//               are painted with their new rows, the others keep theirs exactly
+//               (a new table, shared with none: deleting is rare)
 // row(j)        vertex j's influences, sorted by bone
 // painted(j)    whether vertex j's row was set by with_rows
 // with_rows     a new table with the given rows replaced (and painted)
@@ -26,6 +33,7 @@
 // dense         #V×#columns weights for a course rig's bones (weight_index)
 #include <Eigen/Core>
 #include <array>
+#include <functional>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -40,12 +48,14 @@ constexpr int kWeightFanout = 16;
 
 class PaintedWeights {
  public:
-  static std::shared_ptr<const PaintedWeights> from_rig(std::shared_ptr<const Model> rig);
+  static std::shared_ptr<const PaintedWeights> from_rig(std::shared_ptr<const Model> rig,
+                                                        const std::vector<int>& document_bone = {});
 
   int vertex_count() const { return vertices_; }
   InfluenceSpan row(int vertex) const;
   bool painted(int vertex) const;
   std::shared_ptr<const PaintedWeights> with_rows(const std::vector<std::pair<int, InfluenceRow>>& rows) const;
+  std::shared_ptr<const PaintedWeights> with_bone_deleted(int bone, int heir) const;
 
   CompactSkin compact_skin(const Skeleton& skeleton) const;
   Eigen::MatrixXd dense(const Skeleton& skeleton) const;
@@ -66,11 +76,14 @@ class PaintedWeights {
     std::array<std::shared_ptr<const Group>, kWeightFanout> groups;
   };
   const Chunk& chunk_of(int vertex) const;
-  // The rig's own row of a vertex, in double (its W, or its compact skin).
+  // Builds every chunk from row_of(vertex, bones, weights), which returns whether the row is painted.
+  void fill(const std::function<bool(int, std::vector<int>&, std::vector<double>&)>& row_of);
+  // The rig's own row of a vertex, in double (its W, or its compact skin), by document bone.
   void rig_row(int vertex, std::vector<int>& bones, std::vector<double>& weights) const;
 
   std::shared_ptr<const Model> rig_;
-  std::vector<int> column_bone_;  // rig W column -> bone
+  std::vector<int> column_bone_;    // rig W column -> rig bone
+  std::vector<int> document_bone_;  // rig bone -> document bone, -1 for none
   int vertices_ = 0;
   std::vector<std::shared_ptr<const Section>> sections_;
 };

@@ -118,14 +118,25 @@ Command add_bone(int parent, const Eigen::Vector3d& joint, const Eigen::Vector3d
           }};
 }
 
-Command delete_bone(int bone, int rig_bones) {
+Command delete_bone(int bone, std::shared_ptr<const Model> rig) {
   const std::string label = "Delete bone " + std::to_string(bone);
   return {label, "", [=](DocumentState& s) {
             check_bone(s, bone, label);
-            if (bone < rig_bones)
-              reject(label, "bone \"" + s.skeleton[bone].name +
-                                "\" is one of the rig's: its weights and clips refer to it (only bones added here can go)");
+            if (s.skeleton.size() == 1) reject(label, "a skeleton keeps at least one bone");
             const int parent = s.skeleton[bone].parent;
+            // The bone's weights go where its children go; a root's to its first child.
+            int heir = parent;
+            for (std::size_t c = 0; c < s.skeleton.size() && heir < 0; ++c)
+              if (s.skeleton[c].parent == bone) heir = static_cast<int>(c);
+            const bool rig_bone = bone < rig_bone_count(s, *rig);
+            if (s.weights || rig_bone) {
+              try {
+                s.weights = (s.weights ? s.weights : PaintedWeights::from_rig(rig))->with_bone_deleted(bone, heir);
+              } catch (const Error& e) {
+                reject(label, "bone \"" + s.skeleton[bone].name + "\" holds weights (" + e.problem() + ")");
+              }
+            }
+            if (rig_bone || s.rig_bones) s.rig_bones = rig_bones_without(*rig, s.rig_bones.get(), bone, heir);
             // Indices above the deleted bone shift down by one.
             const auto moved = [&](int b) { return b > bone ? b - 1 : b; };
             Skeleton bones;
@@ -138,12 +149,19 @@ Command delete_bone(int bone, int rig_bones) {
               bones.push_back(kept);
               posed.push_back(s.posed[b]);
             }
-            for (DocumentClip& clip : s.clips)
+            for (DocumentClip& clip : s.clips) {
               for (std::vector<Track>* tracks : {&clip.tracks, &clip.translation_tracks}) {
                 tracks->erase(std::remove_if(tracks->begin(), tracks->end(), [&](const Track& t) { return t.bone == bone; }),
                               tracks->end());
                 for (Track& t : *tracks) t.bone = moved(t.bone);
               }
+              // A retargeted clip made again maps onto the bones there are.
+              if (clip.retargeted) {
+                auto& pairs = clip.retargeted->bones;
+                pairs.erase(std::remove_if(pairs.begin(), pairs.end(), [&](const auto& p) { return p.first == s.skeleton[bone].name; }),
+                            pairs.end());
+              }
+            }
             s.targets.erase(std::remove_if(s.targets.begin(), s.targets.end(),
                                            [&](const IkTarget& t) { return t.bone == bone; }),
                             s.targets.end());
