@@ -185,6 +185,45 @@ TEST(AssimpImport, BlendShapeKeysOfATakeThatMovesNoNodeKeepTheirTimes) {
   EXPECT_TRUE(morphed_heights(model, 0.5).isApprox(Eigen::Vector3d(0.4, 0.5, 1.0), 1e-5));
 }
 
+// Assimp 5.2 skips a Collada mesh under a morph controller ("Unable to find
+// geometry for ID ..."), and then draws the nodes as a mesh of its own: the
+// stand-in is not taken for the file's mesh, and with nothing else to show
+// the error says what Assimp skipped.
+TEST(AssimpImport, AColladaMeshAssimpSkipsIsNamedAndNotReplacedByItsStandIn) {
+  const std::string source = R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+<library_geometries>
+<geometry id="base" name="base"><mesh>
+<source id="base-pos"><float_array id="base-pos-array" count="9">0 0 0 1 0 0 0 1 0</float_array>
+<technique_common><accessor source="#base-pos-array" count="3" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+<vertices id="base-verts"><input semantic="POSITION" source="#base-pos"/></vertices>
+<triangles count="1"><input semantic="VERTEX" source="#base-verts" offset="0"/><p>0 1 2</p></triangles>
+</mesh></geometry>
+</library_geometries>
+<library_controllers>
+<controller id="face-morph"><morph source="#base" method="NORMALIZED">
+<source id="face-morph-targets"><IDREF_array id="face-morph-targets-array" count="1">base</IDREF_array>
+<technique_common><accessor source="#face-morph-targets-array" count="1" stride="1"><param name="IDREF" type="IDREF"/></accessor></technique_common></source>
+<source id="face-morph-weights"><float_array id="face-morph-weights-array" count="1">0.5</float_array>
+<technique_common><accessor source="#face-morph-weights-array" count="1" stride="1"><param name="MORPH_WEIGHT" type="float"/></accessor></technique_common></source>
+<targets><input semantic="MORPH_TARGET" source="#face-morph-targets"/><input semantic="MORPH_WEIGHT" source="#face-morph-weights"/></targets>
+</morph></controller>
+</library_controllers>
+<library_visual_scenes><visual_scene id="Scene"><node id="face" name="face"><instance_controller url="#face-morph"/></node></visual_scene></library_visual_scenes>
+<scene><instance_visual_scene url="#Scene"/></scene>
+</COLLADA>
+)";
+  const std::string path = write(kinema_test::scratch_dir("assimp_collada_morph"), "face.dae", source);
+  try {
+    const kinema::Model model = kinema::load_model(path);
+    EXPECT_FALSE(model.morphs.empty()) << "read as a mesh of " << model.V.rows() << " vertices without its morph";
+  } catch (const kinema::Error& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_NE(std::string(e.what()).find("Assimp skipped: Collada: Unable to find geometry for ID \"face-morph\""),
+              std::string::npos) << e.what();
+  }
+}
+
 TEST(AssimpImport, AFileAssimpCannotReadIsAnErrorNamingIt) {
   const std::string path = write(kinema_test::scratch_dir("assimp_garbage"), "rig.fbx", std::string(4096, '\x5a'));
   try {

@@ -6,7 +6,9 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <assimp/DefaultIOSystem.h>
+#include <assimp/DefaultLogger.hpp>
 #include <assimp/Importer.hpp>
+#include <assimp/LogStream.hpp>
 #include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
@@ -89,6 +91,26 @@ std::string uri_encoded(const std::string& path) {
   return out;
 }
 
+// What Assimp says it skips (a Collada morph controller, say: "Unable to
+// find geometry for ID ... Skipping."), which would otherwise be lost
+// without a word. Assimp logs through one global logger, which is this
+// child process's alone.
+class SkippedParts : public Assimp::LogStream {
+ public:
+  explicit SkippedParts(std::vector<std::string>& out) : out_(out) {}
+  void write(const char* message) override {
+    std::string text = message;
+    if (text.find("Skipping") == std::string::npos && text.find("skipping") == std::string::npos) return;
+    const std::size_t start = text.find(": ");  // after "Warn,  T0"
+    text = start == std::string::npos ? text : text.substr(start + 2);
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    if (out_.size() < 20) out_.push_back(text);
+  }
+
+ private:
+  std::vector<std::string>& out_;
+};
+
 // Assimp's scene as a glTF document with one buffer.
 class SceneToGltf {
  public:
@@ -109,7 +131,8 @@ class SceneToGltf {
     doc_["scenes"] = json::array({{{"nodes", {0}}}});
     doc_["scene"] = 0;
     materials();
-    const bool any_mesh = scene_.mNumMeshes > 0;
+    // An incomplete scene's one mesh is Assimp's drawing of its nodes (SkeletonMeshBuilder), not the file's.
+    const bool any_mesh = scene_.mNumMeshes > 0 && !(scene_.mFlags & AI_SCENE_FLAGS_INCOMPLETE);
     if (any_mesh) {
       for (std::size_t n = 1; n < nodes_.size(); ++n)
         for (unsigned k = 0; k < nodes_[n]->mNumMeshes; ++k) add_mesh_instance(static_cast<int>(n), nodes_[n]->mMeshes[k]);
@@ -126,6 +149,10 @@ class SceneToGltf {
   }
 
   std::vector<std::string> unkept() const { return unkept_.lines(); }
+  void skipped(const std::vector<std::string>& messages) {
+    skipped_ = messages;
+    for (const std::string& message : messages) unkept_.add("parts Assimp skipped", message);
+  }
   const std::vector<std::string>& read_notes() const { return read_notes_; }
 
  private:
@@ -413,7 +440,7 @@ class SceneToGltf {
       for (int c = 0; c < 4; ++c)
         for (int r = 0; r < 4; ++r) ibm.push_back(static_cast<float>(inverse(r, c)));
     }
-    if (joints.empty()) throw Error(file_, "", "the file holds neither a mesh nor a skeleton");
+    if (joints.empty()) throw Error(file_, "", "the file holds neither a mesh nor a skeleton" + skipped_text());
     for (std::size_t n = 2; n < nodes_.size(); ++n) {
       const aiNode& node = *nodes_[n];
       const Eigen::Vector3d head = eigen(global(static_cast<int>(n))).block<3, 1>(0, 3);
@@ -438,7 +465,8 @@ class SceneToGltf {
         }
       }
     }
-    if (indices.empty()) throw Error(file_, "", "the skeleton's joints all lie at one point: there is nothing to draw");
+    if (indices.empty())
+      throw Error(file_, "", "no mesh, and the skeleton's joints all lie at one point: there is nothing to draw" + skipped_text());
     json attributes = {{"POSITION", add_accessor(positions, 5126, "VEC3", 3, 34962)},
                        {"JOINTS_0", add_accessor(joint_set, 5123, "VEC4", 4, 34962)},
                        {"WEIGHTS_0", add_accessor(weight_set, 5126, "VEC4", 4, 34962)}};
@@ -638,8 +666,16 @@ class SceneToGltf {
     std::vector<float> weights;
   };
 
+  // What Assimp skipped, for an error about a mesh that is not there.
+  std::string skipped_text() const {
+    std::string text;
+    for (const std::string& message : skipped_) text += (text.empty() ? " (Assimp skipped: " : "; ") + message;
+    return text.empty() ? text : text + ")";
+  }
+
   const std::string& file_;
   const aiScene& scene_;
+  std::vector<std::string> skipped_;
   std::map<std::string, std::vector<ShapedMesh>> shaped_meshes_;  // by the Assimp node that holds the meshes
   json doc_;
   std::string bin_;
@@ -682,6 +718,14 @@ struct Imported {
 };
 
 Imported import_here(const std::string& path) {
+  std::vector<std::string> skipped;
+  struct Logging {  // the stream writes into `skipped`, so it goes before it does
+    explicit Logging(std::vector<std::string>& into) {
+      Assimp::DefaultLogger::create("", Assimp::Logger::NORMAL, 0);
+      Assimp::DefaultLogger::get()->attachStream(new SkippedParts(into), Assimp::Logger::Warn | Assimp::Logger::Err);
+    }
+    ~Logging() { Assimp::DefaultLogger::kill(); }
+  } logging(skipped);
   Assimp::Importer importer;
   importer.SetIOHandler(new FolderIOSystem(path));
   importer.SetPropertyBool(AI_CONFIG_IMPORT_FBX_PRESERVE_PIVOTS, false);
@@ -693,6 +737,7 @@ Imported import_here(const std::string& path) {
   double metres = 1.0;
   const std::vector<std::string> units = unit_notes(*scene, metres);
   SceneToGltf converter(path, *scene, metres);
+  converter.skipped(skipped);
   Imported out;
   out.glb = converter.run();
   out.read_notes = {"imported by Assimp " + std::to_string(aiGetVersionMajor()) + "." + std::to_string(aiGetVersionMinor()) +

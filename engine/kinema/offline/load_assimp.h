@@ -14,8 +14,11 @@
 //     channels, and their animation the mesh's "weights" channel (Assimp 5.2
 //     gives an in-between shape without its weight, so a channel keeps only
 //     its full shape, and a channel's own weight only where it has
-//     in-betweens: other targets start at 0). Collada morph controllers are
-//     no help: Assimp 5.2 refuses every file that has one.
+//     in-betweens: other targets start at 0). Assimp 5.2 skips a Collada
+//     mesh under a morph controller and draws the nodes instead: that
+//     drawing (an incomplete scene's mesh) is not taken for the file's, and
+//     what Assimp logs that it skips is named in Model::unkept (and in the
+//     error, when nothing is left to show).
 //   - a file with a skeleton and no mesh (BVH) gets one drawn: each bone an
 //     octahedron from its joint to each child joint, weighted to it, so that
 //     posing it shows the file's motion
