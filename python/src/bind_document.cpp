@@ -268,7 +268,7 @@ argument raises kinema.Error and changes nothing) and is one undo step.)")
          "Adds a bone from joint to tip under parent (None: a root); it skins nothing until bound. Returns its index.")
       .def("delete_bone", [](PyDocument& d, const py::object& bone) {
         d.execute(delete_bone(bone_of(d, bone), d.doc.rig));
-      }, py::arg("bone"), "Deletes a bone added in Kinema; its children go to its parent.")
+      }, py::arg("bone"), "Deletes a bone, the rig's too: its children and its weights go to its parent (a root's to its first child).")
       .def("reparent_bone", [](PyDocument& d, const py::object& bone, const py::object& parent) {
         d.execute(reparent_bone(bone_of(d, bone), parent.is_none() ? -1 : bone_of(d, parent)));
       }, py::arg("bone"), py::arg("parent"), "Puts a bone under another (None: a root); it stays where it is.")

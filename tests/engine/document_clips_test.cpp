@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <limits>
@@ -12,6 +13,7 @@
 #include <set>
 
 #include "kinema/document/bake_clip.h"
+#include "kinema/document/commands.h"
 #include "kinema/document/document_file.h"
 #include "kinema/document/document_model.h"
 #include "kinema/offline/export_gltf.h"
@@ -120,6 +122,47 @@ TEST(BakeClip, KeysEveryMovedBoneAtItsSourceKeyTimesAndLeavesPlaybackAsItWas) {
   for (const double t : times) {
     doc.time = t + 0.013;
     EXPECT_LT(max_distance(shown_mesh(doc), before[i++]), 1e-12 * size) << "t " << t;
+  }
+}
+
+// A bone keyed before baking (a layer over the Walk) keeps its two keys and
+// gets one at every source time between: a linear or step layer plays as
+// before exactly, a Catmull-Rom one within what the added keys bend it.
+TEST(BakeClip, ABoneKeyedBeforeBakingKeepsItsKeysAndGetsTheSourceTimes) {
+  REQUIRE_SHARED_ASSET(path, "gltf/Fox/Fox.glb");
+  for (const Interpolation interpolation : {Interpolation::Linear, Interpolation::Step, Interpolation::CatmullRom}) {
+    Document doc = make_document(fox());
+    const double size = model_size(*doc.rig);
+    doc.state.current = 1;  // Walk
+    History history;
+    int bone = -1;
+    for (std::size_t b = 0; b < doc.state.skeleton.size() && bone < 0; ++b)
+      if (doc.state.skeleton[b].name == "b_LeftLeg02_016") bone = static_cast<int>(b);
+    ASSERT_GE(bone, 0);
+    history.execute(doc.state, insert_keys({bone}, {Eigen::Vector3d(10, 20, 0)}, 0.2));
+    history.execute(doc.state, insert_keys({bone}, {Eigen::Vector3d(0, -15, 5)}, 0.6));
+    for (Track& track : doc.state.clip().tracks) track.interpolation = interpolation;
+    const std::vector<Keyframe> layer = find_track(doc.state, bone)->keys;
+    const std::set<double> times = key_times(doc.rig->clips[1]);
+    std::vector<Eigen::MatrixXd> before;
+    for (const double t : times) {
+      doc.time = t + 0.013;
+      before.push_back(shown_mesh(doc));
+    }
+    doc.state.clip().tracks = bake_clip(doc, 1);
+    const Track& track = *find_track(doc.state, bone);
+    EXPECT_EQ(track.interpolation, interpolation);
+    for (const Keyframe& key : layer)
+      EXPECT_TRUE(std::any_of(track.keys.begin(), track.keys.end(), [&](const Keyframe& k) { return k == key; }));
+    EXPECT_GE(track.keys.size(), layer.size() + 10);  // the Walk keys this leg 18 times
+    double worst = 0.0;
+    std::size_t i = 0;
+    for (const double t : times) {
+      doc.time = t + 0.013;
+      worst = std::max(worst, max_distance(shown_mesh(doc), before[i++]));
+    }
+    std::printf("a %s layer baked: playback moved by %.3g of the size\n", interpolation_name(interpolation), worst / size);
+    EXPECT_LT(worst, (interpolation == Interpolation::CatmullRom ? 1e-3 : 1e-12) * size);
   }
 }
 

@@ -15,7 +15,6 @@ std::vector<Track> bake_clip(const Document& doc, int clip) {
 
   const int file_bones = static_cast<int>(animation.bone_node.size());
   for (int b = 0; b < file_bones; ++b) {  // bones added in Kinema have no motion to bake
-    if (find_track(doc.state, b)) continue;
     const int parent = animated_parent(animation, skeleton, b);
     const int stop = parent < 0 ? -1 : animation.bone_node[parent];
     std::vector<double> times;
@@ -32,11 +31,24 @@ std::vector<Track> bake_clip(const Document& doc, int clip) {
     if (times.empty()) continue;
     std::sort(times.begin(), times.end());
     times.erase(std::unique(times.begin(), times.end()), times.end());
-    Track track;
-    track.bone = b;
-    track.interpolation = Interpolation::Linear;
-    for (const double t : times) track.keys.push_back({t, skeleton[b].xzx});
-    tracks.push_back(std::move(track));
+    const auto keyed = std::find_if(tracks.begin(), tracks.end(), [&](const Track& t) { return t.bone == b; });
+    if (keyed == tracks.end()) {
+      Track track;
+      track.bone = b;
+      track.interpolation = Interpolation::Linear;
+      for (const double t : times) track.keys.push_back({t, skeleton[b].xzx});
+      tracks.push_back(std::move(track));
+      continue;
+    }
+    // Keys set before baking stay; the source's times between them get keys on
+    // the track as it plays there, so that an edit stays local here too.
+    Track& track = *keyed;
+    std::vector<Keyframe> keys = track.keys;
+    for (const double t : times)
+      if (std::none_of(track.keys.begin(), track.keys.end(), [&](const Keyframe& k) { return k.first == t; }))
+        keys.push_back({t, sample_track(track, t)});
+    sort_keys_by_time(keys);
+    track.keys = std::move(keys);
   }
   std::sort(tracks.begin(), tracks.end(), [](const Track& a, const Track& b) { return a.bone < b.bone; });
   return tracks;

@@ -5,8 +5,12 @@
 // Bone::motion); baking adds, for every bone the source moves and that has
 // no track yet, a linear track with a key at each key time of the channels
 // that move it (its node and the nodes between it and its parent joint),
-// each holding the bone's own angles. Playback is unchanged by baking, and
-// changing one baked key then bends the motion only between its neighbours.
+// each holding the bone's own angles. A bone keyed before (a layer over the
+// motion) keeps its keys and its interpolation and gets a key at each of
+// those times too, holding its track's angles there. Playback is unchanged
+// by baking (exactly for linear and step tracks; a Catmull-Rom track through
+// the added keys moves a little between them), and changing one baked key
+// then bends the motion only between its neighbours.
 #include <vector>
 
 #include "kinema/document/document.h"
