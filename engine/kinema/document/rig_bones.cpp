@@ -64,6 +64,12 @@ std::shared_ptr<const RigBones> rig_bones_without(const Model& rig, const RigBon
     }
     if (d > bone) --d;
   }
+  // An added bone gone changes only whose weights a deleted bone's went to: the animations stay.
+  if (previous && deleted == previous->deleted) {
+    auto out = std::make_shared<RigBones>(*previous);
+    out->document_bone = std::move(document_bone);
+    return out;
+  }
   return rig_bones_from(rig, std::move(deleted), std::move(document_bone));
 }
 

@@ -13,7 +13,8 @@
 //   transforms     #rig clips: the clip's transform animation (glTF motion)
 //                  for the document's bones, the deleted ones' entries taken
 //                  out of bone_node, inverse_bind and bind; null where the
-//                  clip has none. Copied once per deletion, never per frame.
+//                  clip has none. Copied once per deletion of a rig bone
+//                  (each such undo step holds its copies), never per frame.
 //
 // rig_bone_count    how many of the document's bones are the rig's
 // source_animation  the transform animation a document clip plays, for the
