@@ -1,5 +1,5 @@
 // The Khronos glTF-Validator on what Kinema exports: every shared rig, the
-// default scene, and documents with several clips, edited glTF clips, joint
+// default scene, an FBX with blend shapes (morph targets), and documents with several clips, edited glTF clips, joint
 // limits and IK targets in extras, as .gltf and .glb, must have 0 errors and
 // 0 warnings, but for the warnings a glTF source has itself, which an export
 // that keeps the file keeps. The validator (npm gltf-validator on Node.js) is installed by
@@ -54,6 +54,7 @@ TEST(GltfValidator, EveryExportHasNoErrorsAndNoWarnings) {
                                            kinema_test::shared_asset("gltf/RiggedSimple/RiggedSimple.gltf"),
                                            kinema_test::shared_asset("gltf/SimpleSkin/SimpleSkin.gltf"),
                                            kinema_test::source_path("assets/default/figure.json"),
+                                           kinema_test::source_path("fuzz/seeds/assimp/blend_shapes.fbx"),
                                            fox_document(dir)};
   // An export from a glTF source keeps the file as it came, so it keeps the
   // source's own warnings (the sample rigs' skinned mesh nodes under another

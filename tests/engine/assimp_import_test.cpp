@@ -167,6 +167,65 @@ TEST(AssimpImport, FbxBlendShapesAreMorphTargetsAndTheirKeysTheWeights) {
   EXPECT_TRUE(morphed_heights(model, 1.0).isApprox(Eigen::Vector3d(0.4, 0.25, 0.5), tolerance));
 }
 
+// The quad skinned to a bone, its node scaled by 2 and raised by 3: the rest
+// mesh and the blend shapes' deltas are in the bind pose's space.
+TEST(AssimpImport, BlendShapesOfASkinnedMeshAreInItsRestSpace) {
+  std::string text = blend_shapes_fbx();
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    ASSERT_NE(text.find(from), std::string::npos) << from;
+    text.replace(text.find(from), from.size(), to);
+  };
+  replace("\t\tProperties70:  {\n\t\t}\n", R"(		Properties70:  {
+			P: "Lcl Translation", "Lcl Translation", "", "A",0,0,3
+			P: "Lcl Scaling", "Lcl Scaling", "", "A",2,2,2
+		}
+	}
+	Model: 2100, "Model::jaw", "LimbNode" {
+		Version: 232
+		Properties70:  {
+			P: "Lcl Translation", "Lcl Translation", "", "A",0,0,3
+		}
+	}
+	Deformer: 4100, "Deformer::skin", "Skin" {
+		Version: 101
+	}
+	Deformer: 4200, "SubDeformer::jaw", "Cluster" {
+		Version: 100
+		Indexes: *4 {
+			a: 0,1,2,3
+		}
+		Weights: *4 {
+			a: 1,1,1,1
+		}
+		Transform: *16 {
+			a: 2,0,0,0,0,2,0,0,0,0,2,0,0,0,3,1
+		}
+		TransformLink: *16 {
+			a: 1,0,0,0,0,1,0,0,0,0,1,0,0,0,3,1
+		}
+)");
+  replace("\tC: \"OO\",2000,0\n", "\tC: \"OO\",2000,0\n\tC: \"OO\",2100,0\n\tC: \"OO\",4100,1000\n\tC: \"OO\",4200,4100\n\tC: \"OO\",2100,4200\n");
+  const kinema::Model model = kinema::load_model(write(kinema_test::scratch_dir("assimp_skinned_shapes"), "face.fbx", text));
+  ASSERT_EQ(model.skeleton.size(), 1u);
+  EXPECT_EQ(model.skeleton[0].name, "jaw");
+  EXPECT_TRUE(model.rigid_parts.empty());
+  ASSERT_EQ(model.V.rows(), 4);
+  ASSERT_EQ(model.morphs.size(), 1u);
+  // Corner (x, y) of the quad rests at (2x, 2y, 3); the smile raised (1, 0) by 0.5 and (1, 1) by 1 in the file.
+  std::map<std::pair<double, double>, int> corner;
+  for (Eigen::Index v = 0; v < model.V.rows(); ++v) {
+    EXPECT_NEAR(model.V(v, 2), 3.0, 1e-6);
+    corner[{std::round(model.V(v, 0)), std::round(model.V(v, 1))}] = static_cast<int>(v);
+  }
+  const kinema::MorphTarget& smile = model.morphs[0].targets[0];
+  ASSERT_EQ(smile.vertices.size(), 2u);
+  for (std::size_t k = 0; k < smile.vertices.size(); ++k) {
+    const int v = smile.vertices[k];
+    const double expected = v == corner[{2.0, 0.0}] ? 1.0 : v == corner[{2.0, 2.0}] ? 2.0 : -1.0;
+    EXPECT_LT((smile.position_deltas.row(k) - Eigen::RowVector3d(0, 0, expected)).norm(), 1e-6) << "vertex " << v;
+  }
+}
+
 // Assimp 5.2 offsets blend shape keys by its start-time sentinel (1e10) when
 // the take states no span (LocalStart, LocalStop) and moves no node; the
 // import takes it off again.

@@ -59,6 +59,17 @@ std::set<double> key_times(const Clip& clip) {
   return times;
 }
 
+// The shown mesh just after each of `times` (between keys, where an
+// interpolation shows), the playhead moved there.
+std::vector<Eigen::MatrixXd> meshes_after(Document& doc, const std::set<double>& times) {
+  std::vector<Eigen::MatrixXd> meshes;
+  for (const double t : times) {
+    doc.time = t + 0.013;
+    meshes.push_back(shown_mesh(doc));
+  }
+  return meshes;
+}
+
 std::string file_text_of(const std::string& path) { return read_file(path, 64u << 20); }
 
 std::shared_ptr<const Model> fox() { return std::make_shared<const Model>(load_gltf(kinema_test::shared_asset("gltf/Fox/Fox.glb"))); }
@@ -107,22 +118,15 @@ TEST(BakeClip, KeysEveryMovedBoneAtItsSourceKeyTimesAndLeavesPlaybackAsItWas) {
   const double size = model_size(*doc.rig);
   doc.state.current = 1;  // Walk
   const std::set<double> times = key_times(doc.rig->clips[1]);
-  std::vector<Eigen::MatrixXd> before;
-  for (const double t : times) {
-    doc.time = t + 0.013;
-    before.push_back(shown_mesh(doc));
-  }
+  const std::vector<Eigen::MatrixXd> before = meshes_after(doc, times);
   doc.state.clip().tracks = bake_clip(doc, 1);
   ASSERT_FALSE(doc.state.clip().tracks.empty());
   for (const Track& track : doc.state.clip().tracks) {
     EXPECT_EQ(track.interpolation, Interpolation::Linear);
     for (const Keyframe& key : track.keys) EXPECT_TRUE(times.count(key.first)) << "bone " << track.bone << " t " << key.first;
   }
-  std::size_t i = 0;
-  for (const double t : times) {
-    doc.time = t + 0.013;
-    EXPECT_LT(max_distance(shown_mesh(doc), before[i++]), 1e-12 * size) << "t " << t;
-  }
+  const std::vector<Eigen::MatrixXd> after = meshes_after(doc, times);
+  for (std::size_t i = 0; i < after.size(); ++i) EXPECT_LT(max_distance(after[i], before[i]), 1e-12 * size) << "key " << i;
 }
 
 // A bone keyed before baking (a layer over the Walk) keeps its two keys and
@@ -144,11 +148,7 @@ TEST(BakeClip, ABoneKeyedBeforeBakingKeepsItsKeysAndGetsTheSourceTimes) {
     for (Track& track : doc.state.clip().tracks) track.interpolation = interpolation;
     const std::vector<Keyframe> layer = find_track(doc.state, bone)->keys;
     const std::set<double> times = key_times(doc.rig->clips[1]);
-    std::vector<Eigen::MatrixXd> before;
-    for (const double t : times) {
-      doc.time = t + 0.013;
-      before.push_back(shown_mesh(doc));
-    }
+    const std::vector<Eigen::MatrixXd> before = meshes_after(doc, times);
     doc.state.clip().tracks = bake_clip(doc, 1);
     const Track& track = *find_track(doc.state, bone);
     EXPECT_EQ(track.interpolation, interpolation);
@@ -156,11 +156,8 @@ TEST(BakeClip, ABoneKeyedBeforeBakingKeepsItsKeysAndGetsTheSourceTimes) {
       EXPECT_TRUE(std::any_of(track.keys.begin(), track.keys.end(), [&](const Keyframe& k) { return k == key; }));
     EXPECT_GE(track.keys.size(), layer.size() + 10);  // the Walk keys this leg 18 times
     double worst = 0.0;
-    std::size_t i = 0;
-    for (const double t : times) {
-      doc.time = t + 0.013;
-      worst = std::max(worst, max_distance(shown_mesh(doc), before[i++]));
-    }
+    const std::vector<Eigen::MatrixXd> after = meshes_after(doc, times);
+    for (std::size_t i = 0; i < after.size(); ++i) worst = std::max(worst, max_distance(after[i], before[i]));
     std::printf("a %s layer baked: playback moved by %.3g of the size\n", interpolation_name(interpolation), worst / size);
     EXPECT_LT(worst, (interpolation == Interpolation::CatmullRom ? 1e-3 : 1e-12) * size);
   }

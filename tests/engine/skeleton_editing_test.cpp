@@ -34,6 +34,14 @@ using kinema::History;
 
 Document figure() { return kinema::open_document(kinema_test::source_path("assets/default/figure.json")); }
 
+// The figure copied into `dir`, so that a document saved there names its rig beside it.
+Document figure_in(const std::string& dir) {
+  for (const char* ext : {".json", ".ply", ".dmat"})
+    std::filesystem::copy_file(kinema_test::source_path(std::string("assets/default/figure") + ext),
+                               dir + "/figure" + ext, std::filesystem::copy_options::overwrite_existing);
+  return kinema::open_document(dir + "/figure.json");
+}
+
 int bone(const Document& doc, const std::string& name) {
   for (std::size_t b = 0; b < doc.state.skeleton.size(); ++b)
     if (doc.state.skeleton[b].name == name) return static_cast<int>(b);
@@ -217,10 +225,7 @@ TEST(SkeletonEditing, DeletingARigBoneGivesItsChildrenAndItsWeightsToItsParentAn
 
 TEST(SkeletonEditing, TheDocumentFileKeepsDeletedRigBones) {
   const std::string dir = kinema_test::scratch_dir("skeleton_deleted_file");
-  for (const char* ext : {".json", ".ply", ".dmat"})
-    std::filesystem::copy_file(kinema_test::source_path(std::string("assets/default/figure") + ext),
-                               dir + "/figure" + ext, std::filesystem::copy_options::overwrite_existing);
-  Document doc = kinema::open_document(dir + "/figure.json");
+  Document doc = figure_in(dir);
   History history;
   history.execute(doc.state, kinema::delete_bone(bone(doc, "forearm_l"), doc.rig));
   history.execute(doc.state, kinema::add_bone(bone(doc, "hand_l"), Eigen::Vector3d(0.5, 1, 0), Eigen::Vector3d(0.6, 1, 0), "finger"));
@@ -272,10 +277,7 @@ TEST(SkeletonEditing, RenamingKeepsNamesUniqueAndNotEmpty) {
 
 TEST(SkeletonEditing, TheDocumentFileKeepsAnEditedSkeletonBitForBitAndNamesATamperedOne) {
   const std::string dir = kinema_test::scratch_dir("skeleton_editing_file");
-  for (const char* ext : {".json", ".ply", ".dmat"})
-    std::filesystem::copy_file(kinema_test::source_path(std::string("assets/default/figure") + ext),
-                               dir + "/figure" + ext, std::filesystem::copy_options::overwrite_existing);
-  Document doc = kinema::open_document(dir + "/figure.json");
+  Document doc = figure_in(dir);
   History history;
   history.execute(doc.state, kinema::move_joint(bone(doc, "forearm_l"), Eigen::Vector3d(0.4, 1.3, 0.02)));
   history.execute(doc.state, kinema::rename_bone(0, "hips"));
