@@ -30,6 +30,7 @@ import json
 import os
 import random
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -662,6 +663,10 @@ def main():
     rigs = [os.path.abspath(r) for r in sys.argv[2:]]
     out = os.environ.get("SOAK_OUT") or "/tmp/kinema-soak"
     os.makedirs(out, exist_ok=True)
+    # A run that failed leaves the editor's recovery files behind; the next
+    # run's editor would offer them once it saves under the same name, and a
+    # random click taking the offer replaces the document without an undo step.
+    shutil.rmtree(os.path.join(out, "xdg-state"), ignore_errors=True)
     seed = int(os.environ.get("SOAK_SEED") or random.SystemRandom().randrange(1 << 31))
     warmup = float(os.environ.get("SOAK_WARMUP") or min(60.0, minutes * 60 / 3))
     size = os.environ.get("SOAK_SIZE") or "1024x700"
