@@ -35,11 +35,14 @@ fi
 # A minute of random input on the real editor, the default scene and the Fox
 # taking turns (docs/soak.md; the 30-minute runs are done by hand). It drives
 # the sanitizer build when there is one: a read of freed document state that
-# the Release editor survives by luck aborts it there.
+# the Release editor survives by luck aborts it there. ASan's quarantine (256 MB
+# of freed blocks by default) fills at the pace of the random events, which the
+# soak's flat-memory check took for growth (+17 to +20 % on some seeds, +1.4 %
+# with 16 MB); 16 MB still holds every block freed in the last frames.
 if [ "${KINEMA_SKIP_SOAK:-0}" != 1 ]; then
   echo "== editor soak (60 s)"
   if [ "${KINEMA_SKIP_SANITIZERS:-0}" != 1 ]; then
-    KINEMA_BUILD="$KINEMA_ROOT/build-sanitize" ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 \
+    KINEMA_BUILD="$KINEMA_ROOT/build-sanitize" ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=16 \
       UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 "$KINEMA_ROOT/scripts/soak.sh" 1 default Fox
   else
     "$KINEMA_ROOT/scripts/soak.sh" 1 default Fox
