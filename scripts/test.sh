@@ -37,8 +37,8 @@ fi
 # the sanitizer build when there is one: a read of freed document state that
 # the Release editor survives by luck aborts it there. ASan's quarantine (256 MB
 # of freed blocks by default) fills at the pace of the random events, which the
-# soak's flat-memory check took for growth (+17 to +20 % on some seeds, +1.4 %
-# with 16 MB); 16 MB still holds every block freed in the last frames.
+# soak's flat-memory check took for growth (+17 to +20 % on some seeds, +1.4 to
+# +3.5 % with 16 MB); 16 MB still holds every block freed in the last frames.
 if [ "${KINEMA_SKIP_SOAK:-0}" != 1 ]; then
   echo "== editor soak (60 s)"
   if [ "${KINEMA_SKIP_SANITIZERS:-0}" != 1 ]; then
