@@ -8,7 +8,8 @@ std::vector<Track> bake_clip(const Document& doc, int clip) {
   const DocumentClip& authored = doc.state.clips.at(clip);
   std::vector<Track> tracks = authored.tracks;
   if (authored.source < 0) return tracks;
-  const TransformAnimation& animation = *source_animation(doc, clip);
+  const std::shared_ptr<const TransformAnimation> played = source_animation(doc, clip);
+  const TransformAnimation& animation = *played;
   const Skeleton& skeleton = doc.state.skeleton;
   std::vector<std::vector<int>> node_channels(animation.node_parent.size());
   for (std::size_t c = 0; c < animation.channels.size(); ++c) node_channels[animation.channels[c].node].push_back(static_cast<int>(c));

@@ -160,7 +160,7 @@ Clip engine_clip(const Document& doc, int k) {
   clip.length = authored.length;
   if (authored.source >= 0) {
     const Clip& source = doc.rig->clips.at(authored.source);
-    clip.transforms = doc.state.rig_bones ? doc.state.rig_bones->transforms.at(authored.source) : source.transforms;
+    clip.transforms = source_animation(doc, k);
     clip.morph_channels = source.morph_channels;
   }
   return clip;

@@ -11,11 +11,11 @@ int rig_bone_count(const DocumentState& state, const Model& rig) {
   return count;
 }
 
-const TransformAnimation* source_animation(const Document& doc, int clip) {
+std::shared_ptr<const TransformAnimation> source_animation(const Document& doc, int clip) {
   const int source = doc.state.clips.at(clip).source;
   if (source < 0) return nullptr;
-  if (doc.state.rig_bones) return doc.state.rig_bones->transforms.at(source).get();
-  return doc.rig->clips.at(source).transforms.get();
+  if (doc.state.rig_bones) return doc.state.rig_bones->transforms.at(source);
+  return doc.rig->clips.at(source).transforms;
 }
 
 int rig_bone_of(const DocumentState& state, const Model& rig, int bone) {

@@ -41,7 +41,7 @@ struct RigBones {
 };
 
 int rig_bone_count(const DocumentState& state, const Model& rig);
-const TransformAnimation* source_animation(const Document& doc, int clip);
+std::shared_ptr<const TransformAnimation> source_animation(const Document& doc, int clip);
 int rig_bone_of(const DocumentState& state, const Model& rig, int bone);
 std::shared_ptr<const RigBones> rig_bones_without(const Model& rig, const RigBones* previous, int bone, int heir);
 
