@@ -21,6 +21,10 @@
 // weights 0 for position goals (only on chains of 6 joints or more: on fewer,
 // KDL 1.5.1's wdls fails an Eigen assertion). NR_JL's stop test always
 // compares the whole frame, so on position goals it runs all its iterations.
+// Full body (Kinema alone: KDL's solvers above take one chain): the default
+// figure's head, hands and ankles at once, each a position and a rotation
+// (tests/engine/ik_full_body.h), 1000 goals, from rest, at 100, 300 and 1000
+// iterations.
 // Results: docs/benchmarks.md (inverse kinematics against KDL).
 #include <benchmark/benchmark.h>
 
@@ -39,6 +43,7 @@
 #include <stdexcept>
 #include <time.h>
 
+#include "../tests/engine/ik_full_body.h"
 #include "../tests/engine/ik_test_rigs.h"
 #include "kinema/offline/load_course_rig.h"
 #include "kinema/runtime/copy_skeleton_at.h"
@@ -304,6 +309,25 @@ void BM_KdlNrJl(benchmark::State& state, const std::string& name, const bool six
   run_kdl(state, goals, six_dof, solver);
 }
 
+void BM_KinemaFullBody(benchmark::State& state) {
+  static const kinema_test::FullBodyGoals goals = kinema_test::full_body_goals(1000, 7);
+  std::vector<double> seconds;
+  size_t next = 0, solved_count = 0, solves = 0;
+  for (auto _ : state) {
+    kinema::IkJob job = kinema_test::full_body_job(goals, next);
+    job.max_iterations = static_cast<int>(state.range(0));
+    const double start = thread_seconds();
+    job.Run();
+    seconds.push_back(thread_seconds() - start);
+    state.PauseTiming();
+    solved_count += kinema_test::full_body_solved(goals, next, job.angles);
+    ++solves;
+    next = (next + 1) % goals.frames.size();
+    state.ResumeTiming();
+  }
+  report(state, seconds, solved_count, solves);
+}
+
 #define KINEMA_KDL_ROWS(rig, label)                                                                        \
   BENCHMARK_CAPTURE(BM_Kinema, label##_position, std::string(rig), false)->Iterations(1000)->Unit(benchmark::kMicrosecond); \
   BENCHMARK_CAPTURE(BM_KdlLma, label##_position, std::string(rig), false)->Iterations(1000)->Unit(benchmark::kMicrosecond); \
@@ -315,5 +339,6 @@ void BM_KdlNrJl(benchmark::State& state, const std::string& name, const bool six
 KINEMA_KDL_ROWS("robot-arm", robot_arm);
 KINEMA_KDL_ROWS("ikea-lamp", ikea_lamp);
 KINEMA_KDL_ROWS("seven-joint-arm", seven_joint_arm);
+BENCHMARK(BM_KinemaFullBody)->ArgName("max_iterations")->Arg(100)->Arg(300)->Arg(1000)->Iterations(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

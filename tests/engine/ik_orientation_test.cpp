@@ -7,6 +7,7 @@
 #include <functional>
 #include <random>
 
+#include "ik_full_body.h"
 #include "ik_test_rigs.h"
 #include "kinema/runtime/analytic_kinematics_jacobian.h"
 #include "kinema/runtime/copy_skeleton_at.h"
@@ -251,6 +252,22 @@ TEST(IkJob, LevenbergMarquardtReachesReachable6DofGoalsOnLimitedTrees) {
   const double rate = six_dof_reach_rate(
       [](std::mt19937& rng) { return kinema_test::random_tree(24, 3, rng, true); }, 200, 63, 200);
   EXPECT_GE(rate, 0.99);
+}
+
+// Head, hands and ankles of the figure at once, each a position and a
+// rotation, from rest: steps that would leave the limits pin the angles there
+// and solve again (levenberg_marquardt.h). Clamping those steps instead
+// reached 60% of such goals in 1000 iterations.
+TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsOnTheFigure) {
+  const kinema_test::FullBodyGoals goals = kinema_test::full_body_goals(100, 64);
+  int reached = 0;
+  for (size_t g = 0; g < goals.frames.size(); ++g) {
+    kinema::IkJob job = kinema_test::full_body_job(goals, g);
+    job.max_iterations = 1000;
+    job.Run();
+    reached += kinema_test::full_body_solved(goals, g, job.angles);
+  }
+  EXPECT_GE(reached, 95);
 }
 
 }  // namespace

@@ -13,6 +13,13 @@ namespace kinema {
 namespace {
 
 constexpr int kOrientedDraws = 2;
+// Solves per iteration at most: each pins the angles its step would carry
+// past a limit, the last clamps (figure, 5 effectors with orientations, 1000
+// iterations: 60% reached with 1 pass, 97% with 2, 99-100% with 4 or 8).
+constexpr int kPinPasses = 4;
+// An effector counts as missed, for a restart of its limb alone, when its
+// share of E is at least this fraction of the worst effector's.
+constexpr double kMissedShare = 0.1;
 
 // One damped Gauss–Newton descent from a start, with every buffer sized once
 // and reused by each restart.
@@ -28,6 +35,12 @@ class Descent {
   double objective(const Eigen::VectorXd& a) {
     residual_.evaluate(a, r_trial_, nullptr);
     return r_trial_.squaredNorm();
+  }
+
+  // The residual at a, for the per-effector errors.
+  const Eigen::VectorXd& residual_at(const Eigen::VectorXd& a) {
+    residual_.evaluate(a, r_trial_, nullptr);
+    return r_trial_;
   }
 
   int run(Eigen::VectorXd a, const int budget, const double stop_objective, const bool stop_on_stall,
@@ -62,44 +75,86 @@ class Descent {
         history.push_back(best_E);
         break;
       }
-      // The free columns, gathered only when some angle is held.
-      if (nf < n_) {
-        if (J_free_.size() == 0) J_free_.resize(rows_, n_);
-        for (Eigen::Index c = 0; c < nf; ++c) J_free_.col(c) = J_.col(free_[c]);
-      }
-      const Eigen::Ref<const Eigen::MatrixXd> Jf =
-          nf < n_ ? Eigen::Ref<const Eigen::MatrixXd>(J_free_.leftCols(nf))
-                  : Eigen::Ref<const Eigen::MatrixXd>(J_);
-
-      // Fewer residuals than free angles: solve the 3k × 3k form.
-      const bool dual = nf > rows_;
-      if (dual) {
-        small_system_.noalias() = Jf * Jf.transpose();
-      } else {
-        if (large_system_.rows() != nf) {
-          large_system_.resize(nf, nf);
-          rhs_.resize(nf);
-        }
-        large_system_.noalias() = Jf.transpose() * Jf;
-      }
-      const double diagonal_max =
-          std::max((dual ? small_system_ : large_system_).diagonal().maxCoeff(), 1e-300);
-      if (lambda < 0.0) lambda = 1e-3 * diagonal_max;  // Nielsen's start, τ = 1e-3
-
-      if (dual) {
-        small_system_.diagonal().array() += lambda;
-        small_solver_.compute(small_system_);
-        y_ = small_solver_.solve(r_);
-        delta_.head(nf).noalias() = -Jf.transpose() * y_;
-      } else {
-        large_system_.diagonal().array() += lambda;
-        large_solver_.compute(large_system_);
-        rhs_.noalias() = -Jf.transpose() * r_;
-        delta_.head(nf) = large_solver_.solve(rhs_);
-      }
-
+      // Each pass solves the damped system on the free angles for the
+      // residual left by the angles already pinned; an angle the step would
+      // carry past a limit is pinned there and the others solve again, so
+      // that they make up for it instead of the step being clamped out of
+      // shape. The last pass clamps whatever still overshoots.
       trial_ = a;
-      for (Eigen::Index c = 0; c < nf; ++c) trial_(free_[c]) += delta_(c);
+      shifted_r_ = r_;
+      double diagonal_max = 0.0;
+      bool dual_pinned = false;  // the dual matrix holds the last pass's, to be downdated
+      for (int pass = 0;; ++pass) {
+        const Eigen::Index free_count = static_cast<Eigen::Index>(free_.size());
+        if (free_count == 0) break;
+        // The free columns, gathered only when some angle is held.
+        if (free_count < n_) {
+          if (J_free_.size() == 0) J_free_.resize(rows_, n_);
+          for (Eigen::Index c = 0; c < free_count; ++c) J_free_.col(c) = J_.col(free_[c]);
+        }
+        const Eigen::Ref<const Eigen::MatrixXd> Jf =
+            free_count < n_ ? Eigen::Ref<const Eigen::MatrixXd>(J_free_.leftCols(free_count))
+                    : Eigen::Ref<const Eigen::MatrixXd>(J_);
+
+        // Fewer residuals than free angles: solve the 3k × 3k form. Its
+        // matrix after a pin is the one before less the pinned columns' outer
+        // products (the damping on its diagonal stays), so that only the first
+        // pass multiplies out J_F J_Fᵀ; both read the lower half alone.
+        const bool dual = free_count > rows_;
+        if (dual && dual_pinned) {
+          for (const Eigen::Index i : pinned_)
+            small_system_.selfadjointView<Eigen::Lower>().rankUpdate(J_.col(i), -1.0);
+        } else if (dual) {
+          small_system_.noalias() = Jf * Jf.transpose();
+        } else {
+          if (large_system_.rows() != free_count) {
+            large_system_.resize(free_count, free_count);
+            rhs_.resize(free_count);
+          }
+          large_system_.noalias() = Jf.transpose() * Jf;
+        }
+        if (pass == 0) {
+          diagonal_max = std::max((dual ? small_system_ : large_system_).diagonal().maxCoeff(), 1e-300);
+          if (lambda < 0.0) lambda = 1e-3 * diagonal_max;  // Nielsen's start, τ = 1e-3
+        }
+
+        if (dual) {
+          if (!dual_pinned) small_system_.diagonal().array() += lambda;
+          small_solver_.compute(small_system_);
+          y_ = small_solver_.solve(shifted_r_);
+          delta_.head(free_count).noalias() = -Jf.transpose() * y_;
+        } else {
+          large_system_.diagonal().array() += lambda;
+          large_solver_.compute(large_system_);
+          rhs_.noalias() = -Jf.transpose() * shifted_r_;
+          delta_.head(free_count) = large_solver_.solve(rhs_);
+        }
+
+        bool pinned = false;
+        pinned_.clear();
+        if (pass + 1 < kPinPasses) {
+          size_t kept = 0;
+          for (Eigen::Index c = 0; c < free_count; ++c) {
+            const Eigen::Index i = free_[c];
+            const double to = a(i) + delta_(c);
+            if (to < lo_(i) || to > hi_(i)) {
+              trial_(i) = to < lo_(i) ? lo_(i) : hi_(i);
+              shifted_r_.noalias() += J_.col(i) * (trial_(i) - a(i));
+              pinned_.push_back(i);
+              pinned = true;
+            } else {
+              free_[kept++] = i;
+            }
+          }
+          if (pinned) {
+            free_.resize(kept);
+            dual_pinned = dual && static_cast<Eigen::Index>(kept) > rows_;
+            continue;
+          }
+        }
+        for (Eigen::Index c = 0; c < free_count; ++c) trial_(free_[c]) = a(free_[c]) + delta_(c);
+        break;
+      }
       trial_ = trial_.cwiseMax(lo_).cwiseMin(hi_);
       step_ = trial_ - a;
       ++iterations;
@@ -139,10 +194,59 @@ class Descent {
   const Eigen::VectorXd& lo_;
   const Eigen::VectorXd& hi_;
   const Eigen::Index n_, rows_;
-  Eigen::VectorXd r_, r_trial_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
+  Eigen::VectorXd r_, shifted_r_, r_trial_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
   Eigen::MatrixXd J_, J_trial_, J_free_, small_system_, large_system_;
   Eigen::LDLT<Eigen::MatrixXd> small_solver_, large_solver_;
-  std::vector<Eigen::Index> free_;
+  std::vector<Eigen::Index> free_, pinned_;
+};
+
+// Which effectors each bone moves, to restart only the limbs that missed.
+class EffectorSets {
+ public:
+  EffectorSets(const Skeleton& skeleton, const IkGoals& goals)
+      : goals_(goals), moves_(skeleton.size(), std::vector<bool>(goals.effectors.size(), false)) {
+    for (Eigen::Index e = 0; e < goals.effectors.size(); ++e)
+      for (int j = goals.effectors(e); j >= 0; j = skeleton[j].parent) moves_[j][e] = true;
+  }
+
+  // Marks for redrawing the bones that move only effectors that missed their
+  // goals at residual r; false (nothing marked) when every effector missed,
+  // or none did, or no bone moves only missed ones.
+  bool several() const { return goals_.effectors.size() > 1; }
+
+  bool redraw_unmet(const Eigen::VectorXd& r, const double stop_objective, std::vector<bool>& redraw) const {
+    const Eigen::Index k = goals_.effectors.size();
+    Eigen::VectorXd error(k);
+    for (Eigen::Index e = 0; e < k; ++e) error(e) = r.segment<3>(3 * e).squaredNorm();
+    for (size_t o = 0; o < goals_.oriented.size(); ++o)
+      error(goals_.oriented[o]) += r.segment<3>(3 * k + 3 * static_cast<Eigen::Index>(o)).squaredNorm();
+    std::vector<bool> unmet(k);
+    int missed = 0;
+    for (Eigen::Index e = 0; e < k; ++e) {
+      unmet[e] = error(e) > stop_objective / k && error(e) >= kMissedShare * error.maxCoeff();
+      missed += unmet[e];
+    }
+    if (missed == 0 || missed == k) return false;
+    bool any = false;
+    for (size_t j = 0; j < moves_.size(); ++j) {
+      bool only_unmet = false;
+      for (Eigen::Index e = 0; e < k; ++e) {
+        if (!moves_[j][e]) continue;
+        if (!unmet[e]) {
+          only_unmet = false;
+          break;
+        }
+        only_unmet = true;
+      }
+      redraw[j] = only_unmet;
+      any = any || only_unmet;
+    }
+    return any;
+  }
+
+ private:
+  const IkGoals& goals_;
+  std::vector<std::vector<bool>> moves_;  // #bones × #k: bone j is in effector e's chain
 };
 
 }  // namespace
@@ -185,16 +289,25 @@ void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const i
   // 8). Position goals keep one draw, and with it the results they always had.
   const int draws = goals.oriented.empty() ? 1 : kOrientedDraws;
   const int restart_budget = max_iters - max_iters / 4;
+  const EffectorSets sets(skeleton, goals);
+  std::vector<bool> redraw(skeleton.size(), true);
+  bool partial = false;
   while (report.iterations < restart_budget && best_E > stop_objective) {
     ++report.starts;
     report.iterations += descent.run(start, restart_budget - report.iterations, stop_objective,
                                      true, best_E, best_a, report.objective_history);
+    // With several effectors, every other restart redraws only the limbs
+    // that missed, keeping the pose of those that reached their goals.
+    partial = !partial && sets.several() &&
+              sets.redraw_unmet(descent.residual_at(best_a), stop_objective, redraw);
+    if (!partial) redraw.assign(skeleton.size(), true);
     double start_E = std::numeric_limits<double>::infinity();
     for (int draw = 0; draw < draws; ++draw) {
       for (Eigen::Index i = 0; i < n; ++i) {
         const double low = std::max(lo(i), -180.0), high = std::min(hi(i), 180.0);
         // A range entirely beyond ±180° gets its point nearest 0.
-        candidate(i) = low <= high ? low + (high - low) * unit(rng) : std::clamp(0.0, lo(i), hi(i));
+        const double drawn = low <= high ? low + (high - low) * unit(rng) : std::clamp(0.0, lo(i), hi(i));
+        candidate(i) = redraw[i / 3] ? drawn : best_a(i);
       }
       const double E = draws == 1 ? 0.0 : descent.objective(candidate);
       if (E < start_E) {

@@ -10,7 +10,13 @@
 // unit weights, r = x − q. An angle is not free when
 // its limits are equal, or when it sits on a limit and the gradient pushes it
 // outwards (the active set), so that steps slide along the limits instead of
-// being cut short by them. The trial a + δ is clamped into the limits and kept
+// being cut short by them. An angle that δ would carry past a limit is pinned
+// on it, and the system is solved again on the angles left free for the
+// residual that pin leaves (r + J_p δ_p), up to 4 solves an iteration: the
+// other angles make up for the pinned one where clamping would bend the step
+// out of shape (on the figure's whole body, 5 effectors with orientations,
+// clamped steps reached 58% of goals in 1000 iterations, pinned ones 98.5%).
+// The trial a + δ is clamped into the limits (after the last solve) and kept
 // only when it lowers E; λ follows Nielsen's rule (shrink by
 // max(1/3, 1 − (2ρ − 1)³) on success with gain ratio ρ, grow by 2, 4, 8, ... on
 // failure). Unreachable targets therefore settle at a stationary pose of E,
@@ -24,7 +30,10 @@
 // above zero). Joint limits make such local minima common on real rigs (a
 // lamp twisted the wrong way round cannot untwist past its limit), so the
 // solver then restarts from angles drawn uniformly within the limits (free
-// angles within ±180°) by a fixed-seed generator. Restarts use up to 3/4 of
+// angles within ±180°) by a fixed-seed generator. With several effectors,
+// every other restart redraws only the bones that move nothing but the
+// effectors that missed (those with at least a tenth of the worst one's share
+// of E), keeping the limbs that reached their goals. Restarts use up to 3/4 of
 // max_iters; the rest polishes the best pose without the stall test, which an
 // unreachable goal needs to settle precisely. It returns the best pose of all
 // descents (with orientation goals, each restart from the better of two
