@@ -21,9 +21,10 @@
 // weights 0 for position goals (only on chains of 6 joints or more: on fewer,
 // KDL 1.5.1's wdls fails an Eigen assertion). NR_JL's stop test always
 // compares the whole frame, so on position goals it runs all its iterations.
-// Full body (Kinema alone: KDL's solvers above take one chain): the default
-// figure's head, hands and ankles at once, each a position and a rotation
-// (tests/engine/ik_full_body.h), 1000 goals, from rest, at 100, 300 and 1000
+// Full body (Kinema alone: KDL's solvers above take one chain): head, hands
+// and feet of an 18-bone humanoid (the default figure with feet), and of the
+// figure alone with the ankles as effectors, each a position and a rotation
+// (tests/engine/ik_full_body.h), 1000 goals, from rest, at 100 and 1000
 // iterations.
 // Results: docs/benchmarks.md (inverse kinematics against KDL).
 #include <benchmark/benchmark.h>
@@ -309,8 +310,10 @@ void BM_KdlNrJl(benchmark::State& state, const std::string& name, const bool six
   run_kdl(state, goals, six_dof, solver);
 }
 
-void BM_KinemaFullBody(benchmark::State& state) {
-  static const kinema_test::FullBodyGoals goals = kinema_test::full_body_goals(1000, 7);
+void BM_KinemaFullBody(benchmark::State& state, const bool feet) {
+  static const kinema_test::FullBodyGoals with_feet = kinema_test::full_body_goals(1000, 7, true);
+  static const kinema_test::FullBodyGoals with_ankles = kinema_test::full_body_goals(1000, 7, false);
+  const kinema_test::FullBodyGoals& goals = feet ? with_feet : with_ankles;
   std::vector<double> seconds;
   size_t next = 0, solved_count = 0, solves = 0;
   for (auto _ : state) {
@@ -339,6 +342,7 @@ void BM_KinemaFullBody(benchmark::State& state) {
 KINEMA_KDL_ROWS("robot-arm", robot_arm);
 KINEMA_KDL_ROWS("ikea-lamp", ikea_lamp);
 KINEMA_KDL_ROWS("seven-joint-arm", seven_joint_arm);
-BENCHMARK(BM_KinemaFullBody)->ArgName("max_iterations")->Arg(100)->Arg(300)->Arg(1000)->Iterations(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_KinemaFullBody, humanoid_18_bones, true)->ArgName("max_iterations")->Arg(100)->Arg(1000)->Iterations(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_KinemaFullBody, figure_ankles, false)->ArgName("max_iterations")->Arg(100)->Arg(1000)->Iterations(1000)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

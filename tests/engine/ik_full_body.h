@@ -1,9 +1,13 @@
 #pragma once
-// Full-body IK goals on the default scene's figure (assets/default, 16 bones):
-// five effectors (head, both hands, both shins, whose tips are the ankles),
-// each with the position and the frame rotation (T_b · rest_T_b) of a random
-// admissible pose, solved from rest. Shared by the IK tests and
-// bench/ik_kdl_bench.cpp.
+// Full-body IK goals on a humanoid: the default scene's figure
+// (assets/default, 16 bones) with a foot bone added below each shin (18
+// bones, ankle twists ±20° and bend ±40°), five effectors (head, both hands,
+// both feet), each with the position and the frame rotation (T_b · rest_T_b)
+// of a random admissible pose, solved from rest. Without the feet the
+// effectors are the shins, whose tips are the ankles: a hip and a knee (4
+// angles) then meet 6 numbers per leg, and the two legs over-determine the
+// pelvis (the Jacobian has rank 28 of 30 rows), the harder problem. Shared by
+// the IK tests and bench/ik_kdl_bench.cpp.
 //
 // Solved: every tip within 1e-4·L of its goal (L the sum of the bone
 // lengths), every frame within 0.01°, every angle within its limits, all
@@ -24,7 +28,7 @@ namespace kinema_test {
 
 struct FullBodyGoals {
   kinema::Skeleton skeleton;
-  Eigen::VectorXi effectors;                   // head, hand_l, hand_r, shin_l, shin_r
+  Eigen::VectorXi effectors;                   // head, hand_l, hand_r, foot_l, foot_r (or the shins)
   std::vector<std::vector<Eigen::Affine3d>> frames;  // per goal, per effector: tip frame
   double size = 0;                             // L, the sum of the bone lengths
 };
@@ -43,11 +47,34 @@ inline std::vector<Eigen::Affine3d> tip_frames(const kinema::Skeleton& skeleton,
   return frames;
 }
 
-// `count` goals from a generator seeded with `seed`.
-inline FullBodyGoals full_body_goals(const int count, const unsigned seed) {
+// The figure, with a foot below each shin when asked: from the ankle (the
+// shin's tip) 0.15 forward along +z, bending about the figure's left-right
+// axis.
+inline kinema::Skeleton full_body_skeleton(const bool feet) {
+  kinema::Skeleton skeleton =
+      kinema::load_course_rig(std::string(KINEMA_SOURCE_DIR) + "/assets/default/figure.json").skeleton;
+  if (!feet) return skeleton;
+  for (const char* side : {"l", "r"}) {
+    const int shin = kinema::bone_named(skeleton, std::string("shin_") + side);
+    kinema::Bone foot;
+    foot.name = std::string("foot_") + side;
+    foot.parent = shin;
+    foot.length = 0.15;
+    foot.rest_T.linear() << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+    foot.rest_T.translation() = kinema::rest_tip(skeleton[shin]);
+    foot.xzx_min = Eigen::Vector3d(-20, -40, -20);
+    foot.xzx_max = Eigen::Vector3d(20, 40, 20);
+    skeleton.push_back(foot);
+  }
+  return skeleton;
+}
+
+// `count` goals from a generator seeded with `seed`, on the figure with feet
+// or (feet false) with the ankles as effectors.
+inline FullBodyGoals full_body_goals(const int count, const unsigned seed, const bool feet) {
   FullBodyGoals goals;
-  goals.skeleton = kinema::load_course_rig(std::string(KINEMA_SOURCE_DIR) + "/assets/default/figure.json").skeleton;
-  const char* names[] = {"head", "hand_l", "hand_r", "shin_l", "shin_r"};
+  goals.skeleton = full_body_skeleton(feet);
+  const char* names[] = {"head", "hand_l", "hand_r", feet ? "foot_l" : "shin_l", feet ? "foot_r" : "shin_r"};
   goals.effectors.resize(5);
   for (int e = 0; e < 5; ++e) goals.effectors(e) = kinema::bone_named(goals.skeleton, names[e]);
   goals.size = total_length(goals.skeleton);

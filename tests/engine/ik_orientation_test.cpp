@@ -254,12 +254,9 @@ TEST(IkJob, LevenbergMarquardtReachesReachable6DofGoalsOnLimitedTrees) {
   EXPECT_GE(rate, 0.99);
 }
 
-// Head, hands and ankles of the figure at once, each a position and a
-// rotation, from rest: steps that would leave the limits pin the angles there
-// and solve again (levenberg_marquardt.h). Clamping those steps instead
-// reached 60% of such goals in 1000 iterations.
-TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsOnTheFigure) {
-  const kinema_test::FullBodyGoals goals = kinema_test::full_body_goals(100, 64);
+// Goals of ik_full_body.h reached in 1000 iterations, out of `count`.
+int full_body_reached(const int count, const unsigned seed, const bool feet) {
+  const kinema_test::FullBodyGoals goals = kinema_test::full_body_goals(count, seed, feet);
   int reached = 0;
   for (size_t g = 0; g < goals.frames.size(); ++g) {
     kinema::IkJob job = kinema_test::full_body_job(goals, g);
@@ -267,7 +264,21 @@ TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsOnTheFigure) {
     job.Run();
     reached += kinema_test::full_body_solved(goals, g, job.angles);
   }
-  EXPECT_GE(reached, 95);
+  return reached;
+}
+
+// Head, hands and feet of an 18-bone humanoid at once, each a position and a
+// rotation, from rest. Before steps that leave the limits were pinned, limbs
+// restarted alone and the root turned first (levenberg_marquardt.h), 65% of
+// such goals were reached.
+TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsOnAHumanoid) {
+  EXPECT_GE(full_body_reached(100, 64, true), 98);
+}
+
+// The same with the ankles as effectors, which over-determine the legs: 58%
+// before.
+TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsWithTheAnklesAsEffectors) {
+  EXPECT_GE(full_body_reached(100, 64, false), 95);
 }
 
 }  // namespace

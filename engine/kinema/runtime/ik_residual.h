@@ -65,6 +65,9 @@ class IkResidual {
   // their size differs.
   void evaluate(const Eigen::VectorXd& A, Eigen::VectorXd& r, Eigen::MatrixXd* J);
 
+  // Joint frames, tips and axes at the angles of the last evaluate().
+  const KinematicsWorkspace& workspace() const { return work_; }
+
  private:
   // The pole rows of r and, when J is not null, of J, from work_.
   void pole_rows(Eigen::Ref<Eigen::VectorXd> r, Eigen::MatrixXd* J) const;

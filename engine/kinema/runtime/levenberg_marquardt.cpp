@@ -6,6 +6,7 @@
 #include <limits>
 #include <random>
 
+#include "kinema/runtime/align_shared_bones.h"
 #include "kinema/runtime/ik_residual.h"
 
 namespace kinema {
@@ -14,8 +15,8 @@ namespace {
 
 constexpr int kOrientedDraws = 2;
 // Solves per iteration at most: each pins the angles its step would carry
-// past a limit, the last clamps (figure, 5 effectors with orientations, 1000
-// iterations: 60% reached with 1 pass, 97% with 2, 99-100% with 4 or 8).
+// past a limit, the last clamps (levenberg_marquardt.h: 99% reached with 4 on
+// the figure's whole body, 100% with 8 at no fewer iterations).
 constexpr int kPinPasses = 4;
 // An effector counts as missed, for a restart of its limb alone, when its
 // share of E is at least this fraction of the worst effector's.
@@ -28,7 +29,7 @@ class Descent {
   Descent(IkResidual& residual, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi)
       : residual_(residual), lo_(lo), hi_(hi), n_(lo.size()), rows_(residual.rows()), r_(rows_),
         r_trial_(rows_), g_(n_), delta_(n_), trial_(n_), step_(n_), Jstep_(rows_), y_(rows_),
-        J_(rows_, n_), J_trial_(rows_, n_), small_system_(rows_, rows_), small_solver_(rows_) {
+        J_(rows_, n_), J_trial_(rows_, n_), small_system_(rows_, rows_) {
     free_.reserve(n_);
   }
 
@@ -87,47 +88,49 @@ class Descent {
       for (int pass = 0;; ++pass) {
         const Eigen::Index free_count = static_cast<Eigen::Index>(free_.size());
         if (free_count == 0) break;
-        // The free columns, gathered only when some angle is held.
-        if (free_count < n_) {
-          if (J_free_.size() == 0) J_free_.resize(rows_, n_);
-          for (Eigen::Index c = 0; c < free_count; ++c) J_free_.col(c) = J_.col(free_[c]);
-        }
-        const Eigen::Ref<const Eigen::MatrixXd> Jf =
-            free_count < n_ ? Eigen::Ref<const Eigen::MatrixXd>(J_free_.leftCols(free_count))
-                    : Eigen::Ref<const Eigen::MatrixXd>(J_);
-
         // Fewer residuals than free angles: solve the 3k × 3k form. Its
         // matrix after a pin is the one before less the pinned columns' outer
-        // products (the damping on its diagonal stays), so that only the first
-        // pass multiplies out J_F J_Fᵀ; both read the lower half alone.
+        // products (the damping on its diagonal stays, and the lower half is
+        // all that is read), so that only the first pass gathers the free
+        // columns and multiplies out J_F J_Fᵀ.
         const bool dual = free_count > rows_;
         if (dual && dual_pinned) {
           for (const Eigen::Index i : pinned_)
             small_system_.selfadjointView<Eigen::Lower>().rankUpdate(J_.col(i), -1.0);
-        } else if (dual) {
-          small_system_.noalias() = Jf * Jf.transpose();
+          solve_damped(small_system_, shifted_r_, y_);
+          for (Eigen::Index c = 0; c < free_count; ++c) delta_(c) = -J_.col(free_[c]).dot(y_);
         } else {
-          if (large_system_.rows() != free_count) {
-            large_system_.resize(free_count, free_count);
-            rhs_.resize(free_count);
+          // The free columns, gathered only when some angle is held.
+          if (free_count < n_) {
+            if (J_free_.size() == 0) J_free_.resize(rows_, n_);
+            for (Eigen::Index c = 0; c < free_count; ++c) J_free_.col(c) = J_.col(free_[c]);
           }
-          large_system_.noalias() = Jf.transpose() * Jf;
-        }
-        if (pass == 0) {
-          diagonal_max = std::max((dual ? small_system_ : large_system_).diagonal().maxCoeff(), 1e-300);
-          if (lambda < 0.0) lambda = 1e-3 * diagonal_max;  // Nielsen's start, τ = 1e-3
-        }
-
-        if (dual) {
-          if (!dual_pinned) small_system_.diagonal().array() += lambda;
-          small_solver_.compute(small_system_);
-          y_ = small_solver_.solve(shifted_r_);
-          delta_.head(free_count).noalias() = -Jf.transpose() * y_;
-        } else {
-          large_system_.diagonal().array() += lambda;
-          large_solver_.compute(large_system_);
-          rhs_.noalias() = -Jf.transpose() * shifted_r_;
-          delta_.head(free_count) = large_solver_.solve(rhs_);
+          const Eigen::Ref<const Eigen::MatrixXd> Jf =
+              free_count < n_ ? Eigen::Ref<const Eigen::MatrixXd>(J_free_.leftCols(free_count))
+                              : Eigen::Ref<const Eigen::MatrixXd>(J_);
+          Eigen::MatrixXd& system = dual ? small_system_ : large_system_;
+          if (dual) {
+            small_system_.noalias() = Jf * Jf.transpose();
+          } else {
+            if (large_system_.rows() != free_count) {
+              large_system_.resize(free_count, free_count);
+              rhs_.resize(free_count);
+            }
+            large_system_.noalias() = Jf.transpose() * Jf;
+          }
+          if (pass == 0) {
+            diagonal_max = std::max(system.diagonal().maxCoeff(), 1e-300);
+            if (lambda < 0.0) lambda = 1e-3 * diagonal_max;  // Nielsen's start, τ = 1e-3
+          }
+          system.diagonal().array() += lambda;
+          if (dual) {
+            solve_damped(small_system_, shifted_r_, y_);
+            delta_.head(free_count).noalias() = -Jf.transpose() * y_;
+          } else {
+            rhs_.noalias() = -Jf.transpose() * shifted_r_;
+            solve_damped(large_system_, rhs_, x_);
+            delta_.head(free_count) = x_;
+          }
         }
 
         bool pinned = false;
@@ -190,13 +193,28 @@ class Descent {
   }
 
  private:
+  // x = S⁻¹ b for the damped system S (lower half read): Cholesky, which is
+  // 10% of a full-body solve faster than pivoted LDLᵀ and gives the same
+  // steps, or LDLᵀ where rounding leaves S not positive definite (J Jᵀ is
+  // singular on rigs whose goals over-determine a limb, and λ can be small).
+  void solve_damped(const Eigen::MatrixXd& S, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+    cholesky_.compute(S);
+    if (cholesky_.info() == Eigen::Success) {
+      x = cholesky_.solve(b);
+      return;
+    }
+    pivoted_.compute(S);
+    x = pivoted_.solve(b);
+  }
+
   IkResidual& residual_;
   const Eigen::VectorXd& lo_;
   const Eigen::VectorXd& hi_;
   const Eigen::Index n_, rows_;
-  Eigen::VectorXd r_, shifted_r_, r_trial_, g_, delta_, trial_, step_, Jstep_, y_, rhs_;
+  Eigen::VectorXd r_, shifted_r_, r_trial_, g_, delta_, trial_, step_, Jstep_, y_, rhs_, x_;
   Eigen::MatrixXd J_, J_trial_, J_free_, small_system_, large_system_;
-  Eigen::LDLT<Eigen::MatrixXd> small_solver_, large_solver_;
+  Eigen::LLT<Eigen::MatrixXd> cholesky_;
+  Eigen::LDLT<Eigen::MatrixXd> pivoted_;
   std::vector<Eigen::Index> free_, pinned_;
 };
 
@@ -280,6 +298,14 @@ void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const i
   // without the stall test, for goals that are out of reach, where the best is
   // a minimum above zero.
   Eigen::VectorXd start = a, candidate(n);
+  // With several effectors the first descent starts from the shared bones
+  // turned towards the goals (align_shared_bones.h) when that lowers E, so
+  // that a pose near its goals, as while dragging, keeps its own start.
+  if (goals.effectors.size() > 1) {
+    // The residual was last evaluated at a, for best_E.
+    const Eigen::VectorXd aligned = align_shared_bones(skeleton, goals, lo, hi, a, residual.workspace());
+    if (aligned != a && descent.objective(aligned) < best_E) start = aligned;
+  }
   // Orientation goals over-determine chains with few joints (6 rows on the
   // robot arm's 5 angles), where stalls under the limits are common: each
   // restart starts from the lower-E of kOrientedDraws = 2 draws, which costs a

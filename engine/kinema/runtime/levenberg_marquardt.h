@@ -14,8 +14,9 @@
 // on it, and the system is solved again on the angles left free for the
 // residual that pin leaves (r + J_p δ_p), up to 4 solves an iteration: the
 // other angles make up for the pinned one where clamping would bend the step
-// out of shape (on the figure's whole body, 5 effectors with orientations,
-// clamped steps reached 58% of goals in 1000 iterations, pinned ones 98.5%).
+// out of shape (the default figure with head, hands and ankles as effectors,
+// each with an orientation, 100 goals from rest in 1000 iterations: 60%
+// reached with clamped steps, 97% with 2 solves, 99% with 4).
 // The trial a + δ is clamped into the limits (after the last solve) and kept
 // only when it lowers E; λ follows Nielsen's rule (shrink by
 // max(1/3, 1 − (2ρ − 1)³) on success with gain ratio ρ, grow by 2, 4, 8, ... on
@@ -33,7 +34,10 @@
 // angles within ±180°) by a fixed-seed generator. With several effectors,
 // every other restart redraws only the bones that move nothing but the
 // effectors that missed (those with at least a tenth of the worst one's share
-// of E), keeping the limbs that reached their goals. Restarts use up to 3/4 of
+// of E), keeping the limbs that reached their goals; and the first descent
+// starts from the topmost bone above every effector turned towards the goals
+// (align_shared_bones.h) when that lowers E, so that a body facing away
+// from its goals need not turn in small damped steps. Restarts use up to 3/4 of
 // max_iters; the rest polishes the best pose without the stall test, which an
 // unreachable goal needs to settle precisely. It returns the best pose of all
 // descents (with orientation goals, each restart from the better of two
@@ -50,7 +54,8 @@
 //   skeleton        #bones list of bones (rest frames, lengths, limits)
 //   goals           effectors, their goal positions and orientations, weights,
 //                   poles and held bones (ik_residual.h), already validated
-//   max_iters       iterations at most, in all descents (each solves one damped system)
+//   max_iters       iterations at most, in all descents (each solves the damped
+//                   system up to 4 times, by Cholesky, pivoted LDLᵀ where that fails)
 //   stop_objective  E at which the goals count as reached
 //   a               3·#bones start angles, degrees (projected into the limits first)
 // Outputs:
