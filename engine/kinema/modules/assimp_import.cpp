@@ -22,7 +22,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <unordered_map>
+#include <string_view>
 #include <vector>
 
 #include "kinema/offline/encode_png.h"
@@ -112,6 +112,56 @@ class SkippedParts : public Assimp::LogStream {
 };
 
 // Assimp's scene as a glTF document with one buffer.
+void append_bytes(std::vector<char>& to, const void* from, std::size_t size) {
+  const char* bytes = static_cast<const char*>(from);
+  to.insert(to.end(), bytes, bytes + size);
+}
+
+// The face corners of a mesh joined by their bytes (position, normal, UV,
+// influences, blend shape deltas): each distinct key gets the next vertex
+// number. Keys live end to end in one buffer and an open-addressing table of
+// vertex numbers finds them, where a map of strings allocated every key (450
+// of a 100k-vertex FBX's 1,700 ms).
+class CornerKeys {
+ public:
+  explicit CornerKeys(std::size_t corners) {
+    std::size_t size = 16;
+    while (size < 2 * corners) size *= 2;
+    slots_.assign(size, kEmpty);
+    starts_.reserve(corners + 1);
+    starts_.push_back(0);
+  }
+
+  // The key of the next corner, to be filled before find_or_add.
+  std::vector<char>& key() { return key_; }
+
+  // The vertex number of key(); added says it is new.
+  std::uint32_t find_or_add(bool& added) {
+    const std::string_view wanted(key_.data(), key_.size());
+    const std::size_t mask = slots_.size() - 1;
+    for (std::size_t slot = std::hash<std::string_view>()(wanted) & mask;; slot = (slot + 1) & mask) {
+      const std::uint32_t vertex = slots_[slot];
+      if (vertex == kEmpty) {
+        slots_[slot] = static_cast<std::uint32_t>(starts_.size() - 1);
+        keys_.insert(keys_.end(), key_.begin(), key_.end());
+        starts_.push_back(keys_.size());
+        added = true;
+        return slots_[slot];
+      }
+      if (std::string_view(keys_.data() + starts_[vertex], starts_[vertex + 1] - starts_[vertex]) == wanted) {
+        added = false;
+        return vertex;
+      }
+    }
+  }
+
+ private:
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  std::vector<std::uint32_t> slots_;
+  std::vector<char> keys_, key_;
+  std::vector<std::size_t> starts_;  // vertex v's key: keys_[starts_[v], starts_[v + 1])
+};
+
 class SceneToGltf {
  public:
   // `unit`: metres per unit of the file, applied on a node above the
@@ -297,9 +347,9 @@ class SceneToGltf {
     std::vector<std::vector<float>> position_deltas(blend.shapes.size()), normal_deltas(shape_normals ? blend.shapes.size() : 0);
     std::vector<std::vector<std::pair<int, float>>> influences;
     std::vector<std::uint32_t> vertex_of(mesh.mNumVertices);
-    std::unordered_map<std::string, std::uint32_t> joined;
-    joined.reserve(mesh.mNumVertices);
-    std::string key;
+    CornerKeys joined(mesh.mNumVertices);
+    std::vector<float> deltas;
+    std::vector<char>& key = joined.key();
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = to_rest * mesh.mVertices[v];
       aiVector3D n(0, 0, 0);
@@ -309,13 +359,14 @@ class SceneToGltf {
       }
       const aiVector3D t = mesh.mTextureCoords[0] ? mesh.mTextureCoords[0][v] : aiVector3D(0, 0, 0);
       const float attributes[8] = {p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y};
-      key.assign(reinterpret_cast<const char*>(attributes), sizeof attributes);
+      key.clear();
+      append_bytes(key, attributes, sizeof attributes);
       for (const auto& [bone, weight] : corner_influences[v]) {
-        key.append(reinterpret_cast<const char*>(&bone), sizeof bone);
-        key.append(reinterpret_cast<const char*>(&weight), sizeof weight);
+        append_bytes(key, &bone, sizeof bone);
+        append_bytes(key, &weight, sizeof weight);
       }
       // Corners that a blend shape moves apart stay apart.
-      std::vector<float> deltas;
+      deltas.clear();
       for (std::size_t s = 0; s < blend.shapes.size(); ++s) {
         const aiVector3D d = to_rest * blend.shapes[s]->mVertices[v] - p;
         deltas.insert(deltas.end(), {d.x, d.y, d.z});
@@ -326,9 +377,9 @@ class SceneToGltf {
           deltas.insert(deltas.end(), {dn.x, dn.y, dn.z});
         }
       }
-      key.append(reinterpret_cast<const char*>(deltas.data()), deltas.size() * sizeof(float));
-      const auto [it, added] = joined.emplace(key, static_cast<std::uint32_t>(positions.size() / 3));
-      vertex_of[v] = it->second;
+      append_bytes(key, deltas.data(), deltas.size() * sizeof(float));
+      bool added = false;
+      vertex_of[v] = joined.find_or_add(added);
       if (!added) continue;
       const std::size_t stride = shape_normals ? 6 : 3;
       for (std::size_t s = 0; s < blend.shapes.size(); ++s) {

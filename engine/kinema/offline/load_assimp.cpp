@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <malloc.h>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <vector>
@@ -79,6 +80,13 @@ Imported import_in_child(const std::string& path, std::chrono::milliseconds time
   if (child == 0) {
     close(fds[0]);
     limit_child(parent, time_limit);
+    // The importer lives for one file: its buffers are better kept than
+    // handed back to the kernel and faulted in again at the next growth
+    // (malloc's defaults map each block past 128 KiB afresh and trim the
+    // heap past 128 KiB free). Opening a 442k-vertex FBX: the child's 1.10 s
+    // became 0.89 s.
+    mallopt(M_MMAP_THRESHOLD, 32 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
     std::string message;
     try {
       auto import = reinterpret_cast<AssimpImport>(module_function("libkinema_assimp.so", "kinema_assimp_import", path));
