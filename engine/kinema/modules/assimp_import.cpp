@@ -120,8 +120,7 @@ void append_bytes(std::vector<char>& to, const void* from, std::size_t size) {
 // The face corners of a mesh joined by their bytes (position, normal, UV,
 // influences, blend shape deltas): each distinct key gets the next vertex
 // number. Keys live end to end in one buffer and an open-addressing table of
-// vertex numbers finds them, where a map of strings allocated every key (450
-// of a 100k-vertex FBX's 1,700 ms).
+// vertex numbers finds them, where a map of strings allocated every key.
 class CornerKeys {
  public:
   explicit CornerKeys(std::size_t corners) {
