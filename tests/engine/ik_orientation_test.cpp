@@ -269,14 +269,14 @@ int full_body_reached(const int count, const unsigned seed, const bool feet) {
 
 // Head, hands and feet of an 18-bone humanoid at once, each a position and a
 // rotation, from rest. Before steps that leave the limits were pinned, limbs
-// restarted alone and the root turned first (levenberg_marquardt.h), 65% of
-// such goals were reached.
+// restarted alone and the root turned first (levenberg_marquardt.h), 63.7% of
+// the benchmark's 1000 such goals were reached (bench/ik_kdl_bench.cpp).
 TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsOnAHumanoid) {
   EXPECT_GE(full_body_reached(100, 64, true), 98);
 }
 
-// The same with the ankles as effectors, which over-determine the legs: 58%
-// before.
+// The same with the ankles as effectors, which over-determine the legs: 50
+// of these 100 goals before.
 TEST(IkJob, LevenbergMarquardtReachesFullBody6DofGoalsWithTheAnklesAsEffectors) {
   EXPECT_GE(full_body_reached(100, 64, false), 95);
 }
