@@ -33,6 +33,8 @@ struct FullBodyGoals {
   double size = 0;                             // L, the sum of the bone lengths
 };
 
+// Each effector's tip frame at angles A: the rotation of T_b · rest_T_b, at
+// the bone's tip.
 inline std::vector<Eigen::Affine3d> tip_frames(const kinema::Skeleton& skeleton,
                                                const Eigen::VectorXi& effectors,
                                                const Eigen::VectorXd& A) {
