@@ -117,6 +117,23 @@ void append_bytes(std::vector<char>& to, const void* from, std::size_t size) {
   to.insert(to.end(), bytes, bytes + size);
 }
 
+// Bone influences per vertex, end to end: vertex v's (bone index in the
+// mesh, weight) pairs are entries[start[v], start[v + 1]). One list for a
+// whole mesh, where a list per vertex allocated at every face corner.
+struct VertexInfluences {
+  std::vector<std::size_t> start{0};
+  std::vector<std::pair<int, float>> entries;
+
+  std::size_t vertices() const { return start.size() - 1; }
+  std::size_t count(std::size_t v) const { return start[v + 1] - start[v]; }
+  const std::pair<int, float>& at(std::size_t v, std::size_t k) const { return entries[start[v] + k]; }
+  // Appends vertex v of `from` as the next vertex.
+  void append(const VertexInfluences& from, std::size_t v) {
+    entries.insert(entries.end(), from.entries.begin() + from.start[v], from.entries.begin() + from.start[v + 1]);
+    start.push_back(entries.size());
+  }
+};
+
 // The face corners of a mesh joined by their bytes (position, normal, UV,
 // influences, blend shape deltas): each distinct key gets the next vertex
 // number. Keys live end to end in one buffer and an open-addressing table of
@@ -270,9 +287,11 @@ class SceneToGltf {
     children.push_back(doc_["nodes"].size() - 1);
   }
 
-  // Each vertex's bone influences (bone index in the mesh, weight), zero weights left out.
-  std::vector<std::vector<std::pair<int, float>>> influences_of(const aiMesh& mesh, const std::string& place) const {
-    std::vector<std::vector<std::pair<int, float>>> influences(mesh.mNumVertices);
+  // Each vertex's bone influences (bone index in the mesh, weight), in bone
+  // order, zero weights left out.
+  VertexInfluences influences_of(const aiMesh& mesh, const std::string& place) const {
+    VertexInfluences influences;
+    std::vector<std::size_t> counts(mesh.mNumVertices + 1, 0);
     for (unsigned b = 0; b < mesh.mNumBones; ++b) {
       const aiBone& bone = *mesh.mBones[b];
       for (unsigned w = 0; w < bone.mNumWeights; ++w) {
@@ -280,7 +299,17 @@ class SceneToGltf {
         if (weight.mVertexId >= mesh.mNumVertices)
           throw Error(file_, place, std::string("bone ") + bone.mName.C_Str() + " weights vertex " +
                                         std::to_string(weight.mVertexId) + ", past the mesh's " + std::to_string(mesh.mNumVertices));
-        if (weight.mWeight != 0.0f) influences[weight.mVertexId].push_back({static_cast<int>(b), weight.mWeight});
+        if (weight.mWeight != 0.0f) ++counts[weight.mVertexId + 1];
+      }
+    }
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) counts[v + 1] += counts[v];
+    influences.start = counts;
+    influences.entries.resize(counts.back());
+    for (unsigned b = 0; b < mesh.mNumBones; ++b) {
+      const aiBone& bone = *mesh.mBones[b];
+      for (unsigned w = 0; w < bone.mNumWeights; ++w) {
+        const aiVertexWeight& weight = bone.mWeights[w];
+        if (weight.mWeight != 0.0f) influences.entries[counts[weight.mVertexId]++] = {static_cast<int>(b), weight.mWeight};
       }
     }
     return influences;
@@ -338,13 +367,13 @@ class SceneToGltf {
     const aiMatrix4x4 to_rest = mesh.HasBones() ? global(node) : aiMatrix4x4();
     aiMatrix3x3 to_rest_normal = aiMatrix3x3(to_rest);
     to_rest_normal.Inverse().Transpose();
-    const std::vector<std::vector<std::pair<int, float>>> corner_influences = influences_of(mesh, place);
+    const VertexInfluences corner_influences = influences_of(mesh, place);
     const BlendShapes blend = blend_shapes_of(mesh, place);
     const bool shape_normals = mesh.mNormals && std::all_of(blend.shapes.begin(), blend.shapes.end(),
                                                             [](const aiAnimMesh* shape) { return shape->mNormals != nullptr; });
     std::vector<float> positions, normals, uv;
     std::vector<std::vector<float>> position_deltas(blend.shapes.size()), normal_deltas(shape_normals ? blend.shapes.size() : 0);
-    std::vector<std::vector<std::pair<int, float>>> influences;
+    VertexInfluences influences;
     std::vector<std::uint32_t> vertex_of(mesh.mNumVertices);
     CornerKeys joined(mesh.mNumVertices);
     std::vector<float> deltas;
@@ -360,7 +389,8 @@ class SceneToGltf {
       const float attributes[8] = {p.x, p.y, p.z, n.x, n.y, n.z, t.x, t.y};
       key.clear();
       append_bytes(key, attributes, sizeof attributes);
-      for (const auto& [bone, weight] : corner_influences[v]) {
+      for (std::size_t k = 0; k < corner_influences.count(v); ++k) {
+        const auto& [bone, weight] = corner_influences.at(v, k);
         append_bytes(key, &bone, sizeof bone);
         append_bytes(key, &weight, sizeof weight);
       }
@@ -389,7 +419,7 @@ class SceneToGltf {
       positions.insert(positions.end(), {p.x, p.y, p.z});
       if (mesh.mNormals) normals.insert(normals.end(), {n.x, n.y, n.z});
       if (mesh.mTextureCoords[0]) uv.insert(uv.end(), {t.x, t.y});
-      influences.push_back(corner_influences[v]);
+      influences.append(corner_influences, v);
     }
     std::vector<std::uint32_t> indices;
     unsigned other_faces = 0;
@@ -441,7 +471,7 @@ class SceneToGltf {
   }
 
   // A skin with one joint per bone, and the JOINTS_n / WEIGHTS_n sets.
-  int add_skin(const aiMesh& mesh, const std::string& place, const std::vector<std::vector<std::pair<int, float>>>& influences,
+  int add_skin(const aiMesh& mesh, const std::string& place, const VertexInfluences& influences,
                json& attributes, const aiMatrix4x4& to_rest) {
     aiMatrix4x4 from_rest = to_rest;
     from_rest.Inverse();
@@ -456,15 +486,19 @@ class SceneToGltf {
       const json m = matrix_json(bone.mOffsetMatrix * from_rest);
       for (const json& x : m) ibm.push_back(x.get<float>());
     }
+    const std::size_t vertices = influences.vertices();
     std::size_t sets = 1;
-    for (const auto& list : influences) sets = std::max(sets, (list.size() + 3) / 4);
+    for (std::size_t v = 0; v < vertices; ++v) sets = std::max(sets, (influences.count(v) + 3) / 4);
     for (std::size_t s = 0; s < sets; ++s) {
       std::vector<std::uint16_t> joint_set;
       std::vector<float> weight_set;
-      for (const auto& list : influences)
+      joint_set.reserve(4 * vertices);
+      weight_set.reserve(4 * vertices);
+      for (std::size_t v = 0; v < vertices; ++v)
         for (std::size_t k = 4 * s; k < 4 * s + 4; ++k) {
-          joint_set.push_back(k < list.size() ? static_cast<std::uint16_t>(list[k].first) : 0);
-          weight_set.push_back(k < list.size() ? list[k].second : 0.0f);
+          const bool given = k < influences.count(v);
+          joint_set.push_back(given ? static_cast<std::uint16_t>(influences.at(v, k).first) : 0);
+          weight_set.push_back(given ? influences.at(v, k).second : 0.0f);
         }
       attributes["JOINTS_" + std::to_string(s)] = add_accessor(joint_set, 5123, "VEC4", 4, 34962);
       attributes["WEIGHTS_" + std::to_string(s)] = add_accessor(weight_set, 5126, "VEC4", 4, 34962);
