@@ -227,11 +227,11 @@ class EffectorSets {
       for (int j = goals.effectors(e); j >= 0; j = skeleton[j].parent) moves_[j][e] = true;
   }
 
+  bool several() const { return goals_.effectors.size() > 1; }
+
   // Marks for redrawing the bones that move only effectors that missed their
   // goals at residual r; false (nothing marked) when every effector missed,
   // or none did, or no bone moves only missed ones.
-  bool several() const { return goals_.effectors.size() > 1; }
-
   bool redraw_unmet(const Eigen::VectorXd& r, const double stop_objective, std::vector<bool>& redraw) const {
     const Eigen::Index k = goals_.effectors.size();
     Eigen::VectorXd error(k);
