@@ -111,7 +111,6 @@ class SkippedParts : public Assimp::LogStream {
   std::vector<std::string>& out_;
 };
 
-// Assimp's scene as a glTF document with one buffer.
 void append_bytes(std::vector<char>& to, const void* from, std::size_t size) {
   const char* bytes = static_cast<const char*>(from);
   to.insert(to.end(), bytes, bytes + size);
@@ -178,6 +177,7 @@ class CornerKeys {
   std::vector<std::size_t> starts_;  // vertex v's key: keys_[starts_[v], starts_[v + 1])
 };
 
+// Assimp's scene as a glTF document with one buffer.
 class SceneToGltf {
  public:
   // `unit`: metres per unit of the file, applied on a node above the

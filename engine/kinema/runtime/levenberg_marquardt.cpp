@@ -33,16 +33,13 @@ class Descent {
     free_.reserve(n_);
   }
 
-  double objective(const Eigen::VectorXd& a) {
-    residual_.evaluate(a, r_trial_, nullptr);
-    return r_trial_.squaredNorm();
-  }
-
   // The residual at a, for the per-effector errors.
   const Eigen::VectorXd& residual_at(const Eigen::VectorXd& a) {
     residual_.evaluate(a, r_trial_, nullptr);
     return r_trial_;
   }
+
+  double objective(const Eigen::VectorXd& a) { return residual_at(a).squaredNorm(); }
 
   int run(Eigen::VectorXd a, const int budget, const double stop_objective, const bool stop_on_stall,
           double& best_E, Eigen::VectorXd& best_a, std::vector<double>& history) {
@@ -294,18 +291,16 @@ void levenberg_marquardt(const Skeleton& skeleton, const IkGoals& goals, const i
   // Fixed seed: the same problem always gets the same restarts.
   std::mt19937 rng(20240611u);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
+  // With several effectors the first descent starts from the shared bones
+  // turned towards the goals (align_shared_bones.h) when that lowers E, so
+  // that a pose near its goals, as while dragging, keeps its own start. The
+  // residual was last evaluated at a, for best_E.
+  Eigen::VectorXd start = align_shared_bones(skeleton, goals, lo, hi, a, residual.workspace());
+  if (start != a && descent.objective(start) >= best_E) start = a;
+  Eigen::VectorXd candidate(n);
   // Restarts take up to 3/4 of the budget; the rest polishes the best pose
   // without the stall test, for goals that are out of reach, where the best is
   // a minimum above zero.
-  Eigen::VectorXd start = a, candidate(n);
-  // With several effectors the first descent starts from the shared bones
-  // turned towards the goals (align_shared_bones.h) when that lowers E, so
-  // that a pose near its goals, as while dragging, keeps its own start.
-  if (goals.effectors.size() > 1) {
-    // The residual was last evaluated at a, for best_E.
-    const Eigen::VectorXd aligned = align_shared_bones(skeleton, goals, lo, hi, a, residual.workspace());
-    if (aligned != a && descent.objective(aligned) < best_E) start = aligned;
-  }
   // Orientation goals over-determine chains with few joints (6 rows on the
   // robot arm's 5 angles), where stalls under the limits are common: each
   // restart starts from the lower-E of kOrientedDraws = 2 draws, which costs a
